@@ -1,6 +1,7 @@
 //! The `crease` command: denoise triangle meshes and planar curves by total absolute curvature.
 
 mod cmd;
+mod load;
 mod progress;
 
 use clap::{Parser, Subcommand};
