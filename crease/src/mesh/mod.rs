@@ -126,7 +126,11 @@ impl Mesh {
     /// # Panics
     /// If `positions.len()` differs from the vertex count (a programming error).
     pub fn set_positions(&mut self, positions: Vec<DVec3>) {
-        assert_eq!(positions.len(), self.positions.len(), "vertex count changed");
+        assert_eq!(
+            positions.len(),
+            self.positions.len(),
+            "vertex count changed"
+        );
         self.positions = positions;
     }
 

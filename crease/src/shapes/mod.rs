@@ -314,7 +314,10 @@ mod tests {
         assert_eq!(t.euler_characteristic, chi);
         assert!(m.signed_volume() > 0.0, "inward oriented");
         for f in 0..m.num_faces() {
-            assert!(m.face_area_vector(f).length() > 1e-12, "degenerate face {f}");
+            assert!(
+                m.face_area_vector(f).length() > 1e-12,
+                "degenerate face {f}"
+            );
         }
     }
 
