@@ -1,0 +1,383 @@
+//! Energies E20 (Banchoff–Kühnel total absolute curvature) and E19 (naive) and their analytic
+//! gradients with respect to the vertex positions.
+//!
+//! Conventions. Sums run over *interior* vertices `I` (closed manifold stars); other vertices
+//! contribute nothing (see [`crate::curvature`]). With `Θ_i` the total angle and `Φ_i` the hull
+//! angle at `v_i`:
+//!
+//! ```text
+//! E20 = Σ_{i∈I} (2π + Θ_i − 2Φ_i)                                  (eqs. 20–21)
+//! E19 = Σ_{i∈I} |2π − Θ_i|                                          (eq. 19)
+//! ```
+//!
+//! Every term is a sum of angles `θ = ∠(a − v, b − v)`, whose gradient is closed-form: with unit
+//! edges `ê_a, ê_b` and `c = cos θ`,
+//! `∂θ/∂a = −(ê_b − c ê_a)/(|a − v| sin θ)`, likewise for `b`, and `∂θ/∂v = −(∂θ/∂a + ∂θ/∂b)`.
+//!
+//! For E20 the Θ part needs no angle of an interior vertex: the angles of every triangle sum to
+//! π, so `Σ_{i∈I} Θ_i = mπ − Σ_{j∉I} Θ_j` and `∇ Σ_{i∈I} Θ_i = −Σ_{j∉I} ∇Θ_j` (on a closed mesh
+//! the gradient of E20 comes only from the hull angles). The hull faces of each star are decided
+//! exactly ([`crate::curvature::star_hull`]); the energy is not differentiable where a star
+//! changes type, and there the gradient of the current type is used, as in the paper.
+//!
+//! The gradient is assembled deterministically: each star writes its contributions into its own
+//! slots (centre, then one per ring position), computed in parallel over fixed blocks of
+//! vertices; each vertex then gathers its slots in a fixed order. Results are bit-identical for
+//! any number of threads.
+
+use crate::curvature::{angle_between, hull_angle, star_hull, HullScratch};
+use crate::mesh::{Mesh, Topology, VertexKind};
+use glam::DVec3;
+use rayon::prelude::*;
+use std::f64::consts::{PI, TAU};
+
+/// Which curvature energy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Energy {
+    /// E20, total absolute Gaussian curvature after Banchoff–Kühnel (the model of the paper).
+    Tagc,
+    /// E19, the naive Σ|2π − Θ_i| the paper shows to fail.
+    Naive,
+}
+
+/// Gradient of the angle `∠(a − v, b − v)` with respect to `(v, a, b)`; zero when the angle is
+/// degenerate (an edge of zero length, or `sin θ` below 1e-12), where it is not defined.
+#[inline]
+pub fn angle_gradient(v: DVec3, a: DVec3, b: DVec3) -> (f64, DVec3, DVec3, DVec3) {
+    let ea = a - v;
+    let eb = b - v;
+    let la = ea.length();
+    let lb = eb.length();
+    let theta = angle_between(ea, eb);
+    if la == 0.0 || lb == 0.0 {
+        return (theta, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+    }
+    let ua = ea / la;
+    let ub = eb / lb;
+    let c = ua.dot(ub);
+    let pa = ub - ua * c; // length sin θ, perpendicular to ê_a towards ê_b
+    let pb = ua - ub * c;
+    let s = ua.cross(ub).length();
+    if s < 1e-12 {
+        return (theta, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+    }
+    let ga = -pa / (la * s);
+    let gb = -pb / (lb * s);
+    (theta, -(ga + gb), ga, gb)
+}
+
+/// Precomputed connectivity and buffers for repeated energy/gradient evaluations.
+#[derive(Debug, Clone)]
+pub struct GradientWorkspace {
+    /// First slot of vertex v's star: `ring_offsets[v] + v`.
+    base: Vec<usize>,
+    /// For ring entry `p` of vertex `j` (neighbour `s`), the position of `j` in `ring(s)`.
+    twin: Vec<u32>,
+    contrib: Vec<DVec3>,
+    blocks: Vec<(usize, usize)>,
+}
+
+const BLOCK: usize = 256;
+
+impl GradientWorkspace {
+    /// Prepares the workspace for a topology.
+    pub fn new(topo: &Topology) -> Self {
+        let n = topo.num_vertices;
+        let base: Vec<usize> = (0..=n).map(|v| topo.ring_offsets[v] as usize + v).collect();
+        let mut twin = vec![0u32; topo.ring.len()];
+        for j in 0..n {
+            let off = topo.ring_offsets[j] as usize;
+            for (p, &s) in topo.ring(j).iter().enumerate() {
+                let q = topo
+                    .ring(s as usize)
+                    .iter()
+                    .position(|&x| x as usize == j)
+                    .unwrap_or(u32::MAX as usize);
+                twin[off + p] = q as u32;
+            }
+        }
+        let blocks = (0..n.div_ceil(BLOCK))
+            .map(|b| (b * BLOCK, ((b + 1) * BLOCK).min(n)))
+            .collect();
+        GradientWorkspace {
+            contrib: vec![DVec3::ZERO; base[n]],
+            base,
+            twin,
+            blocks,
+        }
+    }
+}
+
+struct StarBuffers {
+    ring: Vec<DVec3>,
+    hull: Vec<u32>,
+    scratch: HullScratch,
+}
+
+/// Energy of one star, and (if `slots` is given) its gradient contributions written into
+/// `slots[0]` (centre) and `slots[1 + p]` (ring position p).
+fn star_term(
+    p: &[DVec3],
+    topo: &Topology,
+    faces: &[[u32; 3]],
+    v: usize,
+    energy: Energy,
+    buf: &mut StarBuffers,
+    slots: Option<&mut [DVec3]>,
+) -> f64 {
+    let ring = topo.ring(v);
+    let c = p[v];
+    let kind = topo.kind[v];
+    let mut slots = slots;
+    if let Some(s) = slots.as_deref_mut() {
+        s.fill(DVec3::ZERO);
+    }
+    match (energy, kind) {
+        (_, VertexKind::Isolated) => 0.0,
+        (Energy::Tagc, VertexKind::Interior) => {
+            buf.ring.clear();
+            buf.ring.extend(ring.iter().map(|&u| p[u as usize]));
+            let pointed = star_hull(c, &buf.ring, &mut buf.hull, &mut buf.scratch);
+            // Θ_v for the energy value.
+            let k = ring.len();
+            let mut theta = 0.0;
+            for j in 0..k {
+                theta += angle_between(buf.ring[j] - c, buf.ring[(j + 1) % k] - c);
+            }
+            let phi = hull_angle(c, &buf.ring, &buf.hull, pointed);
+            if let (Some(s), true) = (slots, pointed) {
+                let h = buf.hull.len();
+                let arcs = if h == 2 { 1 } else { h };
+                let w = if h == 2 { -4.0 } else { -2.0 };
+                for j in 0..arcs {
+                    let a = buf.hull[j] as usize;
+                    let b = buf.hull[(j + 1) % h] as usize;
+                    let (_, gv, ga, gb) = angle_gradient(c, buf.ring[a], buf.ring[b]);
+                    s[0] += gv * w;
+                    s[1 + a] += ga * w;
+                    s[1 + b] += gb * w;
+                }
+            }
+            TAU + theta - 2.0 * phi
+        }
+        (Energy::Tagc, _) => {
+            // Boundary / non-manifold vertex: contributes −∇Θ_v (see module docs), no energy.
+            if let Some(s) = slots {
+                for &f in topo.faces_of(v) {
+                    let face = faces[f as usize];
+                    let kpos = face.iter().position(|&x| x as usize == v).unwrap_or(0);
+                    let a = face[(kpos + 1) % 3];
+                    let b = face[(kpos + 2) % 3];
+                    if a as usize == v || b as usize == v {
+                        continue;
+                    }
+                    let (_, gv, ga, gb) = angle_gradient(c, p[a as usize], p[b as usize]);
+                    let ia = ring.iter().position(|&x| x == a).unwrap_or(0);
+                    let ib = ring.iter().position(|&x| x == b).unwrap_or(0);
+                    s[0] -= gv;
+                    s[1 + ia] -= ga;
+                    s[1 + ib] -= gb;
+                }
+            }
+            0.0
+        }
+        (Energy::Naive, VertexKind::Interior) => {
+            let k = ring.len();
+            let mut theta = 0.0;
+            for j in 0..k {
+                theta += angle_between(p[ring[j] as usize] - c, p[ring[(j + 1) % k] as usize] - c);
+            }
+            let kg = TAU - theta;
+            if let Some(s) = slots {
+                // ∂|2π − Θ|/∂x = −sign(k_G) ∂Θ/∂x
+                let sign = if kg > 0.0 {
+                    1.0
+                } else if kg < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                };
+                for j in 0..k {
+                    let jn = (j + 1) % k;
+                    let (_, gv, ga, gb) =
+                        angle_gradient(c, p[ring[j] as usize], p[ring[jn] as usize]);
+                    s[0] -= gv * sign;
+                    s[1 + j] -= ga * sign;
+                    s[1 + jn] -= gb * sign;
+                }
+            }
+            kg.abs()
+        }
+        (Energy::Naive, _) => 0.0,
+    }
+}
+
+/// Energy of the mesh with positions `p` (topology `topo`), computed in parallel, deterministic.
+pub fn energy_of(p: &[DVec3], topo: &Topology, faces: &[[u32; 3]], energy: Energy) -> f64 {
+    let n = topo.num_vertices;
+    let sums: Vec<f64> = (0..n.div_ceil(BLOCK))
+        .into_par_iter()
+        .map_init(
+            || StarBuffers {
+                ring: Vec::new(),
+                hull: Vec::new(),
+                scratch: HullScratch::default(),
+            },
+            |buf, b| {
+                (b * BLOCK..((b + 1) * BLOCK).min(n))
+                    .map(|v| star_term(p, topo, faces, v, energy, buf, None))
+                    .sum::<f64>()
+            },
+        )
+        .collect();
+    sums.iter().sum()
+}
+
+/// Energy and gradient (`grad` is resized to the vertex count), deterministic for any thread
+/// count.
+pub fn energy_and_gradient(
+    p: &[DVec3],
+    topo: &Topology,
+    faces: &[[u32; 3]],
+    energy: Energy,
+    ws: &mut GradientWorkspace,
+    grad: &mut Vec<DVec3>,
+) -> f64 {
+    let n = topo.num_vertices;
+    let base = &ws.base;
+    // Split the slot buffer into per-block slices.
+    let mut slices: Vec<(usize, usize, &mut [DVec3])> = Vec::with_capacity(ws.blocks.len());
+    let mut rest: &mut [DVec3] = &mut ws.contrib;
+    for &(v0, v1) in &ws.blocks {
+        let (head, tail) = rest.split_at_mut(base[v1] - base[v0]);
+        slices.push((v0, v1, head));
+        rest = tail;
+    }
+    let sums: Vec<f64> = slices
+        .into_par_iter()
+        .map_init(
+            || StarBuffers {
+                ring: Vec::new(),
+                hull: Vec::new(),
+                scratch: HullScratch::default(),
+            },
+            |buf, (v0, v1, slice)| {
+                let mut e = 0.0;
+                for v in v0..v1 {
+                    let lo = base[v] - base[v0];
+                    let hi = base[v + 1] - base[v0];
+                    e += star_term(p, topo, faces, v, energy, buf, Some(&mut slice[lo..hi]));
+                }
+                e
+            },
+        )
+        .collect();
+    let contrib = &ws.contrib;
+    let twin = &ws.twin;
+    grad.resize(n, DVec3::ZERO);
+    grad.par_iter_mut().enumerate().for_each(|(j, g)| {
+        let mut acc = contrib[base[j]];
+        let off = topo.ring_offsets[j] as usize;
+        for (pidx, &s) in topo.ring(j).iter().enumerate() {
+            let q = twin[off + pidx];
+            if q != u32::MAX {
+                acc += contrib[base[s as usize] + 1 + q as usize];
+            }
+        }
+        *g = acc;
+    });
+    sums.iter().sum()
+}
+
+/// E20 or E19 of a mesh and its gradient (one evaluation; the flows reuse a workspace instead).
+pub fn mesh_energy_gradient(mesh: &Mesh, energy: Energy) -> (f64, Vec<DVec3>) {
+    let topo = mesh.topology();
+    let mut ws = GradientWorkspace::new(topo);
+    let mut g = Vec::new();
+    let e = energy_and_gradient(mesh.positions(), topo, mesh.faces(), energy, &mut ws, &mut g);
+    (e, g)
+}
+
+/// E20 or E19 of a mesh.
+pub fn mesh_energy(mesh: &Mesh, energy: Energy) -> f64 {
+    energy_of(mesh.positions(), mesh.topology(), mesh.faces(), energy)
+}
+
+/// The smallest value E20 can take on a closed mesh of Euler characteristic χ: `2π(4 − χ)`.
+pub fn tight_bound(euler_characteristic: i64) -> f64 {
+    2.0 * PI * (4 - euler_characteristic) as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curvature::vertex_curvatures;
+    use crate::shapes;
+
+    /// Energy of the stars that contain `v` (all that changes when `v` moves): keeps the finite
+    /// differences free of the round-off of a mesh-wide sum.
+    fn local_energy(p: &[DVec3], topo: &Topology, faces: &[[u32; 3]], e: Energy, v: usize) -> f64 {
+        let mut buf = StarBuffers {
+            ring: Vec::new(),
+            hull: Vec::new(),
+            scratch: HullScratch::default(),
+        };
+        std::iter::once(v as u32)
+            .chain(topo.ring(v).iter().copied())
+            .map(|s| star_term(p, topo, faces, s as usize, e, &mut buf, None))
+            .sum()
+    }
+
+    fn fd_check(mesh: &Mesh, energy: Energy, tol: f64) {
+        let (_, g) = mesh_energy_gradient(mesh, energy);
+        let topo = mesh.topology();
+        let mut checked = 0;
+        let mut rng = crate::rng::StableRng::new(3);
+        for _ in 0..40 {
+            let v = rng.below(mesh.num_vertices() as u64) as usize;
+            for axis in 0..3 {
+                let h = 1e-6 * mesh.mean_edge_length();
+                let mut p = mesh.positions().to_vec();
+                let e = local_energy(&p, topo, mesh.faces(), energy, v);
+                p[v][axis] += h;
+                let ep = local_energy(&p, topo, mesh.faces(), energy, v);
+                p[v][axis] -= 2.0 * h;
+                let em = local_energy(&p, topo, mesh.faces(), energy, v);
+                // skip where a star changes type inside the stencil (energy not smooth there)
+                let e_plus = ep - e;
+                let e_minus = e - em;
+                if (e_plus - e_minus).abs() > 1e-3 * (e_plus.abs() + e_minus.abs()) + 1e-12 {
+                    continue;
+                }
+                let fd = (ep - em) / (2.0 * h);
+                let an = g[v][axis];
+                let scale = fd.abs().max(an.abs()).max(1e-6);
+                assert!(
+                    (fd - an).abs() / scale < tol,
+                    "vertex {v} axis {axis}: fd {fd} analytic {an}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 60, "only {checked} smooth samples");
+    }
+
+    #[test]
+    fn gradient_matches_finite_differences() {
+        let m = shapes::add_normal_noise(&shapes::cube(5), 0.3, 11);
+        fd_check(&m, Energy::Tagc, 1e-6);
+        fd_check(&m, Energy::Naive, 1e-6);
+        let open = shapes::add_normal_noise(&shapes::cone_patch(9, 0.4), 0.1, 2);
+        let (_, g) = mesh_energy_gradient(&open, Energy::Tagc);
+        assert!(g.iter().all(|x| x.is_finite()));
+    }
+
+    #[test]
+    fn energy_matches_curvature_totals() {
+        let m = shapes::add_normal_noise(&shapes::icosphere(3), 0.4, 5);
+        let c = vertex_curvatures(&m);
+        assert!((mesh_energy(&m, Energy::Tagc) - c.totals.e20).abs() < 1e-9);
+        assert!((mesh_energy(&m, Energy::Naive) - c.totals.e19).abs() < 1e-9);
+    }
+}
