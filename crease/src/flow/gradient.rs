@@ -109,16 +109,49 @@ impl GradientWorkspace {
     }
 }
 
-struct StarBuffers {
+/// Scratch buffers for evaluating one star.
+#[derive(Debug, Default)]
+pub(crate) struct StarBuffers {
     ring: Vec<DVec3>,
     hull: Vec<u32>,
     scratch: HullScratch,
 }
 
+/// Read access to vertex positions: a slice, or a slice with one vertex moved.
+pub(crate) trait Positions: Sync {
+    /// Position of vertex `i`.
+    fn at(&self, i: usize) -> DVec3;
+}
+
+impl Positions for [DVec3] {
+    #[inline]
+    fn at(&self, i: usize) -> DVec3 {
+        self[i]
+    }
+}
+
+/// Positions `base` with vertex `moved` placed at `to`.
+pub(crate) struct Moved<'a> {
+    pub base: &'a [DVec3],
+    pub moved: usize,
+    pub to: DVec3,
+}
+
+impl Positions for Moved<'_> {
+    #[inline]
+    fn at(&self, i: usize) -> DVec3 {
+        if i == self.moved {
+            self.to
+        } else {
+            self.base[i]
+        }
+    }
+}
+
 /// Energy of one star, and (if `slots` is given) its gradient contributions written into
 /// `slots[0]` (centre) and `slots[1 + p]` (ring position p).
-fn star_term(
-    p: &[DVec3],
+pub(crate) fn star_term<P: Positions + ?Sized>(
+    p: &P,
     topo: &Topology,
     faces: &[[u32; 3]],
     v: usize,
@@ -127,7 +160,7 @@ fn star_term(
     slots: Option<&mut [DVec3]>,
 ) -> f64 {
     let ring = topo.ring(v);
-    let c = p[v];
+    let c = p.at(v);
     let kind = topo.kind[v];
     let mut slots = slots;
     if let Some(s) = slots.as_deref_mut() {
@@ -137,7 +170,7 @@ fn star_term(
         (_, VertexKind::Isolated) => 0.0,
         (Energy::Tagc, VertexKind::Interior) => {
             buf.ring.clear();
-            buf.ring.extend(ring.iter().map(|&u| p[u as usize]));
+            buf.ring.extend(ring.iter().map(|&u| p.at(u as usize)));
             let pointed = star_hull(c, &buf.ring, &mut buf.hull, &mut buf.scratch);
             // Θ_v for the energy value.
             let k = ring.len();
@@ -172,7 +205,7 @@ fn star_term(
                     if a as usize == v || b as usize == v {
                         continue;
                     }
-                    let (_, gv, ga, gb) = angle_gradient(c, p[a as usize], p[b as usize]);
+                    let (_, gv, ga, gb) = angle_gradient(c, p.at(a as usize), p.at(b as usize));
                     let ia = ring.iter().position(|&x| x == a).unwrap_or(0);
                     let ib = ring.iter().position(|&x| x == b).unwrap_or(0);
                     s[0] -= gv;
@@ -186,7 +219,10 @@ fn star_term(
             let k = ring.len();
             let mut theta = 0.0;
             for j in 0..k {
-                theta += angle_between(p[ring[j] as usize] - c, p[ring[(j + 1) % k] as usize] - c);
+                theta += angle_between(
+                    p.at(ring[j] as usize) - c,
+                    p.at(ring[(j + 1) % k] as usize) - c,
+                );
             }
             let kg = TAU - theta;
             if let Some(s) = slots {
@@ -201,7 +237,7 @@ fn star_term(
                 for j in 0..k {
                     let jn = (j + 1) % k;
                     let (_, gv, ga, gb) =
-                        angle_gradient(c, p[ring[j] as usize], p[ring[jn] as usize]);
+                        angle_gradient(c, p.at(ring[j] as usize), p.at(ring[jn] as usize));
                     s[0] -= gv * sign;
                     s[1 + j] -= ga * sign;
                     s[1 + jn] -= gb * sign;
@@ -218,18 +254,11 @@ pub fn energy_of(p: &[DVec3], topo: &Topology, faces: &[[u32; 3]], energy: Energ
     let n = topo.num_vertices;
     let sums: Vec<f64> = (0..n.div_ceil(BLOCK))
         .into_par_iter()
-        .map_init(
-            || StarBuffers {
-                ring: Vec::new(),
-                hull: Vec::new(),
-                scratch: HullScratch::default(),
-            },
-            |buf, b| {
-                (b * BLOCK..((b + 1) * BLOCK).min(n))
-                    .map(|v| star_term(p, topo, faces, v, energy, buf, None))
-                    .sum::<f64>()
-            },
-        )
+        .map_init(StarBuffers::default, |buf, b| {
+            (b * BLOCK..((b + 1) * BLOCK).min(n))
+                .map(|v| star_term(p, topo, faces, v, energy, buf, None))
+                .sum::<f64>()
+        })
         .collect();
     sums.iter().sum()
 }
@@ -256,22 +285,15 @@ pub fn energy_and_gradient(
     }
     let sums: Vec<f64> = slices
         .into_par_iter()
-        .map_init(
-            || StarBuffers {
-                ring: Vec::new(),
-                hull: Vec::new(),
-                scratch: HullScratch::default(),
-            },
-            |buf, (v0, v1, slice)| {
-                let mut e = 0.0;
-                for v in v0..v1 {
-                    let lo = base[v] - base[v0];
-                    let hi = base[v + 1] - base[v0];
-                    e += star_term(p, topo, faces, v, energy, buf, Some(&mut slice[lo..hi]));
-                }
-                e
-            },
-        )
+        .map_init(StarBuffers::default, |buf, (v0, v1, slice)| {
+            let mut e = 0.0;
+            for v in v0..v1 {
+                let lo = base[v] - base[v0];
+                let hi = base[v + 1] - base[v0];
+                e += star_term(p, topo, faces, v, energy, buf, Some(&mut slice[lo..hi]));
+            }
+            e
+        })
         .collect();
     let contrib = &ws.contrib;
     let twin = &ws.twin;
@@ -295,7 +317,14 @@ pub fn mesh_energy_gradient(mesh: &Mesh, energy: Energy) -> (f64, Vec<DVec3>) {
     let topo = mesh.topology();
     let mut ws = GradientWorkspace::new(topo);
     let mut g = Vec::new();
-    let e = energy_and_gradient(mesh.positions(), topo, mesh.faces(), energy, &mut ws, &mut g);
+    let e = energy_and_gradient(
+        mesh.positions(),
+        topo,
+        mesh.faces(),
+        energy,
+        &mut ws,
+        &mut g,
+    );
     (e, g)
 }
 
@@ -318,11 +347,7 @@ mod tests {
     /// Energy of the stars that contain `v` (all that changes when `v` moves): keeps the finite
     /// differences free of the round-off of a mesh-wide sum.
     fn local_energy(p: &[DVec3], topo: &Topology, faces: &[[u32; 3]], e: Energy, v: usize) -> f64 {
-        let mut buf = StarBuffers {
-            ring: Vec::new(),
-            hull: Vec::new(),
-            scratch: HullScratch::default(),
-        };
+        let mut buf = StarBuffers::default();
         std::iter::once(v as u32)
             .chain(topo.ring(v).iter().copied())
             .map(|s| star_term(p, topo, faces, s as usize, e, &mut buf, None))

@@ -1,6 +1,16 @@
 //! Surface flows: total absolute Gaussian curvature flow (the paper's model), the naive-energy
 //! flow it is compared with, and their step control.
 
+pub mod areas;
+pub mod curvature_flow;
 pub mod gradient;
+mod local_descent;
+pub mod noise_estimate;
 
+pub use areas::AreaKind;
+pub use curvature_flow::{
+    curvature_flow, Descent, FlowError, FlowOptions, FlowReport, Progress, Projection, StepRecord,
+    StopReason, Strength,
+};
 pub use gradient::{mesh_energy, mesh_energy_gradient, Energy};
+pub use noise_estimate::estimate_noise;

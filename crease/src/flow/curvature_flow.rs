@@ -1,0 +1,657 @@
+//! Gradient flow of a curvature energy (E20 by default, or the naive E19) with explicit,
+//! energy-monitored steps: the paper's surface fairing model (§3.4, eqs. 20–21).
+//!
+//! ```text
+//! dv_i/dt = −(1/A_i) P_i ∂/∂v_i [ E(v) + λ Σ_j A_j |v_j − f_j|² ]
+//! ```
+//!
+//! `A_i` is the vertex area ([`AreaKind`], barycentric by default), `P_i = n_i n_iᵀ` projects on
+//! the area-weighted vertex normal (or is the identity with [`Projection::None`]), `f` is the
+//! input mesh and `λ ≥ 0` the fidelity weight (the areas in the fidelity term are frozen at their
+//! input values, so the term is a fixed quadratic).
+//!
+//! **Units.** E is scale invariant (radians), so velocities scale like `1/length³`. Every
+//! user-facing number is relative to the input's mean edge length `h`: a stopping time `τ` means
+//! `t = τ h⁴`; a fidelity weight `λ_user` means `λ = λ_user / h⁴`; the step bound is a fraction of
+//! the local edge length. Scaling the input therefore scales the output, whatever the options.
+//!
+//! **Steps.** Each step takes the largest `dt` for which no vertex moves by more than
+//! `max_displacement × ℓ_i` (its local mean edge length) and, when a stopping time is set, no
+//! further than that time. A step is rejected and `dt` halved while it would increase the
+//! energy (so the monitored energy never increases), flip or collapse a triangle, or produce a
+//! non-finite coordinate. Optional tangential relaxation moves each vertex, within its tangent
+//! plane, towards the centroid of its ring, which keeps triangles regular without changing the
+//! shape to first order; it is part of the step and so also subject to the descent check.
+//!
+//! **Stopping.** At the stopping time; after `max_steps`; when the relative energy decrease over
+//! the last `window` steps falls below `tolerance`; at the wall-clock limit; when no step can be
+//! found (the flow is stationary to round-off); or, with the automatic rule, when the root mean
+//! square displacement from the input reaches `discrepancy × σ̂`, `σ̂` being the noise level the
+//! mesh shows ([`super::noise_estimate`]) — the discrepancy principle of ROF denoising.
+//!
+//! **Fixed vertices.** Boundary and non-manifold vertices are held fixed by default; so are the
+//! vertices listed in `pins`, and vertices of degenerate (zero-area) triangles.
+
+use super::areas::{local_edge_lengths, vertex_areas, vertex_normals, AreaKind};
+use super::gradient::{energy_and_gradient, energy_of, star_energies, Energy, GradientWorkspace};
+use super::local_descent::{sweep, Coloring, Fidelity};
+use super::noise_estimate::estimate_noise;
+use crate::mesh::{Mesh, VertexKind};
+use glam::DVec3;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Direction of the vertex velocities.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Projection {
+    /// Along the area-weighted vertex normal (default).
+    #[default]
+    Normal,
+    /// The full gradient.
+    None,
+}
+
+/// How each step is taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Descent {
+    /// Explicit steps of the whole mesh only (the paper's scheme); the run stops as stationary
+    /// when no step decreases the energy.
+    Explicit,
+    /// Explicit steps; when one fails to decrease the energy after a few halvings, a sweep by
+    /// independent vertex sets ([`super::local_descent`]) takes its place (default).
+    #[default]
+    Hybrid,
+    /// Every step is a sweep by independent vertex sets.
+    Sweeps,
+}
+
+/// How the strength of the flow is set.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase", tag = "rule", content = "value")]
+pub enum Strength {
+    /// Run until `τ` (relative time `t / h⁴`), no fidelity.
+    Time(f64),
+    /// Fidelity weight `λ_user` (`λ = λ_user / h⁴`) and descent to a stationary state.
+    Lambda(f64),
+    /// The automatic rule: stop when the RMS displacement from the input reaches
+    /// `factor × σ̂` (the estimated noise level).
+    Discrepancy(f64),
+}
+
+/// Options of [`curvature_flow`].
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct FlowOptions {
+    /// Energy to descend. Default: [`Energy::Tagc`] (E20).
+    pub energy: Energy,
+    /// Strength. Default: `Strength::Discrepancy(DEFAULT_DISCREPANCY)`.
+    pub strength: Strength,
+    /// Largest displacement of a vertex in one step, as a fraction of its local mean edge length.
+    /// Default 0.02.
+    pub max_displacement: f64,
+    /// How steps are taken. Default [`Descent::Hybrid`].
+    pub descent: Descent,
+    /// Which vertex sets the step: `dt` is chosen so that the vertex at this quantile of
+    /// `|velocity| / ℓ_i` moves `max_displacement × ℓ_i`, and faster vertices are clipped to
+    /// that displacement (a positive per-vertex rescaling of the velocity, so still a descent
+    /// direction). 1.0 gives plain explicit steps bounded by the fastest vertex. Default 1.0.
+    pub step_quantile: f64,
+    /// Maximum number of accepted steps. Default 3000.
+    pub max_steps: usize,
+    /// Stop when the energy fell by less than this fraction over the last `window` steps.
+    /// Default 1e-6.
+    pub tolerance: f64,
+    /// Window (steps) of the tolerance test. Default 50.
+    pub window: usize,
+    /// Wall-clock limit in seconds (`None`: no limit). Default `None`.
+    pub wall_clock: Option<f64>,
+    /// Vertex areas. Default barycentric.
+    pub area: AreaKind,
+    /// Velocity direction. Default normal.
+    pub projection: Projection,
+    /// Tangential relaxation per step, as a fraction of the way to the ring centroid (0 = off).
+    /// Default 0.
+    pub relaxation: f64,
+    /// Hold boundary and non-manifold vertices fixed. Default true.
+    pub fix_boundary: bool,
+    /// Further vertices held fixed (0-based indices). Default none.
+    pub pins: Vec<u32>,
+    /// Record one [`StepRecord`] per accepted step in the report. Default true.
+    pub record_steps: bool,
+}
+
+/// Default factor of the discrepancy rule.
+pub const DEFAULT_DISCREPANCY: f64 = 1.0;
+
+impl Default for FlowOptions {
+    fn default() -> Self {
+        FlowOptions {
+            energy: Energy::Tagc,
+            strength: Strength::Discrepancy(DEFAULT_DISCREPANCY),
+            max_displacement: 0.02,
+            descent: Descent::Hybrid,
+            step_quantile: 1.0,
+            max_steps: 3000,
+            tolerance: 1e-6,
+            window: 50,
+            wall_clock: None,
+            area: AreaKind::Barycentric,
+            projection: Projection::Normal,
+            relaxation: 0.0,
+            fix_boundary: true,
+            pins: Vec::new(),
+            record_steps: true,
+        }
+    }
+}
+
+/// Why the flow stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// The stopping time was reached.
+    TimeReached,
+    /// `max_steps` accepted steps were taken.
+    MaxSteps,
+    /// The relative energy change over the window fell below the tolerance.
+    Converged,
+    /// The wall-clock limit was reached.
+    WallClock,
+    /// The discrepancy rule was met (RMS displacement reached the target).
+    Discrepancy,
+    /// No admissible step decreases the energy: stationary to round-off.
+    Stationary,
+    /// Nothing can move (every vertex fixed, or no interior vertex).
+    NothingToMove,
+    /// Stopped by the caller's progress callback.
+    Cancelled,
+}
+
+/// One accepted step.
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
+pub struct StepRecord {
+    /// Step number (1-based).
+    pub step: usize,
+    /// Flow time after the step, relative (`t / h⁴`).
+    pub time: f64,
+    /// Energy after the step (curvature energy plus fidelity), radians.
+    pub energy: f64,
+    /// Curvature energy alone after the step.
+    pub curvature_energy: f64,
+    /// Step size, relative (`dt / h⁴`).
+    pub dt: f64,
+    /// Largest vertex displacement of the step, relative to the mean edge length.
+    pub max_displacement: f64,
+    /// RMS displacement from the input, relative to the mean edge length.
+    pub rms_displacement: f64,
+    /// Rejected trial steps before this one was accepted.
+    pub rejected: u32,
+    /// Vertices moved by an independent-set sweep (0 for an explicit step).
+    pub swept: usize,
+}
+
+/// What a flow run did.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct FlowReport {
+    /// The options used.
+    pub options: FlowOptions,
+    /// Mean edge length `h` of the input (the unit of all relative quantities).
+    pub mean_edge_length: f64,
+    /// Estimated noise level of the input, relative to `h`.
+    pub noise_estimate: f64,
+    /// Target RMS displacement of the discrepancy rule, relative to `h` (if that rule is used).
+    pub discrepancy_target: Option<f64>,
+    /// Curvature energy of the input.
+    pub energy_initial: f64,
+    /// Curvature energy of the output.
+    pub energy_final: f64,
+    /// Accepted steps.
+    pub steps_taken: usize,
+    /// Flow time reached, relative.
+    pub time: f64,
+    /// Why it stopped.
+    pub stop_reason: StopReason,
+    /// Number of vertices held fixed.
+    pub fixed_vertices: usize,
+    /// Wall time in seconds.
+    pub seconds: f64,
+    /// Per-step records (if `record_steps`).
+    pub steps: Vec<StepRecord>,
+}
+
+/// Progress information passed to the callback after every accepted step.
+#[derive(Debug, Clone, Copy)]
+pub struct Progress {
+    /// Accepted steps so far.
+    pub step: usize,
+    /// Maximum number of steps.
+    pub max_steps: usize,
+    /// Current total energy.
+    pub energy: f64,
+    /// Fraction of the way to the stopping criterion, when one can be estimated (time or
+    /// discrepancy), in `[0, 1]`.
+    pub fraction: Option<f64>,
+}
+
+/// Errors of the flow.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FlowError {
+    /// An option is out of range.
+    #[error("invalid option: {0}")]
+    InvalidOption(String),
+    /// The mesh has no edges, so there is no length scale.
+    #[error("the mesh has no edges")]
+    NoEdges,
+    /// A non-finite value appeared (nothing is returned).
+    #[error("the flow produced a non-finite value at step {0}")]
+    NonFinite(usize),
+    /// A pinned vertex index is out of range.
+    #[error("pinned vertex {0} does not exist (the mesh has {1} vertices)")]
+    PinOutOfRange(u32, usize),
+}
+
+fn validate(o: &FlowOptions) -> Result<(), FlowError> {
+    let bad = |s: &str| Err(FlowError::InvalidOption(s.to_string()));
+    if !(o.max_displacement > 0.0 && o.max_displacement <= 0.5) {
+        return bad("max_displacement must be in (0, 0.5]");
+    }
+    match o.strength {
+        Strength::Time(t) if !(t.is_finite() && t >= 0.0) => return bad("time must be >= 0"),
+        Strength::Lambda(l) if !(l.is_finite() && l > 0.0) => return bad("lambda must be > 0"),
+        Strength::Discrepancy(f) if !(f.is_finite() && f > 0.0) => {
+            return bad("discrepancy factor must be > 0")
+        }
+        _ => {}
+    }
+    if !(o.tolerance >= 0.0) || o.window == 0 {
+        return bad("tolerance must be >= 0 and window >= 1");
+    }
+    if !(o.step_quantile > 0.0 && o.step_quantile <= 1.0) {
+        return bad("step_quantile must be in (0, 1]");
+    }
+    if !(0.0..=1.0).contains(&o.relaxation) {
+        return bad("relaxation must be in [0, 1]");
+    }
+    Ok(())
+}
+
+/// Runs the flow from `mesh` and returns the result and a report. `progress` is called after
+/// every accepted step; returning `false` stops the run ([`StopReason::Cancelled`]).
+///
+/// # Errors
+/// [`FlowError`] for invalid options, a mesh without edges, an out-of-range pin, or a non-finite
+/// value (then nothing is returned).
+pub fn curvature_flow(
+    mesh: &Mesh,
+    opts: &FlowOptions,
+    progress: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<(Mesh, FlowReport), FlowError> {
+    validate(opts)?;
+    let start = Instant::now();
+    let topo = mesh.topology();
+    let faces = mesh.faces();
+    let n = mesh.num_vertices();
+    let h = mesh.mean_edge_length();
+    if !(h > 0.0) {
+        return Err(FlowError::NoEdges);
+    }
+    let h4 = h.powi(4);
+    let f0: Vec<DVec3> = mesh.positions().to_vec();
+
+    // Fixed vertices.
+    let mut fixed = vec![false; n];
+    for v in 0..n {
+        fixed[v] = match topo.kind[v] {
+            VertexKind::Interior => false,
+            VertexKind::Isolated => true,
+            _ => opts.fix_boundary,
+        };
+    }
+    for &pv in &opts.pins {
+        if pv as usize >= n {
+            return Err(FlowError::PinOutOfRange(pv, n));
+        }
+        fixed[pv as usize] = true;
+    }
+    for (fi, f) in faces.iter().enumerate() {
+        if mesh.face_area_vector(fi).length() <= 1e-14 * h * h {
+            for &v in f {
+                fixed[v as usize] = true;
+            }
+        }
+    }
+    let fixed_count = fixed.iter().filter(|&&x| x).count();
+
+    let noise = estimate_noise(mesh) / h;
+    let (lambda, t_end, disc_target) = match opts.strength {
+        Strength::Time(t) => (0.0, Some(t * h4), None),
+        Strength::Lambda(l) => (l / h4, None, None),
+        Strength::Discrepancy(f) => (0.0, None, Some(f * noise)),
+    };
+    let mut areas0 = Vec::new();
+    vertex_areas(&f0, faces, opts.area, &mut areas0);
+
+    let energy = opts.energy;
+    let mut ws = GradientWorkspace::new(topo);
+    let mut grad = Vec::new();
+    let mut x = f0.clone();
+    let fidelity = |p: &[DVec3]| -> f64 {
+        if lambda == 0.0 {
+            return 0.0;
+        }
+        lambda
+            * p.iter()
+                .zip(&f0)
+                .zip(&areas0)
+                .map(|((a, b), w)| w * (*a - *b).length_squared())
+                .sum::<f64>()
+    };
+    let e_curv0 = energy_and_gradient(&x, topo, faces, energy, &mut ws, &mut grad);
+    let mut e_curv = e_curv0;
+    let mut e_total = e_curv + fidelity(&x);
+    let mut report = FlowReport {
+        options: opts.clone(),
+        mean_edge_length: h,
+        noise_estimate: noise,
+        discrepancy_target: disc_target,
+        energy_initial: e_curv0,
+        energy_final: e_curv0,
+        steps_taken: 0,
+        time: 0.0,
+        stop_reason: StopReason::MaxSteps,
+        fixed_vertices: fixed_count,
+        seconds: 0.0,
+        steps: Vec::new(),
+    };
+    if fixed_count == n || topo.kind.iter().all(|k| *k != VertexKind::Interior) {
+        report.stop_reason = StopReason::NothingToMove;
+        report.seconds = start.elapsed().as_secs_f64();
+        return Ok((mesh.clone(), report));
+    }
+    if disc_target == Some(0.0) || t_end == Some(0.0) {
+        report.stop_reason = if t_end.is_some() {
+            StopReason::TimeReached
+        } else {
+            StopReason::Discrepancy
+        };
+        report.seconds = start.elapsed().as_secs_f64();
+        return Ok((mesh.clone(), report));
+    }
+
+    let mut areas = Vec::new();
+    let mut normals = Vec::new();
+    let mut vel = vec![DVec3::ZERO; n];
+    let mut trial = x.clone();
+    let mut t = 0.0f64;
+    let mut history: Vec<f64> = vec![e_total];
+    let mut step = 0usize;
+    let mut dt_scale = 1.0f64; // remembered shrink factor from rejections
+    let moving: usize = n - fixed_count;
+    let mut coloring: Option<Coloring> = None;
+    let mut sweep_streak = 0usize;
+    loop {
+        if step >= opts.max_steps {
+            report.stop_reason = StopReason::MaxSteps;
+            break;
+        }
+        if let Some(limit) = opts.wall_clock {
+            if start.elapsed().as_secs_f64() >= limit {
+                report.stop_reason = StopReason::WallClock;
+                break;
+            }
+        }
+        // velocities
+        vertex_areas(&x, faces, opts.area, &mut areas);
+        vertex_normals(&x, faces, &mut normals);
+        let ell = local_edge_lengths(&x, topo);
+        vel.par_iter_mut().enumerate().for_each(|(i, vi)| {
+            if fixed[i] || areas[i] <= 0.0 {
+                *vi = DVec3::ZERO;
+                return;
+            }
+            let mut g = grad[i];
+            if lambda > 0.0 {
+                g += (x[i] - f0[i]) * (2.0 * lambda * areas0[i]);
+            }
+            let v = match opts.projection {
+                Projection::Normal => normals[i] * (-(g.dot(normals[i])) / areas[i]),
+                Projection::None => -g / areas[i],
+            };
+            *vi = v;
+        });
+        // dt from the chosen quantile of |v_i| / ell_i; faster vertices are clipped
+        let mut rates: Vec<f64> = (0..n)
+            .filter(|&i| !fixed[i])
+            .map(|i| vel[i].length() / ell[i].max(1e-300))
+            .filter(|r| *r > 0.0)
+            .collect();
+        let mut dt = f64::INFINITY;
+        if !rates.is_empty() {
+            let q = ((rates.len() - 1) as f64 * opts.step_quantile).round() as usize;
+            let (_, r, _) = rates.select_nth_unstable_by(q, |a, b| a.total_cmp(b));
+            dt = opts.max_displacement / *r;
+        }
+        if !dt.is_finite() {
+            report.stop_reason = StopReason::Stationary;
+            break;
+        }
+        dt *= dt_scale;
+        if let Some(te) = t_end {
+            dt = dt.min(te - t);
+        }
+        // trial steps with halving
+        let dt0 = dt;
+        let cap = opts.max_displacement;
+        let clipped = |i: usize, dt: f64| -> DVec3 {
+            let d = vel[i] * dt;
+            let len = d.length();
+            let lim = cap * ell[i];
+            if len > lim {
+                d * (lim / len)
+            } else {
+                d
+            }
+        };
+        let max_halvings = match opts.descent {
+            Descent::Explicit => 30,
+            Descent::Hybrid => 3,
+            Descent::Sweeps => 0,
+        };
+        let mut rejected = 0u32;
+        let mut swept = 0usize;
+        let mut accepted = None;
+        // after a sweep, retry explicit steps only every 10th step
+        let try_explicit = match opts.descent {
+            Descent::Explicit => true,
+            Descent::Sweeps => false,
+            Descent::Hybrid => sweep_streak % 10 == 0,
+        };
+        while try_explicit {
+            trial.par_iter_mut().enumerate().for_each(|(i, p)| {
+                *p = x[i] + clipped(i, dt);
+            });
+            if opts.relaxation > 0.0 {
+                relax(&mut trial, topo, &fixed, opts.relaxation);
+            }
+            if faces_ok(&x, &trial, faces) {
+                let ec = energy_of(&trial, topo, faces, energy);
+                let et = ec + fidelity(&trial);
+                if !et.is_finite() {
+                    return Err(FlowError::NonFinite(step + 1));
+                }
+                if et <= e_total {
+                    accepted = Some((ec, et));
+                    break;
+                }
+            }
+            rejected += 1;
+            dt *= 0.5;
+            if rejected > max_halvings {
+                break;
+            }
+        }
+        if accepted.is_none() && opts.descent != Descent::Explicit {
+            let coloring = coloring.get_or_insert_with(|| {
+                let movable: Vec<bool> = fixed.iter().map(|f| !f).collect();
+                Coloring::new(topo, &movable)
+            });
+            let disp: Vec<DVec3> = (0..n).map(|i| clipped(i, dt0)).collect();
+            trial.copy_from_slice(&x);
+            let fid = Fidelity {
+                lambda,
+                f0: &f0,
+                areas0: &areas0,
+            };
+            let (moved_count, _) = sweep(&mut trial, &disp, topo, faces, energy, &fid, coloring, 3);
+            if moved_count > 0 {
+                let ec = energy_of(&trial, topo, faces, energy);
+                let et = ec + fidelity(&trial);
+                if !et.is_finite() {
+                    return Err(FlowError::NonFinite(step + 1));
+                }
+                // every local change is a decrease; the re-summed total must show it too
+                if et <= e_total {
+                    swept = moved_count;
+                    dt = dt0; // a sweep counts as the time of the step it replaces
+                    accepted = Some((ec, et));
+                }
+            }
+        }
+        let Some((ec, et)) = accepted else {
+            report.stop_reason = StopReason::Stationary;
+            break;
+        };
+        sweep_streak = if swept > 0 { sweep_streak + 1 } else { 0 };
+        // remember how much the step had to shrink; grow back slowly
+        dt_scale = if swept > 0 {
+            dt_scale
+        } else if rejected > 0 {
+            (dt_scale * 0.5f64.powi(rejected as i32)).max(1e-6)
+        } else {
+            (dt_scale * 1.25).min(1.0)
+        };
+        let max_disp = (0..n)
+            .map(|i| (trial[i] - x[i]).length())
+            .fold(0.0, f64::max);
+        std::mem::swap(&mut x, &mut trial);
+        if x.iter().any(|p| !p.is_finite()) {
+            return Err(FlowError::NonFinite(step + 1));
+        }
+        step += 1;
+        t += dt;
+        e_curv = ec;
+        e_total = et;
+        history.push(e_total);
+        let rms = (x
+            .iter()
+            .zip(&f0)
+            .map(|(a, b)| (*a - *b).length_squared())
+            .sum::<f64>()
+            / moving as f64)
+            .sqrt()
+            / h;
+        if opts.record_steps {
+            report.steps.push(StepRecord {
+                step,
+                time: t / h4,
+                energy: e_total,
+                curvature_energy: e_curv,
+                dt: dt / h4,
+                max_displacement: max_disp / h,
+                rms_displacement: rms,
+                rejected,
+                swept,
+            });
+        }
+        let fraction = match (t_end, disc_target) {
+            (Some(te), _) => Some((t / te).min(1.0)),
+            (_, Some(d)) => Some((rms / d).min(1.0)),
+            _ => None,
+        };
+        if !progress(&Progress {
+            step,
+            max_steps: opts.max_steps,
+            energy: e_total,
+            fraction,
+        }) {
+            report.stop_reason = StopReason::Cancelled;
+            break;
+        }
+        if let Some(te) = t_end {
+            if t >= te * (1.0 - 1e-12) {
+                report.stop_reason = StopReason::TimeReached;
+                break;
+            }
+        }
+        if let Some(d) = disc_target {
+            if rms >= d {
+                report.stop_reason = StopReason::Discrepancy;
+                break;
+            }
+        }
+        if history.len() > opts.window {
+            let old = history[history.len() - 1 - opts.window];
+            if (old - e_total).abs() <= opts.tolerance * old.abs().max(1e-300) {
+                report.stop_reason = StopReason::Converged;
+                break;
+            }
+        }
+        // gradient for the next step
+        energy_and_gradient(&x, topo, faces, energy, &mut ws, &mut grad);
+    }
+    report.energy_final = e_curv;
+    report.steps_taken = step;
+    report.time = t / h4;
+    report.seconds = start.elapsed().as_secs_f64();
+    let mut out = mesh.clone();
+    out.set_positions(x);
+    Ok((out, report))
+}
+
+/// Rejects steps that flip a triangle (normal turning by more than 90°) or shrink its area
+/// below a tenth.
+fn faces_ok(old: &[DVec3], new: &[DVec3], faces: &[[u32; 3]]) -> bool {
+    faces.par_iter().all(|f| {
+        let [a, b, c] = [f[0] as usize, f[1] as usize, f[2] as usize];
+        let n0 = (old[b] - old[a]).cross(old[c] - old[a]);
+        let n1 = (new[b] - new[a]).cross(new[c] - new[a]);
+        let l0 = n0.length();
+        if l0 == 0.0 {
+            return true;
+        }
+        n0.dot(n1) > 0.0 && n1.length() > 0.1 * l0
+    })
+}
+
+/// Tangential relaxation: moves each free vertex a fraction `mu` towards its ring centroid,
+/// within its tangent plane (Jacobi update, deterministic).
+fn relax(p: &mut [DVec3], topo: &crate::mesh::Topology, fixed: &[bool], mu: f64) {
+    let faces_normals = {
+        let mut n = vec![DVec3::ZERO; p.len()];
+        for v in 0..p.len() {
+            let r = topo.ring(v);
+            let k = r.len();
+            if k < 3 || topo.kind[v] != VertexKind::Interior {
+                continue;
+            }
+            let mut acc = DVec3::ZERO;
+            for j in 0..k {
+                acc += (p[r[j] as usize] - p[v]).cross(p[r[(j + 1) % k] as usize] - p[v]);
+            }
+            n[v] = acc.normalize_or_zero();
+        }
+        n
+    };
+    let src = p.to_vec();
+    p.par_iter_mut().enumerate().for_each(|(v, pv)| {
+        if fixed[v] || topo.kind[v] != VertexKind::Interior {
+            return;
+        }
+        let r = topo.ring(v);
+        let c = r.iter().fold(DVec3::ZERO, |a, &u| a + src[u as usize]) / r.len() as f64;
+        let d = c - src[v];
+        let nrm = faces_normals[v];
+        *pv = src[v] + (d - nrm * d.dot(nrm)) * mu;
+    });
+}
