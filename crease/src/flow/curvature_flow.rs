@@ -33,7 +33,7 @@
 //! vertices listed in `pins`, and vertices of degenerate (zero-area) triangles.
 
 use super::areas::{local_edge_lengths, vertex_areas, vertex_normals, AreaKind};
-use super::gradient::{energy_and_gradient, energy_of, star_energies, Energy, GradientWorkspace};
+use super::gradient::{energy_and_gradient, energy_of, Energy, GradientWorkspace};
 use super::local_descent::{sweep, Coloring, Fidelity};
 use super::noise_estimate::estimate_noise;
 use crate::mesh::{Mesh, VertexKind};
