@@ -411,6 +411,10 @@ pub fn curvature_flow(
                 return;
             }
             let mut g = grad[i];
+            // |∂E/∂v| ~ 1/ℓ: below 1e-10/ℓ it is round-off of a stationary star, not a force
+            if g.length() * ell[i] < 1e-10 {
+                g = DVec3::ZERO;
+            }
             if lambda > 0.0 {
                 g += (x[i] - f0[i]) * (2.0 * lambda * areas0[i]);
             }
@@ -458,6 +462,8 @@ pub fn curvature_flow(
             Descent::Hybrid => 3,
             Descent::Sweeps => 0,
         };
+        // a decrease smaller than the round-off of summing the energy is no decrease
+        let round_off = 1e-14 * (n as f64).sqrt() * e_total.abs().max(1.0);
         let mut rejected = 0u32;
         let mut swept = 0usize;
         let mut accepted = None;
@@ -480,7 +486,7 @@ pub fn curvature_flow(
                 if !et.is_finite() {
                     return Err(FlowError::NonFinite(step + 1));
                 }
-                if et <= e_total {
+                if et < e_total - round_off {
                     accepted = Some((ec, et));
                     break;
                 }
@@ -511,7 +517,7 @@ pub fn curvature_flow(
                     return Err(FlowError::NonFinite(step + 1));
                 }
                 // every local change is a decrease; the re-summed total must show it too
-                if et <= e_total {
+                if et < e_total - round_off {
                     swept = moved_count;
                     dt = dt0; // a sweep counts as the time of the step it replaces
                     accepted = Some((ec, et));

@@ -162,7 +162,8 @@ pub(crate) fn sweep(
                                 ));
                             }
                             let e_new = new_e.iter().sum::<f64>() + fidelity.at(vi, to);
-                            if e_new < e_old {
+                            // a decrease within round-off is no decrease
+                            if e_new < e_old - 1e-13 * e_old.abs().max(1.0) {
                                 return Some((v, to, e_new - e_old, new_e.clone()));
                             }
                         }
