@@ -1,0 +1,300 @@
+//! Counting the defects that a loaded mesh keeps: degenerate and duplicate faces, unreferenced
+//! vertices, boundary and non-manifold edges, non-manifold vertices.
+//!
+//! The definitions follow [`crate::mesh::Topology`], but the counts are computed with far less
+//! memory (one corner list per vertex, about the size of the face array), so that checking a
+//! freshly read mesh does not cost more than reading it:
+//! - a face is **degenerate** when it repeats a vertex index, or when its three corners are exactly
+//!   collinear (all three coordinate-plane projections have an exactly zero `orient2d`, computed
+//!   with robust predicates; so a merely thin face is not degenerate);
+//! - a face is a **duplicate** when it has the same vertex indices, in any order, as an earlier
+//!   face (each repetition counts once);
+//! - an edge `{a, b}` (`a ≠ b`) is a **boundary** edge when exactly one face uses it, and
+//!   **non-manifold** when more than two faces use it or when two faces traverse it in the same
+//!   direction (inconsistent orientation);
+//! - a vertex is **non-manifold** when a face repeats it, when one of its edges is non-manifold, or
+//!   when its faces do not form a single fan (closed or open), e.g. two cones touching at a tip.
+
+use crate::Mesh;
+use glam::DVec3;
+use robust::{orient2d, Coord};
+
+/// The defect counts of a mesh (see the module docs for the definitions).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct MeshIssues {
+    /// Faces with a repeated index or exactly collinear corners.
+    pub degenerate_faces: usize,
+    /// Faces with the same vertex indices as an earlier face.
+    pub duplicate_faces: usize,
+    /// Vertices that no face uses.
+    pub unreferenced_vertices: usize,
+    /// Edges with exactly one face.
+    pub boundary_edges: usize,
+    /// Edges with more than two faces, or two faces of inconsistent orientation.
+    pub non_manifold_edges: usize,
+    /// Vertices whose faces do not form one consistently oriented fan.
+    pub non_manifold_vertices: usize,
+}
+
+/// Counts the defects of `mesh` without building its full topology.
+pub fn find_issues(mesh: &Mesh) -> MeshIssues {
+    count_issues(mesh.positions(), mesh.faces())
+}
+
+/// As [`find_issues`], on raw arrays (every index must be in range).
+pub(crate) fn count_issues(positions: &[DVec3], faces: &[[u32; 3]]) -> MeshIssues {
+    let mut out = MeshIssues {
+        degenerate_faces: faces.iter().filter(|f| is_degenerate(positions, f)).count(),
+        duplicate_faces: count_duplicates(faces),
+        ..MeshIssues::default()
+    };
+    let nv = positions.len();
+
+    // Corners by vertex: for face (v, n, p) in cyclic order, vertex v gets corner (n, p).
+    let mut offsets = vec![0u32; nv + 1];
+    for f in faces {
+        for &v in f {
+            offsets[v as usize + 1] += 1;
+        }
+    }
+    for i in 0..nv {
+        offsets[i + 1] += offsets[i];
+    }
+    let mut corners = vec![(0u32, 0u32); offsets[nv] as usize];
+    {
+        let mut fill = offsets.clone();
+        for f in faces {
+            for k in 0..3 {
+                let slot = &mut fill[f[k] as usize];
+                corners[*slot as usize] = (f[(k + 1) % 3], f[(k + 2) % 3]);
+                *slot += 1;
+            }
+        }
+    }
+
+    let mut targets: Vec<u32> = Vec::new();
+    let mut by_next: Vec<(u32, u32)> = Vec::new();
+    let mut visited: Vec<bool> = Vec::new();
+    for v in 0..nv {
+        let cs = &corners[offsets[v] as usize..offsets[v + 1] as usize];
+        if cs.is_empty() {
+            out.unreferenced_vertices += 1;
+            continue;
+        }
+        let vv = v as u32;
+        let mut bad = cs.iter().any(|&(n, p)| n == vv || p == vv);
+        // Edges {v, w}: every use appears in v's corners, as v→w (next == w) or w→v (prev == w).
+        targets.clear();
+        targets.extend(cs.iter().flat_map(|&(n, p)| [n, p]).filter(|&w| w != vv));
+        targets.sort_unstable();
+        targets.dedup();
+        for &w in &targets {
+            let out_uses = cs.iter().filter(|c| c.0 == w).count();
+            let in_uses = cs.iter().filter(|c| c.1 == w).count();
+            let total = out_uses + in_uses;
+            let edge_bad = total > 2 || (total == 2 && out_uses != 1);
+            bad |= edge_bad;
+            if w > vv {
+                if total == 1 {
+                    out.boundary_edges += 1;
+                } else if edge_bad {
+                    out.non_manifold_edges += 1;
+                }
+            }
+        }
+        if !bad && !single_fan(cs, &mut by_next, &mut visited) {
+            bad = true;
+        }
+        if bad {
+            out.non_manifold_vertices += 1;
+        }
+    }
+    out
+}
+
+/// Whether corners `(next, prev)` with consistently oriented manifold edges form one fan.
+fn single_fan(cs: &[(u32, u32)], by_next: &mut Vec<(u32, u32)>, visited: &mut Vec<bool>) -> bool {
+    // With manifold edges, each neighbour is the `next` of at most one corner and the `prev` of
+    // at most one corner, so the successor relation (c → the corner whose next is c's prev)
+    // splits the corners into disjoint paths and cycles: one fan iff one piece.
+    by_next.clear();
+    by_next.extend(cs.iter().enumerate().map(|(i, c)| (c.0, i as u32)));
+    by_next.sort_unstable();
+    let find = |x: u32| -> Option<usize> {
+        by_next
+            .binary_search_by_key(&x, |e| e.0)
+            .ok()
+            .map(|i| by_next[i].1 as usize)
+    };
+    let has_pred = |x: u32| cs.iter().any(|c| c.1 == x);
+    let start = cs.iter().position(|c| !has_pred(c.0)).unwrap_or(0);
+    visited.clear();
+    visited.resize(cs.len(), false);
+    let mut cur = start;
+    let mut count = 0;
+    loop {
+        if visited[cur] {
+            break;
+        }
+        visited[cur] = true;
+        count += 1;
+        match find(cs[cur].1) {
+            Some(next) => cur = next,
+            None => break,
+        }
+    }
+    count == cs.len()
+}
+
+/// Repeated index, or exactly collinear corners.
+fn is_degenerate(positions: &[DVec3], f: &[u32; 3]) -> bool {
+    let [a, b, c] = *f;
+    if a == b || b == c || a == c {
+        return true;
+    }
+    let (pa, pb, pc) = (
+        positions[a as usize],
+        positions[b as usize],
+        positions[c as usize],
+    );
+    let proj = |p: DVec3, i: usize, j: usize| Coord {
+        x: p[i],
+        y: p[j],
+    };
+    [(0, 1), (1, 2), (2, 0)]
+        .iter()
+        .all(|&(i, j)| orient2d(proj(pa, i, j), proj(pb, i, j), proj(pc, i, j)) == 0.0)
+}
+
+/// Number of faces whose sorted index triple equals that of an earlier face.
+fn count_duplicates(faces: &[[u32; 3]]) -> usize {
+    let mut keys: Vec<[u32; 3]> = faces
+        .iter()
+        .map(|f| {
+            let mut k = *f;
+            k.sort_unstable();
+            k
+        })
+        .collect();
+    keys.sort_unstable();
+    keys.windows(2).filter(|w| w[0] == w[1]).count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+
+    /// The same counts, taken from the full topology (an independent construction).
+    fn from_topology(mesh: &Mesh) -> (usize, usize, usize, usize) {
+        let t = mesh.topology();
+        (
+            t.unreferenced_vertices,
+            t.boundary_edges.len(),
+            t.non_manifold_edges.len(),
+            t.num_non_manifold_vertices(),
+        )
+    }
+
+    fn lean(mesh: &Mesh) -> (usize, usize, usize, usize) {
+        let i = find_issues(mesh);
+        (
+            i.unreferenced_vertices,
+            i.boundary_edges,
+            i.non_manifold_edges,
+            i.non_manifold_vertices,
+        )
+    }
+
+    fn mesh(p: &[[f64; 3]], f: &[[u32; 3]]) -> Mesh {
+        Mesh::from_arrays(p, f).unwrap()
+    }
+
+    #[test]
+    fn closed_shapes_have_no_issues() {
+        for m in [
+            shapes::icosphere(2),
+            shapes::torus(2.0, 0.5, 12, 8),
+            shapes::cube(3),
+            shapes::tetrahedron(),
+        ] {
+            assert_eq!(find_issues(&m), MeshIssues::default());
+            assert_eq!(lean(&m), from_topology(&m));
+        }
+    }
+
+    #[test]
+    fn agrees_with_topology_on_defective_meshes() {
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [5.0, 5.0, 5.0],
+            [1.0, 1.0, 1.0],
+        ];
+        let cases: Vec<Vec<[u32; 3]>> = vec![
+            // open strip of two triangles, plus unreferenced vertices
+            vec![[0, 1, 2], [1, 3, 2]],
+            // three faces on edge 0-1
+            vec![[0, 1, 2], [1, 0, 3], [1, 0, 4]],
+            // inconsistent orientation across edge 0-1
+            vec![[0, 1, 2], [0, 1, 3]],
+            // bow-tie: two fans touching at vertex 0
+            vec![[0, 1, 2], [0, 4, 6], [0, 6, 3]],
+            // a closed tetrahedron with one face flipped
+            vec![[0, 2, 1], [0, 1, 4], [0, 4, 2], [1, 4, 2]],
+        ];
+        for faces in cases {
+            let m = mesh(&p, &faces);
+            assert_eq!(lean(&m), from_topology(&m), "faces {faces:?}");
+        }
+        // Spot checks of the definitions themselves.
+        let m = mesh(&p, &[[0, 1, 2], [1, 0, 3], [1, 0, 4]]);
+        assert_eq!(find_issues(&m).non_manifold_edges, 1);
+        let m = mesh(&p, &[[0, 1, 2], [0, 4, 6], [0, 6, 3]]);
+        assert_eq!(find_issues(&m).non_manifold_vertices, 1);
+        assert_eq!(find_issues(&m).boundary_edges, 7);
+    }
+
+    #[test]
+    fn degenerate_and_duplicate_faces() {
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 1e-300, 0.0],
+        ];
+        // collinear (0,1,2); tiny but not collinear (0,1,4); repeated index (0,0,3); duplicates
+        let faces = [[0, 1, 2], [0, 1, 4], [0, 0, 3], [0, 1, 3], [3, 0, 1], [1, 0, 3]];
+        let i = count_issues(
+            &p.iter().map(|a| DVec3::from_array(*a)).collect::<Vec<_>>(),
+            &faces,
+        );
+        assert_eq!(i.degenerate_faces, 2);
+        assert_eq!(i.duplicate_faces, 2);
+    }
+
+    #[test]
+    fn random_meshes_agree_with_topology() {
+        // Random small triangle soups over few vertices give every kind of defect.
+        let mut rng = crate::rng::StableRng::new(7);
+        let p: Vec<[f64; 3]> = (0..8)
+            .map(|_| [rng.uniform(), rng.uniform(), rng.uniform()])
+            .collect();
+        for _ in 0..300 {
+            let nf = 1 + (rng.uniform() * 10.0) as usize;
+            let mut faces = Vec::new();
+            while faces.len() < nf {
+                let f = [0, 1, 2].map(|_| (rng.uniform() * 8.0) as u32 % 8);
+                if f[0] != f[1] && f[1] != f[2] && f[0] != f[2] {
+                    faces.push(f);
+                }
+            }
+            let m = mesh(&p, &faces);
+            assert_eq!(lean(&m), from_topology(&m), "faces {faces:?}");
+        }
+    }
+}

@@ -1,0 +1,854 @@
+//! Polygon File Format (PLY): ascii, binary little-endian and binary big-endian.
+//!
+//! The header declares elements (`element <name> <count>`) and their properties
+//! (`property <type> <name>` or `property list <count type> <item type> <name>`), with the types
+//! `char uchar short ushort int uint float double` or their sized names `int8 … float64`.
+//! The `vertex` element must have scalar `x`, `y`, `z` (any type, converted to `f64`); any other
+//! vertex property (normals, colours, alpha, texture coordinates …) is skipped. The `face`
+//! element's `vertex_indices` (or `vertex_index`, or else its only list) gives the polygons,
+//! with any integer count and index types; polygons are fan-triangulated and other face
+//! properties are skipped. Other elements (edges, materials, …) are read past and ignored.
+//! Data before or after the declared elements' end (beyond trailing whitespace) is an error.
+//!
+//! Ascii values are read as a whitespace-separated stream (one element per line is usual but
+//! not required); error positions are lines. Binary error positions are byte offsets from the
+//! start of the file, header included.
+//!
+//! The writer emits `double x y z` and `list uchar uint vertex_indices`, binary little-endian by
+//! default: positions read back bit-identical.
+
+use super::error::{quote, Ctx, IoError, Location};
+use super::input::{parse_f64, parse_i64, tokens, Input};
+use super::{bounded_capacity, push_coords, push_fan, push_uint, Encoding, Parsed};
+use crate::Mesh;
+use glam::DVec3;
+use std::io::{Read, Write};
+
+/// A PLY scalar type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Scalar {
+    I8,
+    U8,
+    I16,
+    U16,
+    I32,
+    U32,
+    F32,
+    F64,
+}
+
+impl Scalar {
+    fn parse(name: &[u8]) -> Option<Scalar> {
+        Some(match name {
+            b"char" | b"int8" => Scalar::I8,
+            b"uchar" | b"uint8" => Scalar::U8,
+            b"short" | b"int16" => Scalar::I16,
+            b"ushort" | b"uint16" => Scalar::U16,
+            b"int" | b"int32" => Scalar::I32,
+            b"uint" | b"uint32" => Scalar::U32,
+            b"float" | b"float32" => Scalar::F32,
+            b"double" | b"float64" => Scalar::F64,
+            _ => return None,
+        })
+    }
+
+    fn size(self) -> usize {
+        match self {
+            Scalar::I8 | Scalar::U8 => 1,
+            Scalar::I16 | Scalar::U16 => 2,
+            Scalar::I32 | Scalar::U32 | Scalar::F32 => 4,
+            Scalar::F64 => 8,
+        }
+    }
+
+    fn is_float(self) -> bool {
+        matches!(self, Scalar::F32 | Scalar::F64)
+    }
+}
+
+fn arr<const N: usize>(b: &[u8]) -> [u8; N] {
+    let mut a = [0u8; N];
+    let n = N.min(b.len());
+    a[..n].copy_from_slice(&b[..n]);
+    a
+}
+
+/// Decodes a binary scalar as `f64` (`b` holds at least `t.size()` bytes).
+fn decode_f64(t: Scalar, b: &[u8], big: bool) -> f64 {
+    macro_rules! get {
+        ($ty:ty, $n:literal) => {{
+            let a = arr::<$n>(b);
+            (if big {
+                <$ty>::from_be_bytes(a)
+            } else {
+                <$ty>::from_le_bytes(a)
+            }) as f64
+        }};
+    }
+    match t {
+        Scalar::I8 => get!(i8, 1),
+        Scalar::U8 => get!(u8, 1),
+        Scalar::I16 => get!(i16, 2),
+        Scalar::U16 => get!(u16, 2),
+        Scalar::I32 => get!(i32, 4),
+        Scalar::U32 => get!(u32, 4),
+        Scalar::F32 => get!(f32, 4),
+        Scalar::F64 => get!(f64, 8),
+    }
+}
+
+/// Decodes a binary integer scalar as `i64` (`t` is not a float type).
+fn decode_int(t: Scalar, b: &[u8], big: bool) -> i64 {
+    macro_rules! get {
+        ($ty:ty, $n:literal) => {{
+            let a = arr::<$n>(b);
+            i64::from(if big {
+                <$ty>::from_be_bytes(a)
+            } else {
+                <$ty>::from_le_bytes(a)
+            })
+        }};
+    }
+    match t {
+        Scalar::I8 => get!(i8, 1),
+        Scalar::U8 => get!(u8, 1),
+        Scalar::I16 => get!(i16, 2),
+        Scalar::U16 => get!(u16, 2),
+        Scalar::I32 => get!(i32, 4),
+        Scalar::U32 => get!(u32, 4),
+        Scalar::F32 | Scalar::F64 => 0,
+    }
+}
+
+#[derive(Debug, Clone)]
+enum Kind {
+    Scalar(Scalar),
+    List(Scalar, Scalar),
+}
+
+#[derive(Debug, Clone)]
+struct Property {
+    name: Vec<u8>,
+    kind: Kind,
+}
+
+#[derive(Debug, Clone)]
+struct Element {
+    name: Vec<u8>,
+    count: u64,
+    props: Vec<Property>,
+}
+
+/// What an element is used for.
+enum Role {
+    /// Vertex: indices of the x, y, z properties.
+    Vertex([usize; 3]),
+    /// Face: index of the vertex list property.
+    Face(usize),
+    Skip,
+}
+
+struct Header {
+    encoding: Encoding,
+    elements: Vec<Element>,
+}
+
+fn read_header<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Header, IoError> {
+    let eof = |last_line: u64| {
+        ctx.truncated(
+            Location::Line(last_line + 1),
+            "the header (no 'end_header' line)",
+        )
+    };
+    let io = |e| ctx.io("cannot read", e);
+    let (ln, first) = input.next_line().map_err(io)?.ok_or_else(|| eof(0))?;
+    if tokens(first).next() != Some(b"ply") {
+        return Err(ctx.syntax(
+            Location::Line(ln),
+            "not a PLY file (the first line must be 'ply')",
+        ));
+    }
+    let mut encoding = None;
+    let mut elements: Vec<Element> = Vec::new();
+    loop {
+        let last = input.line();
+        let Some((ln, line)) = input.next_line().map_err(io)? else {
+            return Err(eof(last));
+        };
+        let at = Location::Line(ln);
+        let t: Vec<&[u8]> = tokens(line).collect();
+        match t.first().copied() {
+            None => {}
+            Some(b"comment") | Some(b"obj_info") => {}
+            Some(b"end_header") => break,
+            Some(b"format") => {
+                encoding = Some(match t.get(1).copied() {
+                    Some(b"ascii") => Encoding::Ascii,
+                    Some(b"binary_little_endian") => Encoding::BinaryLittleEndian,
+                    Some(b"binary_big_endian") => Encoding::BinaryBigEndian,
+                    other => {
+                        return Err(ctx.syntax(
+                            at,
+                            format!(
+                                "unknown PLY format '{}' (expected ascii, binary_little_endian \
+                                 or binary_big_endian)",
+                                quote(other.unwrap_or_default())
+                            ),
+                        ))
+                    }
+                });
+            }
+            Some(b"element") => {
+                let (Some(name), Some(count)) = (t.get(1), t.get(2)) else {
+                    return Err(ctx.syntax(at, "an element line needs a name and a count"));
+                };
+                let count = super::input::parse_u64(count)
+                    .ok_or_else(|| ctx.number(at, count, "an element count"))?;
+                elements.push(Element {
+                    name: name.to_vec(),
+                    count,
+                    props: Vec::new(),
+                });
+            }
+            Some(b"property") => {
+                let Some(el) = elements.last_mut() else {
+                    return Err(ctx.syntax(at, "a property before any element"));
+                };
+                let ty = |i: usize| -> Result<Scalar, IoError> {
+                    let name = t.get(i).copied().unwrap_or_default();
+                    Scalar::parse(name).ok_or_else(|| {
+                        ctx.syntax(at, format!("unknown property type '{}'", quote(name)))
+                    })
+                };
+                let prop = if t.get(1).copied() == Some(b"list") {
+                    let (ct, it) = (ty(2)?, ty(3)?);
+                    if ct.is_float() {
+                        return Err(ctx.syntax(at, "a list's count type must be an integer type"));
+                    }
+                    let name = t.get(4).ok_or_else(|| ctx.syntax(at, "a property needs a name"))?;
+                    Property {
+                        name: name.to_vec(),
+                        kind: Kind::List(ct, it),
+                    }
+                } else {
+                    let s = ty(1)?;
+                    let name = t.get(2).ok_or_else(|| ctx.syntax(at, "a property needs a name"))?;
+                    Property {
+                        name: name.to_vec(),
+                        kind: Kind::Scalar(s),
+                    }
+                };
+                el.props.push(prop);
+            }
+            Some(other) => {
+                return Err(ctx.syntax(
+                    at,
+                    format!("unknown PLY header keyword '{}'", quote(other)),
+                ))
+            }
+        }
+    }
+    let encoding = encoding.ok_or_else(|| {
+        ctx.syntax(
+            Location::Line(input.line()),
+            "the header has no 'format' line",
+        )
+    })?;
+    Ok(Header {
+        encoding,
+        elements,
+    })
+}
+
+fn role(el: &Element, ctx: &Ctx, at: Location) -> Result<Role, IoError> {
+    match el.name.as_slice() {
+        b"vertex" => {
+            let mut xyz = [0usize; 3];
+            for (slot, axis) in xyz.iter_mut().zip([b"x", b"y", b"z"]) {
+                *slot = el
+                    .props
+                    .iter()
+                    .position(|p| p.name == axis && matches!(p.kind, Kind::Scalar(_)))
+                    .ok_or_else(|| {
+                        ctx.syntax(
+                            at,
+                            format!(
+                                "the vertex element has no scalar '{}' property",
+                                char::from(axis[0])
+                            ),
+                        )
+                    })?;
+            }
+            Ok(Role::Vertex(xyz))
+        }
+        b"face" => {
+            let named = el.props.iter().position(|p| {
+                matches!(p.kind, Kind::List(..))
+                    && (p.name == b"vertex_indices" || p.name == b"vertex_index")
+            });
+            let lists: Vec<usize> = (0..el.props.len())
+                .filter(|&i| matches!(el.props[i].kind, Kind::List(..)))
+                .collect();
+            let i = named
+                .or(if lists.len() == 1 { Some(lists[0]) } else { None })
+                .ok_or_else(|| {
+                    ctx.syntax(at, "the face element has no 'vertex_indices' list property")
+                })?;
+            if let Kind::List(_, it) = el.props[i].kind {
+                if it.is_float() {
+                    return Err(ctx.syntax(at, "face vertex indices must have an integer type"));
+                }
+            }
+            Ok(Role::Face(i))
+        }
+        _ => Ok(Role::Skip),
+    }
+}
+
+/// Accumulates vertices and faces while the elements are read.
+struct Sink {
+    positions: Vec<DVec3>,
+    faces: Vec<[u32; 3]>,
+    poly: Vec<u32>,
+    polygons: usize,
+    /// Vertex count declared in the header (face indices are checked against it).
+    nv: u64,
+}
+
+impl Sink {
+    fn vertex(&mut self, ctx: &Ctx, at: Location, p: [f64; 3]) -> Result<(), IoError> {
+        for c in p {
+            if !c.is_finite() {
+                return Err(ctx.non_finite(at, self.positions.len(), c));
+            }
+        }
+        self.positions.push(DVec3::from_array(p));
+        Ok(())
+    }
+
+    fn index(&mut self, ctx: &Ctx, at: Location, idx: i64) -> Result<(), IoError> {
+        if idx < 0 || idx as u64 >= self.nv {
+            return Err(ctx.out_of_range(
+                at,
+                idx,
+                format!("the header declares {} vertices, numbered from 0", self.nv),
+            ));
+        }
+        self.poly.push(idx as u32);
+        Ok(())
+    }
+
+    fn end_face(&mut self) {
+        self.polygons += usize::from(push_fan(&mut self.faces, &self.poly));
+        self.poly.clear();
+    }
+}
+
+pub(super) fn read<R: Read>(
+    input: &mut Input<R>,
+    ctx: &Ctx,
+    size: Option<u64>,
+) -> Result<Parsed, IoError> {
+    let header = read_header(input, ctx)?;
+    let at_header = Location::Line(input.line());
+    let mut roles = Vec::new();
+    for el in &header.elements {
+        roles.push(role(el, ctx, at_header)?);
+    }
+    let nv = header
+        .elements
+        .iter()
+        .zip(&roles)
+        .find(|(_, r)| matches!(r, Role::Vertex(_)))
+        .map_or(0, |(e, _)| e.count);
+    if nv > u64::from(u32::MAX) {
+        return Err(IoError::TooManyVertices {
+            file: ctx.file.clone(),
+            count: nv,
+        });
+    }
+    let binary = header.encoding != Encoding::Ascii;
+    let rest = size.map(|s| s.saturating_sub(input.offset()));
+    let mut sink = Sink {
+        positions: Vec::new(),
+        faces: Vec::new(),
+        poly: Vec::new(),
+        polygons: 0,
+        nv,
+    };
+    for (el, role) in header.elements.iter().zip(&roles) {
+        let min_bytes = if binary {
+            el.props
+                .iter()
+                .map(|p| match p.kind {
+                    Kind::Scalar(s) => s.size(),
+                    Kind::List(c, _) => c.size(),
+                })
+                .sum::<usize>() as u64
+        } else {
+            2 * el.props.len() as u64
+        };
+        match role {
+            Role::Vertex(_) => sink
+                .positions
+                .reserve_exact(bounded_capacity(el.count, rest, min_bytes)),
+            Role::Face(_) => sink
+                .faces
+                .reserve_exact(bounded_capacity(el.count, rest, min_bytes)),
+            Role::Skip => {}
+        }
+    }
+    if binary {
+        read_binary(input, ctx, &header, &roles, &mut sink)?;
+    } else {
+        read_ascii(input, ctx, &header, &roles, &mut sink)?;
+    }
+    Ok(Parsed {
+        positions: sink.positions,
+        faces: sink.faces,
+        encoding: header.encoding,
+        polygons_triangulated: sink.polygons,
+        welded_vertices: 0,
+    })
+}
+
+fn what(el: &Element, i: u64) -> String {
+    format!(
+        "{} {} of {}",
+        String::from_utf8_lossy(&el.name),
+        i + 1,
+        el.count
+    )
+}
+
+fn read_binary<R: Read>(
+    input: &mut Input<R>,
+    ctx: &Ctx,
+    header: &Header,
+    roles: &[Role],
+    sink: &mut Sink,
+) -> Result<(), IoError> {
+    let big = header.encoding == Encoding::BinaryBigEndian;
+    let io = |e| ctx.io("cannot read", e);
+    for (el, role) in header.elements.iter().zip(roles) {
+        if el.props.is_empty() {
+            continue;
+        }
+        let fixed: Option<usize> = el
+            .props
+            .iter()
+            .map(|p| match p.kind {
+                Kind::Scalar(s) => Some(s.size()),
+                Kind::List(..) => None,
+            })
+            .sum();
+        match (role, fixed) {
+            (Role::Vertex(xyz), Some(record)) => {
+                // Byte offsets and types of x, y, z within the fixed-size record.
+                let mut offs = [(0usize, Scalar::F32); 3];
+                for (k, &pi) in xyz.iter().enumerate() {
+                    let off: usize = el.props[..pi]
+                        .iter()
+                        .map(|p| match p.kind {
+                            Kind::Scalar(s) => s.size(),
+                            Kind::List(..) => 0,
+                        })
+                        .sum();
+                    if let Kind::Scalar(s) = el.props[pi].kind {
+                        offs[k] = (off, s);
+                    }
+                }
+                for i in 0..el.count {
+                    let at = input.offset();
+                    let b = input
+                        .take(record)
+                        .map_err(io)?
+                        .ok_or_else(|| ctx.truncated(Location::Byte(at), what(el, i)))?;
+                    let p = offs.map(|(o, s)| decode_f64(s, &b[o..], big));
+                    sink.vertex(ctx, Location::Byte(at), p)?;
+                }
+            }
+            (Role::Skip, Some(record)) => {
+                for i in 0..el.count {
+                    let at = input.offset();
+                    input
+                        .take(record)
+                        .map_err(io)?
+                        .ok_or_else(|| ctx.truncated(Location::Byte(at), what(el, i)))?;
+                }
+            }
+            _ => {
+                // General path: property by property (lists, or a vertex element with lists).
+                for i in 0..el.count {
+                    let start = input.offset();
+                    let mut p = [0.0; 3];
+                    for (pi, prop) in el.props.iter().enumerate() {
+                        let at = input.offset();
+                        let trunc = || ctx.truncated(Location::Byte(at), what(el, i));
+                        match prop.kind {
+                            Kind::Scalar(s) => {
+                                let b = input.take(s.size()).map_err(io)?.ok_or_else(trunc)?;
+                                if let Role::Vertex(xyz) = role {
+                                    for k in 0..3 {
+                                        if xyz[k] == pi {
+                                            p[k] = decode_f64(s, b, big);
+                                        }
+                                    }
+                                }
+                            }
+                            Kind::List(ct, it) => {
+                                let b = input.take(ct.size()).map_err(io)?.ok_or_else(trunc)?;
+                                let n = decode_int(ct, b, big);
+                                if n < 0 {
+                                    return Err(ctx.syntax(
+                                        Location::Byte(at),
+                                        format!("negative list length {n}"),
+                                    ));
+                                }
+                                let is_face = matches!(role, Role::Face(f) if *f == pi);
+                                if is_face && n < 3 {
+                                    return Err(ctx.too_small(Location::Byte(start), n as usize));
+                                }
+                                let at_items = input.offset();
+                                let bytes = (n as usize).checked_mul(it.size()).ok_or_else(
+                                    || ctx.truncated(Location::Byte(at_items), what(el, i)),
+                                )?;
+                                let items = input.take(bytes).map_err(io)?.ok_or_else(|| {
+                                    ctx.truncated(Location::Byte(at_items), what(el, i))
+                                })?;
+                                if is_face {
+                                    sink.poly.clear();
+                                    for c in items.chunks_exact(it.size()) {
+                                        let idx = decode_int(it, c, big);
+                                        sink.index(ctx, Location::Byte(start), idx)?;
+                                    }
+                                    sink.end_face();
+                                }
+                            }
+                        }
+                    }
+                    if let Role::Vertex(_) = role {
+                        sink.vertex(ctx, Location::Byte(start), p)?;
+                    }
+                }
+            }
+        }
+    }
+    let at = input.offset();
+    let (extra, blank) = input.drain().map_err(io)?;
+    if extra > 0 && !blank {
+        return Err(ctx.mismatch(
+            Location::Byte(at),
+            format!("{extra} bytes after the last element declared in the header"),
+        ));
+    }
+    Ok(())
+}
+
+/// Whitespace-separated values of an ascii PLY body, across lines.
+struct AsciiValues<'a, R> {
+    input: &'a mut Input<R>,
+    line: Vec<u8>,
+    pos: usize,
+    ln: u64,
+}
+
+impl<R: Read> AsciiValues<'_, R> {
+    /// The next value and its line, `None` at the end of the file.
+    fn next(&mut self, ctx: &Ctx) -> Result<Option<(u64, &[u8])>, IoError> {
+        let is_ws = |b: u8| matches!(b, b' ' | b'\t' | b'\r' | 0x0b | 0x0c);
+        loop {
+            while self.pos < self.line.len() && is_ws(self.line[self.pos]) {
+                self.pos += 1;
+            }
+            if self.pos < self.line.len() {
+                break;
+            }
+            match self
+                .input
+                .next_line()
+                .map_err(|e| ctx.io("cannot read", e))?
+            {
+                None => return Ok(None),
+                Some((ln, l)) => {
+                    self.line.clear();
+                    self.line.extend_from_slice(l);
+                    self.pos = 0;
+                    self.ln = ln;
+                }
+            }
+        }
+        let lo = self.pos;
+        while self.pos < self.line.len() && !is_ws(self.line[self.pos]) {
+            self.pos += 1;
+        }
+        Ok(Some((self.ln, &self.line[lo..self.pos])))
+    }
+}
+
+fn read_ascii<R: Read>(
+    input: &mut Input<R>,
+    ctx: &Ctx,
+    header: &Header,
+    roles: &[Role],
+    sink: &mut Sink,
+) -> Result<(), IoError> {
+    let mut values = AsciiValues {
+        input,
+        line: Vec::new(),
+        pos: 0,
+        ln: 0,
+    };
+    for (el, role) in header.elements.iter().zip(roles) {
+        if el.props.is_empty() {
+            continue;
+        }
+        for i in 0..el.count {
+            let mut p = [0.0; 3];
+            let mut start = None;
+            for (pi, prop) in el.props.iter().enumerate() {
+                let next_line = values.ln + 1;
+                let trunc = || ctx.truncated(Location::Line(next_line), what(el, i));
+                match prop.kind {
+                    Kind::Scalar(_) => {
+                        let (ln, tok) = values.next(ctx)?.ok_or_else(trunc)?;
+                        start.get_or_insert(ln);
+                        if let Role::Vertex(xyz) = role {
+                            if let Some(k) = xyz.iter().position(|&x| x == pi) {
+                                p[k] = parse_f64(tok).ok_or_else(|| {
+                                    ctx.number(Location::Line(ln), tok, "a coordinate")
+                                })?;
+                            }
+                        }
+                    }
+                    Kind::List(_, _) => {
+                        let (ln, tok) = values.next(ctx)?.ok_or_else(trunc)?;
+                        start.get_or_insert(ln);
+                        let at = Location::Line(ln);
+                        let n = super::input::parse_u64(tok)
+                            .ok_or_else(|| ctx.number(at, tok, "a list length"))?;
+                        let is_face = matches!(role, Role::Face(f) if *f == pi);
+                        if is_face && n < 3 {
+                            return Err(ctx.too_small(at, n as usize));
+                        }
+                        if is_face {
+                            sink.poly.clear();
+                        }
+                        for _ in 0..n {
+                            let next_line = values.ln + 1;
+                            let (ln, tok) = values.next(ctx)?.ok_or_else(|| {
+                                ctx.truncated(Location::Line(next_line), what(el, i))
+                            })?;
+                            if is_face {
+                                let at = Location::Line(ln);
+                                let idx = parse_i64(tok)
+                                    .ok_or_else(|| ctx.number(at, tok, "a vertex index"))?;
+                                sink.index(ctx, at, idx)?;
+                            }
+                        }
+                        if is_face {
+                            sink.end_face();
+                        }
+                    }
+                }
+            }
+            if let Role::Vertex(_) = role {
+                sink.vertex(ctx, Location::Line(start.unwrap_or(values.ln)), p)?;
+            }
+        }
+    }
+    if let Some((ln, _)) = values.next(ctx)? {
+        return Err(ctx.mismatch(
+            Location::Line(ln),
+            "more values after the last element declared in the header",
+        ));
+    }
+    Ok(())
+}
+
+/// Buffered little helper: flushes `buf` to `w` when it grows past 64 KiB.
+fn flush_if_full(w: &mut dyn Write, buf: &mut Vec<u8>) -> std::io::Result<()> {
+    if buf.len() >= 1 << 16 {
+        w.write_all(buf)?;
+        buf.clear();
+    }
+    Ok(())
+}
+
+pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, encoding: Encoding) -> std::io::Result<()> {
+    let format = match encoding {
+        Encoding::Ascii => "ascii",
+        Encoding::BinaryLittleEndian => "binary_little_endian",
+        Encoding::BinaryBigEndian => "binary_big_endian",
+    };
+    write!(
+        w,
+        "ply\nformat {format} 1.0\ncomment written by crease\nelement vertex {}\n\
+         property double x\nproperty double y\nproperty double z\nelement face {}\n\
+         property list uchar uint vertex_indices\nend_header\n",
+        mesh.num_vertices(),
+        mesh.num_faces()
+    )?;
+    let mut buf: Vec<u8> = Vec::with_capacity((1 << 16) + 128);
+    let mut fbuf = ryu::Buffer::new();
+    let big = encoding == Encoding::BinaryBigEndian;
+    for p in mesh.positions() {
+        match encoding {
+            Encoding::Ascii => {
+                push_coords(&mut buf, &mut fbuf, *p);
+                buf.push(b'\n');
+            }
+            _ => {
+                for c in p.to_array() {
+                    buf.extend_from_slice(&if big { c.to_be_bytes() } else { c.to_le_bytes() });
+                }
+            }
+        }
+        flush_if_full(w, &mut buf)?;
+    }
+    for f in mesh.faces() {
+        match encoding {
+            Encoding::Ascii => {
+                buf.push(b'3');
+                for &v in f {
+                    buf.push(b' ');
+                    push_uint(&mut buf, u64::from(v));
+                }
+                buf.push(b'\n');
+            }
+            _ => {
+                buf.push(3);
+                for &v in f {
+                    buf.extend_from_slice(&if big { v.to_be_bytes() } else { v.to_le_bytes() });
+                }
+            }
+        }
+        flush_if_full(w, &mut buf)?;
+    }
+    w.write_all(&buf)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{read_mesh_from_bytes, Format};
+    use super::*;
+
+    fn header(format: &str, vertex_props: &str, face_props: &str, extra: &str) -> Vec<u8> {
+        format!(
+            "ply\nformat {format} 1.0\ncomment test\nelement vertex 4\n{vertex_props}\
+             element face 2\n{face_props}{extra}end_header\n"
+        )
+        .into_bytes()
+    }
+
+    /// Binary PLY with float coordinates, normals and colour before/after, ushort counts and
+    /// short indices, an extra face property and an extra element, big or little endian.
+    fn odd_binary(big: bool) -> Vec<u8> {
+        let fmt = if big {
+            "binary_big_endian"
+        } else {
+            "binary_little_endian"
+        };
+        let mut b = header(
+            fmt,
+            "property uchar red\nproperty float x\nproperty float y\nproperty float z\n\
+             property float nx\nproperty float ny\nproperty float nz\nproperty uchar alpha\n",
+            "property uchar flags\nproperty list ushort short vertex_indices\nproperty float q\n",
+            "element edge 1\nproperty int vertex1\nproperty list uchar int more\n",
+        );
+        let pts = [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.5]];
+        let f32b = |x: f32| if big { x.to_be_bytes() } else { x.to_le_bytes() };
+        let i16b = |x: i16| if big { x.to_be_bytes() } else { x.to_le_bytes() };
+        let u16b = |x: u16| if big { x.to_be_bytes() } else { x.to_le_bytes() };
+        let i32b = |x: i32| if big { x.to_be_bytes() } else { x.to_le_bytes() };
+        for p in pts {
+            b.push(200);
+            for c in p {
+                b.extend_from_slice(&f32b(c));
+            }
+            for c in [0.0f32, 0.0, 1.0] {
+                b.extend_from_slice(&f32b(c));
+            }
+            b.push(255);
+        }
+        for face in [&[0i16, 1, 2][..], &[0, 2, 3][..]] {
+            b.push(7);
+            b.extend_from_slice(&u16b(face.len() as u16));
+            for &i in face {
+                b.extend_from_slice(&i16b(i));
+            }
+            b.extend_from_slice(&f32b(0.25));
+        }
+        b.extend_from_slice(&i32b(1));
+        b.push(2);
+        b.extend_from_slice(&i32b(5));
+        b.extend_from_slice(&i32b(6));
+        b
+    }
+
+    #[test]
+    fn binary_with_extra_properties_and_elements() {
+        for big in [false, true] {
+            let m = read_mesh_from_bytes(&odd_binary(big), Format::Ply, "t.ply").unwrap();
+            assert_eq!(m.mesh.num_vertices(), 4);
+            assert_eq!(m.mesh.positions()[3], DVec3::new(0.0, 1.0, 0.5));
+            assert_eq!(m.mesh.faces(), &[[0, 1, 2], [0, 2, 3]]);
+            let want = if big {
+                Encoding::BinaryBigEndian
+            } else {
+                Encoding::BinaryLittleEndian
+            };
+            assert_eq!(m.report.encoding, want);
+        }
+    }
+
+    #[test]
+    fn binary_truncated_and_trailing() {
+        let full = odd_binary(false);
+        let header_len = memchr::memmem::find(&full, b"end_header\n").unwrap() + 11;
+        for cut in [header_len + 5, full.len() - 3] {
+            let e = read_mesh_from_bytes(&full[..cut], Format::Ply, "t.ply").unwrap_err();
+            assert!(matches!(e, IoError::Truncated { .. }), "{e}");
+            assert!(e.to_string().contains("byte"), "{e}");
+        }
+        let mut more = full.clone();
+        more.extend_from_slice(b"\x01\x02");
+        let e = read_mesh_from_bytes(&more, Format::Ply, "t.ply").unwrap_err();
+        assert!(matches!(e, IoError::CountMismatch { .. }), "{e}");
+        assert!(e.to_string().contains(&format!("byte {}", full.len())), "{e}");
+    }
+
+    #[test]
+    fn ascii_with_extras_and_polygon() {
+        let mut b = header(
+            "ascii",
+            "property double x\nproperty double y\nproperty double z\nproperty uchar red\n",
+            "property list uchar int vertex_index\nproperty uchar flag\n",
+            "element material 1\nproperty float shine\n",
+        );
+        b.extend_from_slice(
+            b"0 0 0 1\n1 0 0 2\n1 1 0 3\n0 1 0 4\n4 0 1 2 3 9\n3 0 2\n 3 1\n0.5\n",
+        );
+        let m = read_mesh_from_bytes(&b, Format::Ply, "t.ply").unwrap();
+        assert_eq!(m.mesh.faces(), &[[0, 1, 2], [0, 2, 3], [0, 2, 3]]);
+        assert_eq!(m.report.polygons_triangulated, 1);
+        assert_eq!(m.report.duplicate_faces, 1);
+    }
+
+    #[test]
+    fn header_errors() {
+        let cases: [(&[u8], &str); 6] = [
+            (b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n", "'y'"),
+            (b"ply\nformat ebcdic 1.0\nend_header\n", "ebcdic"),
+            (b"ply\nformat ascii 1.0\nproperty float x\nend_header\n", "before any element"),
+            (b"ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\n", "quad"),
+            (b"ply\nformat ascii 1.0\nelement vertex 1\n", "end_header"),
+            (b"plx\n", "not a PLY"),
+        ];
+        for (bytes, needle) in cases {
+            let e = read_mesh_from_bytes(bytes, Format::Ply, "t.ply").unwrap_err();
+            let s = e.to_string();
+            assert!(s.contains(needle) && s.contains("t.ply: line"), "{s}");
+        }
+    }
+}
