@@ -45,7 +45,13 @@ fn energy_never_increases_for_either_energy() {
         assert!(rep.steps_taken > 10, "{energy:?}: {:?}", rep.stop_reason);
         let mut prev = rep.energy_initial;
         for s in &rep.steps {
-            assert!(s.energy <= prev, "{energy:?} step {}: {} > {}", s.step, s.energy, prev);
+            assert!(
+                s.energy <= prev,
+                "{energy:?} step {}: {} > {}",
+                s.step,
+                s.energy,
+                prev
+            );
             prev = s.energy;
         }
         assert!(rep.energy_final < rep.energy_initial);
@@ -89,14 +95,23 @@ fn the_papers_contrast_naive_stalls_banchoff_kuehnel_gets_to_the_cube() {
     let e20_naive = mesh_energy(&naive, Energy::Tagc);
     let e20_noisy = mesh_energy(&noisy, Energy::Tagc);
     // E19 descent leaves E20 far above the minimum 4π
-    assert!(e20_naive > 4.0 * PI + 0.5 * (e20_noisy - 4.0 * PI) * 0.2, "naive E20 {e20_naive}");
+    assert!(
+        e20_naive > 4.0 * PI + 0.5 * (e20_noisy - 4.0 * PI) * 0.2,
+        "naive E20 {e20_naive}"
+    );
     assert!(naive_rep.energy_final <= naive_rep.energy_initial);
     // E20 descent gets close to 4π and to the clean cube
-    assert!(e20_tagc < 4.0 * PI + 0.25 * (e20_naive - 4.0 * PI), "E20 {e20_tagc} vs naive {e20_naive}");
+    assert!(
+        e20_tagc < 4.0 * PI + 0.25 * (e20_naive - 4.0 * PI),
+        "E20 {e20_tagc} vs naive {e20_naive}"
+    );
     let a_tagc = mean_angle_deg(&tagc, &clean);
     let a_naive = mean_angle_deg(&naive, &clean);
     let a_noisy = mean_angle_deg(&noisy, &clean);
-    assert!(a_tagc < 0.5 * a_naive, "angles: tagc {a_tagc} naive {a_naive}");
+    assert!(
+        a_tagc < 0.5 * a_naive,
+        "angles: tagc {a_tagc} naive {a_naive}"
+    );
     assert!(
         a_tagc < 0.3 * a_noisy,
         "angles: tagc {a_tagc} naive {a_naive} noisy {a_noisy}; E20 tagc {e20_tagc} naive {e20_naive}"
@@ -113,7 +128,10 @@ fn scaling_the_input_scales_the_default_output() {
     assert_eq!(ra.steps_taken, rb.steps_taken);
     let h = noisy.mean_edge_length();
     for (p, q) in a.positions().iter().zip(b.positions()) {
-        assert!((*p * 1000.0 - *q).length() <= 1e-6 * 1000.0 * h, "{p} vs {q}");
+        assert!(
+            (*p * 1000.0 - *q).length() <= 1e-6 * 1000.0 * h,
+            "{p} vs {q}"
+        );
     }
 }
 
@@ -227,22 +245,69 @@ fn fidelity_holds_the_result_near_the_input_and_every_option_runs() {
         tolerance: 1e-9,
         ..Default::default()
     };
-    let (weak, _) = run(&noisy, &FlowOptions { strength: Strength::Lambda(1e-4), ..base.clone() });
-    let (strong, _) = run(&noisy, &FlowOptions { strength: Strength::Lambda(10.0), ..base.clone() });
-    assert!(rms(&strong) < rms(&weak), "{} vs {}", rms(&strong), rms(&weak));
+    let (weak, _) = run(
+        &noisy,
+        &FlowOptions {
+            strength: Strength::Lambda(1e-4),
+            ..base.clone()
+        },
+    );
+    let (strong, _) = run(
+        &noisy,
+        &FlowOptions {
+            strength: Strength::Lambda(10.0),
+            ..base.clone()
+        },
+    );
+    assert!(
+        rms(&strong) < rms(&weak),
+        "{} vs {}",
+        rms(&strong),
+        rms(&weak)
+    );
     for opts in [
-        FlowOptions { projection: Projection::None, max_steps: 30, ..base.clone() },
-        FlowOptions { area: crease::flow::AreaKind::MixedVoronoi, max_steps: 30, ..base.clone() },
-        FlowOptions { relaxation: 0.1, max_steps: 30, ..base.clone() },
-        FlowOptions { descent: Descent::Explicit, max_steps: 30, ..base.clone() },
-        FlowOptions { descent: Descent::Sweeps, max_steps: 5, ..base.clone() },
-        FlowOptions { step_quantile: 0.7, max_steps: 30, ..base.clone() },
+        FlowOptions {
+            projection: Projection::None,
+            max_steps: 30,
+            ..base.clone()
+        },
+        FlowOptions {
+            area: crease::flow::AreaKind::MixedVoronoi,
+            max_steps: 30,
+            ..base.clone()
+        },
+        FlowOptions {
+            relaxation: 0.1,
+            max_steps: 30,
+            ..base.clone()
+        },
+        FlowOptions {
+            descent: Descent::Explicit,
+            max_steps: 30,
+            ..base.clone()
+        },
+        FlowOptions {
+            descent: Descent::Sweeps,
+            max_steps: 5,
+            ..base.clone()
+        },
+        FlowOptions {
+            step_quantile: 0.7,
+            max_steps: 30,
+            ..base.clone()
+        },
     ] {
         let (out, rep) = run(&noisy, &opts);
         assert!(rep.energy_final < rep.energy_initial, "{opts:?}");
         assert!(out.positions().iter().all(|p| p.is_finite()));
     }
-    let (_, rep) = run(&noisy, &FlowOptions { strength: Strength::Time(0.0), ..base });
+    let (_, rep) = run(
+        &noisy,
+        &FlowOptions {
+            strength: Strength::Time(0.0),
+            ..base
+        },
+    );
     assert_eq!(rep.stop_reason, StopReason::TimeReached);
     assert_eq!(rep.steps_taken, 0);
 }

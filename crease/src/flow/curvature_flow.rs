@@ -390,6 +390,7 @@ pub fn curvature_flow(
     let moving: usize = n - fixed_count;
     let mut coloring: Option<Coloring> = None;
     let mut sweep_streak = 0usize;
+    let mut trust = vec![1.0f64; n];
     loop {
         if step >= opts.max_steps {
             report.stop_reason = StopReason::MaxSteps;
@@ -509,7 +510,9 @@ pub fn curvature_flow(
                 f0: &f0,
                 areas0: &areas0,
             };
-            let (moved_count, _) = sweep(&mut trial, &disp, topo, faces, energy, &fid, coloring, 3);
+            let (moved_count, _) = sweep(
+                &mut trial, &disp, &mut trust, topo, faces, energy, &fid, coloring,
+            );
             if moved_count > 0 {
                 let ec = energy_of(&trial, topo, faces, energy);
                 let et = ec + fidelity(&trial);

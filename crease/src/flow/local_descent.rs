@@ -11,9 +11,12 @@
 //! face, so their moves are independent and the energy change of moving a whole set is the sum of
 //! the local changes. Vertices are coloured greedily (in index order) so that vertices at distance
 //! 1 or 2 get different colours; for each colour in turn, every vertex of that colour tries its
-//! proposed displacement `d_v`, then `d_v/2`, `d_v/4`, and keeps the first one that lowers its
-//! local energy `Σ_{s ∈ S_v} E_s + λ A_v |v − f_v|²` without flipping or collapsing one of its
-//! faces. The total energy therefore never increases, and vertices away from kinks keep moving.
+//! proposed displacement `d_v` scaled by its own trust factor `s_v ∈ (0, 1]`, and keeps it if it
+//! lowers its local energy `Σ_{s ∈ S_v} E_s + λ A_v |v − f_v|²` (by more than round-off) without
+//! flipping or collapsing one of its faces. The total energy therefore never increases, and
+//! vertices away from kinks keep moving. A success doubles `s_v` (up to 1), a failure quarters it;
+//! a vertex whose factor fell below 1e-4 rests until one of its neighbours moves, which wakes it
+//! with factor 1/16. Vertices stuck at a kink thus stop costing evaluations.
 //! Within a colour the vertices are processed in parallel, reading only positions that no vertex
 //! of the colour writes: the result does not depend on the thread count.
 
@@ -102,18 +105,22 @@ fn faces_ok_local(x: &[DVec3], topo: &Topology, faces: &[[u32; 3]], v: usize, to
     })
 }
 
+/// Smallest trust factor before a vertex rests.
+const REST: f64 = 1e-4;
+
 /// One sweep over all colours. `disp[v]` is the proposed displacement of `v` (zero for fixed
-/// vertices). Returns the number of vertices moved and the sum of the local energy changes.
+/// vertices); `trust[v]` its trust factor, updated in place. Returns the number of vertices moved
+/// and the sum of the local energy changes.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn sweep(
     x: &mut [DVec3],
     disp: &[DVec3],
+    trust: &mut [f64],
     topo: &Topology,
     faces: &[[u32; 3]],
     energy: Energy,
     fidelity: &Fidelity<'_>,
     coloring: &Coloring,
-    tries: usize,
 ) -> (usize, f64) {
     let n = topo.num_vertices;
     // energy of every star at the current positions, kept up to date as vertices move
@@ -126,62 +133,67 @@ pub(crate) fn sweep(
             })
             .collect()
     };
+    let mut moved_flag = vec![false; n];
     let mut moved = 0usize;
     let mut delta = 0.0f64;
     for class in &coloring.classes {
         let xs: &[DVec3] = x;
         let se: &[f64] = &star_e;
-        let results: Vec<Option<(u32, DVec3, f64, Vec<f64>)>> = class
+        let tr: &[f64] = trust;
+        let results: Vec<(u32, Option<(DVec3, f64, Vec<f64>)>)> = class
             .par_iter()
-            .map_init(
-                || (StarBuffers::default(), Vec::new()),
-                |(buf, new_e), &v| {
-                    let vi = v as usize;
-                    let d = disp[vi];
-                    if d == DVec3::ZERO {
-                        return None;
-                    }
-                    let ring = topo.ring(vi);
-                    let e_old = se[vi]
-                        + ring.iter().map(|&s| se[s as usize]).sum::<f64>()
-                        + fidelity.at(vi, xs[vi]);
-                    let mut step = d;
-                    for _ in 0..tries {
-                        let to = xs[vi] + step;
-                        if faces_ok_local(xs, topo, faces, vi, to) {
-                            let m = Moved {
-                                base: xs,
-                                moved: vi,
-                                to,
-                            };
-                            new_e.clear();
-                            new_e.push(star_term(&m, topo, faces, vi, energy, buf, None));
-                            for &s in ring {
-                                new_e.push(star_term(
-                                    &m, topo, faces, s as usize, energy, buf, None,
-                                ));
-                            }
-                            let e_new = new_e.iter().sum::<f64>() + fidelity.at(vi, to);
-                            // a decrease within round-off is no decrease
-                            if e_new < e_old - 1e-13 * e_old.abs().max(1.0) {
-                                return Some((v, to, e_new - e_old, new_e.clone()));
-                            }
-                        }
-                        step *= 0.5;
-                    }
-                    None
-                },
-            )
+            .filter(|&&v| disp[v as usize] != DVec3::ZERO && tr[v as usize] >= REST)
+            .map_init(StarBuffers::default, |buf, &v| {
+                let vi = v as usize;
+                let ring = topo.ring(vi);
+                let e_old = se[vi]
+                    + ring.iter().map(|&s| se[s as usize]).sum::<f64>()
+                    + fidelity.at(vi, xs[vi]);
+                let to = xs[vi] + disp[vi] * tr[vi];
+                if !faces_ok_local(xs, topo, faces, vi, to) {
+                    return (v, None);
+                }
+                let m = Moved {
+                    base: xs,
+                    moved: vi,
+                    to,
+                };
+                let mut new_e = Vec::with_capacity(ring.len() + 1);
+                new_e.push(star_term(&m, topo, faces, vi, energy, buf, None));
+                for &s in ring {
+                    new_e.push(star_term(&m, topo, faces, s as usize, energy, buf, None));
+                }
+                let e_new = new_e.iter().sum::<f64>() + fidelity.at(vi, to);
+                // a decrease within round-off is no decrease
+                if e_new < e_old - 1e-13 * e_old.abs().max(1.0) {
+                    (v, Some((to, e_new - e_old, new_e)))
+                } else {
+                    (v, None)
+                }
+            })
             .collect();
-        for (v, to, de, es) in results.into_iter().flatten() {
+        for (v, result) in results {
             let vi = v as usize;
-            x[vi] = to;
-            star_e[vi] = es[0];
-            for (k, &s) in topo.ring(vi).iter().enumerate() {
-                star_e[s as usize] = es[1 + k];
+            match result {
+                Some((to, de, es)) => {
+                    x[vi] = to;
+                    star_e[vi] = es[0];
+                    for (k, &s) in topo.ring(vi).iter().enumerate() {
+                        star_e[s as usize] = es[1 + k];
+                    }
+                    trust[vi] = (trust[vi] * 2.0).min(1.0);
+                    moved_flag[vi] = true;
+                    moved += 1;
+                    delta += de;
+                }
+                None => trust[vi] *= 0.25,
             }
-            moved += 1;
-            delta += de;
+        }
+    }
+    // wake resting vertices next to a moved one
+    for v in 0..n {
+        if trust[v] < REST && topo.ring(v).iter().any(|&u| moved_flag[u as usize]) {
+            trust[v] = 1.0 / 16.0;
         }
     }
     (moved, delta)

@@ -157,10 +157,7 @@ fn is_degenerate(positions: &[DVec3], f: &[u32; 3]) -> bool {
         positions[b as usize],
         positions[c as usize],
     );
-    let proj = |p: DVec3, i: usize, j: usize| Coord {
-        x: p[i],
-        y: p[j],
-    };
+    let proj = |p: DVec3, i: usize, j: usize| Coord { x: p[i], y: p[j] };
     [(0, 1), (1, 2), (2, 0)]
         .iter()
         .all(|&(i, j)| orient2d(proj(pa, i, j), proj(pb, i, j), proj(pc, i, j)) == 0.0)
@@ -268,7 +265,14 @@ mod tests {
             [0.0, 1e-300, 0.0],
         ];
         // collinear (0,1,2); tiny but not collinear (0,1,4); repeated index (0,0,3); duplicates
-        let faces = [[0, 1, 2], [0, 1, 4], [0, 0, 3], [0, 1, 3], [3, 0, 1], [1, 0, 3]];
+        let faces = [
+            [0, 1, 2],
+            [0, 1, 4],
+            [0, 0, 3],
+            [0, 1, 3],
+            [3, 0, 1],
+            [1, 0, 3],
+        ];
         let i = count_issues(
             &p.iter().map(|a| DVec3::from_array(*a)).collect::<Vec<_>>(),
             &faces,
