@@ -1,10 +1,130 @@
-//! `crease demo`.
+//! `crease demo [DIR]`: the README's main command. Generates a CAD-like part with creases,
+//! corners and a curved face, adds seeded noise, denoises it with the total absolute Gaussian
+//! curvature flow (default options), and writes the clean, noisy and denoised meshes and a JSON
+//! summary into DIR.
+
+use anyhow::Context;
+use crease::flow::{curvature_flow, mesh_energy, Energy, FlowOptions};
+use crease::mesh::io::{write_atomically, write_mesh};
+use crease::shapes;
+use std::path::PathBuf;
 
 /// Arguments of `crease demo`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Output folder.
+    #[arg(default_value = "crease-demo")]
+    pub dir: PathBuf,
+    /// Noise level (standard deviation relative to the mean edge length).
+    #[arg(long, default_value_t = 0.3)]
+    pub sigma: f64,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Target edge length of the generated part (smaller: finer mesh, slower).
+    #[arg(long, default_value_t = 0.05)]
+    pub edge: f64,
+}
+
+/// Summary written to `summary.json`.
+#[derive(serde::Serialize)]
+struct Summary {
+    vertices: usize,
+    faces: usize,
+    sigma: f64,
+    seed: u64,
+    e20_clean: f64,
+    e20_noisy: f64,
+    e20_denoised: f64,
+    mean_angle_noisy_deg: f64,
+    mean_angle_denoised_deg: f64,
+    steps: usize,
+    stop_reason: crease::flow::StopReason,
+    seconds: f64,
+    files: Vec<String>,
+}
+
+fn mean_angle_deg(a: &crease::Mesh, b: &crease::Mesh) -> f64 {
+    let (na, nb) = (a.face_normals(), b.face_normals());
+    na.iter()
+        .zip(&nb)
+        .map(|(x, y)| x.dot(*y).clamp(-1.0, 1.0).acos().to_degrees())
+        .sum::<f64>()
+        / na.len().max(1) as f64
+}
 
 /// Runs `crease demo`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`crease demo` is not available in this build yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if !(args.edge > 0.005 && args.edge <= 0.5) {
+        anyhow::bail!("--edge must be in (0.005, 0.5]");
+    }
+    std::fs::create_dir_all(&args.dir)
+        .with_context(|| format!("{}: cannot create the folder", args.dir.display()))?;
+    let clean = shapes::cad_part(args.edge);
+    let noisy = shapes::add_normal_noise(&clean, args.sigma, args.seed);
+    eprintln!(
+        "demo: CAD-like part, {} vertices, noise {} x mean edge length (seed {}); denoising…",
+        clean.num_vertices(),
+        args.sigma,
+        args.seed
+    );
+    let mode = crate::progress::mode(false, false);
+    let bar = crate::progress::bar(mode, 1000, "{spinner} [{elapsed_precise}] {wide_bar} {msg}");
+    let mut cb = |p: &crease::flow::Progress| {
+        if let Some(b) = &bar {
+            let f = p.fraction.unwrap_or(0.0).max(p.step as f64 / p.max_steps as f64);
+            b.set_position((f * 1000.0) as u64);
+            b.set_message(format!("step {} E={:.3}", p.step, p.energy));
+        }
+        true
+    };
+    let (denoised, report) = curvature_flow(&noisy, &FlowOptions::default(), &mut cb)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let mut files = Vec::new();
+    for (name, mesh) in [("clean.obj", &clean), ("noisy.obj", &noisy), ("denoised.obj", &denoised)] {
+        let path = args.dir.join(name);
+        write_mesh(&path, mesh)?;
+        files.push(path.display().to_string());
+    }
+    let summary = Summary {
+        vertices: clean.num_vertices(),
+        faces: clean.num_faces(),
+        sigma: args.sigma,
+        seed: args.seed,
+        e20_clean: mesh_energy(&clean, Energy::Tagc),
+        e20_noisy: report.energy_initial,
+        e20_denoised: report.energy_final,
+        mean_angle_noisy_deg: mean_angle_deg(&noisy, &clean),
+        mean_angle_denoised_deg: mean_angle_deg(&denoised, &clean),
+        steps: report.steps_taken,
+        stop_reason: report.stop_reason,
+        seconds: report.seconds,
+        files: files.clone(),
+    };
+    let path = args.dir.join("summary.json");
+    let json = serde_json::to_string_pretty(&summary)?;
+    write_atomically(&path, |w| w.write_all(json.as_bytes()))?;
+    files.push(path.display().to_string());
+    println!(
+        "E20 (total absolute Gaussian curvature): clean {:.3}, noisy {:.3}, denoised {:.3} (minimum 4π = {:.3})",
+        summary.e20_clean,
+        summary.e20_noisy,
+        summary.e20_denoised,
+        4.0 * std::f64::consts::PI
+    );
+    println!(
+        "mean face-normal angle to the clean part: noisy {:.2}°, denoised {:.2}° ({} steps, {:?}, {:.1} s)",
+        summary.mean_angle_noisy_deg,
+        summary.mean_angle_denoised_deg,
+        summary.steps,
+        summary.stop_reason,
+        summary.seconds
+    );
+    println!("wrote:");
+    for f in &files {
+        println!("  {f}");
+    }
+    Ok(())
 }

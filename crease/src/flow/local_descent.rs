@@ -108,6 +108,9 @@ fn faces_ok_local(x: &[DVec3], topo: &Topology, faces: &[[u32; 3]], v: usize, to
 /// Smallest trust factor before a vertex rests.
 const REST: f64 = 1e-4;
 
+/// Largest trust factor: a vertex that keeps succeeding may move this multiple of its proposal.
+const MAX_TRUST: f64 = 4.0;
+
 /// One sweep over all colours. `disp[v]` is the proposed displacement of `v` (zero for fixed
 /// vertices); `trust[v]` its trust factor, updated in place. Returns the number of vertices moved
 /// and the sum of the local energy changes.
@@ -181,7 +184,7 @@ pub(crate) fn sweep(
                     for (k, &s) in topo.ring(vi).iter().enumerate() {
                         star_e[s as usize] = es[1 + k];
                     }
-                    trust[vi] = (trust[vi] * 2.0).min(1.0);
+                    trust[vi] = (trust[vi] * 2.0).min(MAX_TRUST);
                     moved_flag[vi] = true;
                     moved += 1;
                     delta += de;
