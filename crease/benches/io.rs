@@ -9,8 +9,8 @@
 //! - `CREASE_IO_READ=<file> cargo bench -p crease --bench io` reads one file, prints its load
 //!   report and the time, and exits.
 
-use criterion::{criterion_group, Criterion};
 use crease::mesh::io::{read_mesh, write_mesh};
+use criterion::{criterion_group, Criterion};
 use std::path::Path;
 use std::time::Instant;
 

@@ -12,8 +12,14 @@ use std::path::Path;
 /// Shapes with arbitrary (noisy) coordinates, so that bit-exactness is really tested.
 fn test_shapes() -> Vec<(&'static str, Mesh)> {
     vec![
-        ("icosphere", shapes::add_normal_noise(&shapes::icosphere(2), 0.01, 1)),
-        ("torus", shapes::add_normal_noise(&shapes::torus(2.0, 0.6, 16, 9), 0.02, 2)),
+        (
+            "icosphere",
+            shapes::add_normal_noise(&shapes::icosphere(2), 0.01, 1),
+        ),
+        (
+            "torus",
+            shapes::add_normal_noise(&shapes::torus(2.0, 0.6, 16, 9), 0.02, 2),
+        ),
         ("cube", shapes::cube(2)),
         ("tetrahedron", shapes::tetrahedron()),
     ]
@@ -62,7 +68,11 @@ fn round_trip_exact_formats_through_files() {
         ("off", WriteOptions::default(), Encoding::Ascii),
         ("ply", WriteOptions::default(), Encoding::BinaryLittleEndian),
         ("PLY", ply(Encoding::Ascii), Encoding::Ascii),
-        ("ply", ply(Encoding::BinaryBigEndian), Encoding::BinaryBigEndian),
+        (
+            "ply",
+            ply(Encoding::BinaryBigEndian),
+            Encoding::BinaryBigEndian,
+        ),
     ];
     for (name, mesh) in test_shapes() {
         for (ext, options, encoding) in cases {
@@ -73,7 +83,11 @@ fn round_trip_exact_formats_through_files() {
             assert_same(&mesh, &back.mesh, &what);
             assert_eq!(back.report.encoding, encoding, "{what}");
             assert_eq!(back.report.vertices, mesh.num_vertices());
-            assert!(back.report.warnings().is_empty(), "{what}: {:?}", back.report);
+            assert!(
+                back.report.warnings().is_empty(),
+                "{what}: {:?}",
+                back.report
+            );
             // Written again, the bytes are identical (the writers are deterministic).
             assert_eq!(
                 bytes_of(&back.mesh, Format::from_path(&path).unwrap(), &options),
@@ -178,22 +192,32 @@ fn seamed_cube_obj() -> String {
 
 #[test]
 fn obj_positions_follow_v_lines_across_seams() {
-    let loaded = read_mesh_from_bytes(seamed_cube_obj().as_bytes(), Format::Obj, "cube.obj")
-        .unwrap();
+    let loaded =
+        read_mesh_from_bytes(seamed_cube_obj().as_bytes(), Format::Obj, "cube.obj").unwrap();
     let m = &loaded.mesh;
     assert_eq!(m.num_vertices(), 8);
     assert_eq!(m.num_faces(), 12);
     assert!(m.topology().is_closed_manifold());
     assert_eq!(m.topology().euler_characteristic, 2);
-    assert!((m.signed_volume() - 1.0).abs() < 1e-12, "{}", m.signed_volume());
+    assert!(
+        (m.signed_volume() - 1.0).abs() < 1e-12,
+        "{}",
+        m.signed_volume()
+    );
     assert_eq!(loaded.report.polygons_triangulated, 6);
     assert_eq!(loaded.report.boundary_edges, 0);
-    assert_eq!(loaded.report.warnings().len(), 1, "{:?}", loaded.report.warnings());
+    assert_eq!(
+        loaded.report.warnings().len(),
+        1,
+        "{:?}",
+        loaded.report.warnings()
+    );
 }
 
 #[test]
 fn obj_negative_indices_and_extra_vertex_values() {
-    let positive = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nv 0 0 1 1.0\nv 1 1 1 0.5 0.5 0.5\nf 4 5 1\n";
+    let positive =
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nv 0 0 1 1.0\nv 1 1 1 0.5 0.5 0.5\nf 4 5 1\n";
     let negative = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 0 0 1 1.0\nv 1 1 1 0.5 0.5 0.5\n\
                     f -2/-1/-1 -1 -5//2\n";
     let a = read_mesh_from_bytes(positive.as_bytes(), Format::Obj, "p.obj").unwrap();
@@ -207,7 +231,10 @@ fn obj_negative_indices_and_extra_vertex_values() {
 fn polygons_are_fan_triangulated_and_counted() {
     let s = "v 0 0 0\nv 1 0 0\nv 2 1 0\nv 1 2 0\nv 0 1 0\nf 1 2 3 4 5\nf 1 2 3\n";
     let m = read_mesh_from_bytes(s.as_bytes(), Format::Obj, "p.obj").unwrap();
-    assert_eq!(m.mesh.faces(), &[[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 1, 2]]);
+    assert_eq!(
+        m.mesh.faces(),
+        &[[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 1, 2]]
+    );
     assert_eq!(m.report.polygons_triangulated, 1);
     assert_eq!(m.report.duplicate_faces, 1);
     let off = "OFF\n5 2 0\n0 0 0\n1 0 0\n2 1 0\n1 2 0\n0 1 0\n5 0 1 2 3 4\n4 0 1 2 3\n";
@@ -233,8 +260,12 @@ fn defects_are_kept_and_reported() {
     assert!(r.non_manifold_edges > 0);
     assert!(r.non_manifold_vertices > 0);
     let w = r.warnings();
-    assert!(w.iter().any(|s| s.contains("degenerate") && s.contains("kept")));
-    assert!(w.iter().any(|s| s.contains("non-manifold") && s.contains("fixed")));
+    assert!(w
+        .iter()
+        .any(|s| s.contains("degenerate") && s.contains("kept")));
+    assert!(w
+        .iter()
+        .any(|s| s.contains("non-manifold") && s.contains("fixed")));
 }
 
 /// Asserts that `result` is an error matching `check`, whose message names the file and
@@ -320,7 +351,11 @@ fn malformed_numbers() {
         |e| matches!(e, IoError::MalformedNumber { .. }),
     );
     expect_err(
-        read_mesh_from_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3a\n", Format::Obj, "m.obj"),
+        read_mesh_from_bytes(
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3a\n",
+            Format::Obj,
+            "m.obj",
+        ),
         "m.obj",
         "line 4",
         |e| matches!(e, IoError::MalformedNumber { .. }),
@@ -364,13 +399,21 @@ fn face_indices_out_of_range() {
         .unwrap_err();
     assert!(e.to_string().contains("start at 1"), "{e}");
     expect_err(
-        read_mesh_from_bytes(b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", Format::Off, "r.off"),
+        read_mesh_from_bytes(
+            b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
+            Format::Off,
+            "r.off",
+        ),
         "r.off",
         "line 6",
         |e| matches!(e, IoError::IndexOutOfRange { index: 3, .. }),
     );
     // Binary PLY: an index past the vertex count, at the face's byte offset.
-    let mut ply = bytes_of(&shapes::tetrahedron(), Format::Ply, &WriteOptions::default());
+    let mut ply = bytes_of(
+        &shapes::tetrahedron(),
+        Format::Ply,
+        &WriteOptions::default(),
+    );
     let header = ply.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
     let face2 = header + 4 * 24 + 13;
     ply[face2 + 1..face2 + 5].copy_from_slice(&7u32.to_le_bytes());
@@ -393,7 +436,11 @@ fn non_finite_coordinates() {
             |e| matches!(e, IoError::NonFinite { vertex: 1, .. }),
         );
     }
-    let mut ply = bytes_of(&shapes::tetrahedron(), Format::Ply, &WriteOptions::default());
+    let mut ply = bytes_of(
+        &shapes::tetrahedron(),
+        Format::Ply,
+        &WriteOptions::default(),
+    );
     let header = ply.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
     let v2 = header + 2 * 24;
     ply[v2 + 8..v2 + 16].copy_from_slice(&f64::NAN.to_le_bytes());
@@ -403,7 +450,11 @@ fn non_finite_coordinates() {
         &format!("byte {v2}"),
         |e| matches!(e, IoError::NonFinite { vertex: 2, .. }),
     );
-    let mut stl = bytes_of(&shapes::tetrahedron(), Format::Stl, &WriteOptions::default());
+    let mut stl = bytes_of(
+        &shapes::tetrahedron(),
+        Format::Stl,
+        &WriteOptions::default(),
+    );
     let corner = 84 + 50 + 24;
     stl[corner..corner + 4].copy_from_slice(&f32::INFINITY.to_le_bytes());
     expect_err(
@@ -471,7 +522,11 @@ fn header_and_count_mismatches() {
         "line 9",
         |e| matches!(e, IoError::CountMismatch { .. }),
     );
-    let mut stl = bytes_of(&shapes::tetrahedron(), Format::Stl, &WriteOptions::default());
+    let mut stl = bytes_of(
+        &shapes::tetrahedron(),
+        Format::Stl,
+        &WriteOptions::default(),
+    );
     let len = stl.len();
     stl.extend_from_slice(&[1u8; 50]);
     expect_err(
@@ -510,7 +565,12 @@ fn failed_writes_leave_no_file() {
 fn read_any(bytes: &[u8], format: Format) -> bool {
     match read_mesh_from_bytes(bytes, format, "g.bin") {
         Ok(m) => {
-            assert!(m.mesh.faces().iter().flatten().all(|&v| (v as usize) < m.mesh.num_vertices()));
+            assert!(m
+                .mesh
+                .faces()
+                .iter()
+                .flatten()
+                .all(|&v| (v as usize) < m.mesh.num_vertices()));
             true
         }
         Err(e) => {
@@ -577,7 +637,10 @@ fn garbage_and_truncations_never_panic() {
     let huge = b"ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n\
                  property float x\nproperty float y\nproperty float z\nend_header\n\0\0\0";
     assert!(!read_any(huge, Format::Ply));
-    assert!(!read_any(b"OFF\n999999999999 999999999999 0\n0 0 0\n", Format::Off));
+    assert!(!read_any(
+        b"OFF\n999999999999 999999999999 0\n0 0 0\n",
+        Format::Off
+    ));
     let mut stl = vec![0u8; 80];
     stl.extend_from_slice(&u32::MAX.to_le_bytes());
     assert!(!read_any(&stl, Format::Stl));

@@ -73,10 +73,7 @@ pub fn write_atomically(
         source,
     };
     if path.is_dir() {
-        return Err(err(
-            "cannot write",
-            io::Error::new(io::ErrorKind::Other, "it is a folder"),
-        ));
+        return Err(err("cannot write", io::Error::other("it is a folder")));
     }
     let (file, tmp) = create_temp(path).map_err(|e| err("cannot create a file beside it", e))?;
     let mut guard = TempGuard {
@@ -125,13 +122,13 @@ mod tests {
         let p = dir.path().join("b.txt");
         let e = write_atomically(&p, |w| {
             w.write_all(b"partial")?;
-            Err(io::Error::new(io::ErrorKind::Other, "boom"))
+            Err(io::Error::other("boom"))
         })
         .unwrap_err();
         assert!(e.to_string().contains("b.txt"), "{e}");
         assert!(entries(dir.path()).is_empty());
         fs::write(&p, b"old").unwrap();
-        let _ = write_atomically(&p, |_| Err(io::Error::new(io::ErrorKind::Other, "boom")));
+        let _ = write_atomically(&p, |_| Err(io::Error::other("boom")));
         assert_eq!(fs::read(&p).unwrap(), b"old");
         assert_eq!(entries(dir.path()), vec!["b.txt"]);
     }

@@ -248,6 +248,9 @@ mod tests {
         assert!(parse_f64(b"nan").unwrap().is_nan());
         assert_eq!(parse_f64(b"1e400"), Some(f64::INFINITY));
         let tricky = 0.30000000000000004_f64;
-        assert_eq!(parse_f64(ryu::Buffer::new().format(tricky).as_bytes()), Some(tricky));
+        assert_eq!(
+            parse_f64(ryu::Buffer::new().format(tricky).as_bytes()),
+            Some(tricky)
+        );
     }
 }

@@ -17,6 +17,7 @@
 
 use crate::Mesh;
 use glam::DVec3;
+use rayon::prelude::*;
 use robust::{orient2d, Coord};
 
 /// The defect counts of a mesh (see the module docs for the definitions).
@@ -44,7 +45,10 @@ pub fn find_issues(mesh: &Mesh) -> MeshIssues {
 /// As [`find_issues`], on raw arrays (every index must be in range).
 pub(crate) fn count_issues(positions: &[DVec3], faces: &[[u32; 3]]) -> MeshIssues {
     let mut out = MeshIssues {
-        degenerate_faces: faces.iter().filter(|f| is_degenerate(positions, f)).count(),
+        degenerate_faces: faces
+            .par_iter()
+            .filter(|f| is_degenerate(positions, f))
+            .count(),
         duplicate_faces: count_duplicates(faces),
         ..MeshIssues::default()
     };
@@ -72,71 +76,150 @@ pub(crate) fn count_issues(positions: &[DVec3], faces: &[[u32; 3]]) -> MeshIssue
         }
     }
 
-    let mut targets: Vec<u32> = Vec::new();
-    let mut by_next: Vec<(u32, u32)> = Vec::new();
-    let mut visited: Vec<bool> = Vec::new();
-    for v in 0..nv {
-        let cs = &corners[offsets[v] as usize..offsets[v + 1] as usize];
-        if cs.is_empty() {
-            out.unreferenced_vertices += 1;
-            continue;
-        }
-        let vv = v as u32;
-        let mut bad = cs.iter().any(|&(n, p)| n == vv || p == vv);
-        // Edges {v, w}: every use appears in v's corners, as v→w (next == w) or w→v (prev == w).
-        targets.clear();
-        targets.extend(cs.iter().flat_map(|&(n, p)| [n, p]).filter(|&w| w != vv));
-        targets.sort_unstable();
-        targets.dedup();
-        for &w in &targets {
-            let out_uses = cs.iter().filter(|c| c.0 == w).count();
-            let in_uses = cs.iter().filter(|c| c.1 == w).count();
-            let total = out_uses + in_uses;
-            let edge_bad = total > 2 || (total == 2 && out_uses != 1);
-            bad |= edge_bad;
-            if w > vv {
-                if total == 1 {
-                    out.boundary_edges += 1;
-                } else if edge_bad {
-                    out.non_manifold_edges += 1;
-                }
-            }
-        }
-        if !bad && !single_fan(cs, &mut by_next, &mut visited) {
-            bad = true;
-        }
-        if bad {
-            out.non_manifold_vertices += 1;
-        }
-    }
+    // Vertices are independent: count them in parallel chunks and add the integer counts, which
+    // gives the same totals for any thread count.
+    let per_vertex = (0..nv)
+        .into_par_iter()
+        .with_min_len(4096)
+        .fold(VertexCounts::default, |mut acc, v| {
+            let cs = &corners[offsets[v] as usize..offsets[v + 1] as usize];
+            acc.add_vertex(v as u32, cs);
+            acc
+        })
+        .reduce(VertexCounts::default, |a, b| VertexCounts {
+            unreferenced: a.unreferenced + b.unreferenced,
+            boundary_edges: a.boundary_edges + b.boundary_edges,
+            non_manifold_edges: a.non_manifold_edges + b.non_manifold_edges,
+            non_manifold_vertices: a.non_manifold_vertices + b.non_manifold_vertices,
+            scratch: Vec::new(),
+        });
+    out.unreferenced_vertices = per_vertex.unreferenced;
+    out.boundary_edges = per_vertex.boundary_edges;
+    out.non_manifold_edges = per_vertex.non_manifold_edges;
+    out.non_manifold_vertices = per_vertex.non_manifold_vertices;
     out
 }
 
+/// Fans larger than this use sorted look-ups instead of linear scans.
+const SMALL_FAN: usize = 32;
+
+#[derive(Default)]
+struct VertexCounts {
+    unreferenced: usize,
+    boundary_edges: usize,
+    non_manifold_edges: usize,
+    non_manifold_vertices: usize,
+    scratch: Vec<u32>,
+}
+
+impl VertexCounts {
+    /// Counts vertex `v` with corners `cs`, and the edges from `v` to higher-numbered vertices.
+    fn add_vertex(&mut self, v: u32, cs: &[(u32, u32)]) {
+        if cs.is_empty() {
+            self.unreferenced += 1;
+            return;
+        }
+        let mut bad = cs.iter().any(|&(n, p)| n == v || p == v);
+        // Edges {v, w}: every use appears in v's corners, as v→w (next == w) or w→v (prev == w).
+        let small = cs.len() <= SMALL_FAN;
+        let (mut nexts, mut prevs) = (Vec::new(), Vec::new());
+        if !small {
+            nexts = cs.iter().map(|c| c.0).collect();
+            prevs = cs.iter().map(|c| c.1).collect();
+            nexts.sort_unstable();
+            prevs.sort_unstable();
+        }
+        let count_in = |sorted: &[u32], w: u32| {
+            sorted.partition_point(|&x| x <= w) - sorted.partition_point(|&x| x < w)
+        };
+        let targets = &mut self.scratch;
+        targets.clear();
+        targets.extend(cs.iter().flat_map(|&(n, p)| [n, p]).filter(|&w| w != v));
+        targets.sort_unstable();
+        targets.dedup();
+        let mut manifold_edges = true;
+        for &w in targets.iter() {
+            let (out_uses, in_uses) = if small {
+                (
+                    cs.iter().filter(|c| c.0 == w).count(),
+                    cs.iter().filter(|c| c.1 == w).count(),
+                )
+            } else {
+                (count_in(&nexts, w), count_in(&prevs, w))
+            };
+            let total = out_uses + in_uses;
+            let edge_bad = total > 2 || (total == 2 && out_uses != 1);
+            manifold_edges &= !edge_bad;
+            if w > v {
+                if total == 1 {
+                    self.boundary_edges += 1;
+                } else if edge_bad {
+                    self.non_manifold_edges += 1;
+                }
+            }
+        }
+        bad |= !manifold_edges;
+        if !bad && !single_fan(cs, !small) {
+            bad = true;
+        }
+        if bad {
+            self.non_manifold_vertices += 1;
+        }
+    }
+}
+
 /// Whether corners `(next, prev)` with consistently oriented manifold edges form one fan.
-fn single_fan(cs: &[(u32, u32)], by_next: &mut Vec<(u32, u32)>, visited: &mut Vec<bool>) -> bool {
+fn single_fan(cs: &[(u32, u32)], large: bool) -> bool {
     // With manifold edges, each neighbour is the `next` of at most one corner and the `prev` of
     // at most one corner, so the successor relation (c → the corner whose next is c's prev)
     // splits the corners into disjoint paths and cycles: one fan iff one piece.
-    by_next.clear();
-    by_next.extend(cs.iter().enumerate().map(|(i, c)| (c.0, i as u32)));
-    by_next.sort_unstable();
+    let mut by_next: Vec<(u32, u32)> = Vec::new();
+    if large {
+        by_next = cs
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c.0, i as u32))
+            .collect();
+        by_next.sort_unstable();
+    }
     let find = |x: u32| -> Option<usize> {
-        by_next
-            .binary_search_by_key(&x, |e| e.0)
-            .ok()
-            .map(|i| by_next[i].1 as usize)
+        if large {
+            by_next
+                .binary_search_by_key(&x, |e| e.0)
+                .ok()
+                .map(|i| by_next[i].1 as usize)
+        } else {
+            cs.iter().position(|c| c.0 == x)
+        }
     };
-    let has_pred = |x: u32| cs.iter().any(|c| c.1 == x);
-    let start = cs.iter().position(|c| !has_pred(c.0)).unwrap_or(0);
-    visited.clear();
-    visited.resize(cs.len(), false);
+    // An open fan starts at the corner whose `next` is no corner's `prev`.
+    let start = if large {
+        let mut prevs: Vec<u32> = cs.iter().map(|c| c.1).collect();
+        prevs.sort_unstable();
+        cs.iter().position(|c| prevs.binary_search(&c.0).is_err())
+    } else {
+        cs.iter().position(|c| !cs.iter().any(|d| d.1 == c.0))
+    }
+    .unwrap_or(0);
+    // Visited corners: a bit mask for small fans, a vector for large ones.
+    let mut mask: u64 = 0;
+    let mut visited: Vec<bool> = if large {
+        vec![false; cs.len()]
+    } else {
+        Vec::new()
+    };
+    let mut seen = |i: usize| -> bool {
+        if large {
+            std::mem::replace(&mut visited[i], true)
+        } else {
+            let was = mask & (1 << i) != 0;
+            mask |= 1 << i;
+            was
+        }
+    };
     let mut cur = start;
     let mut count = 0;
-    loop {
-        if visited[cur] {
-            break;
-        }
-        visited[cur] = true;
+    while !seen(cur) {
         count += 1;
         match find(cs[cur].1) {
             Some(next) => cur = next,
@@ -157,10 +240,7 @@ fn is_degenerate(positions: &[DVec3], f: &[u32; 3]) -> bool {
         positions[b as usize],
         positions[c as usize],
     );
-    let proj = |p: DVec3, i: usize, j: usize| Coord {
-        x: p[i],
-        y: p[j],
-    };
+    let proj = |p: DVec3, i: usize, j: usize| Coord { x: p[i], y: p[j] };
     [(0, 1), (1, 2), (2, 0)]
         .iter()
         .all(|&(i, j)| orient2d(proj(pa, i, j), proj(pb, i, j), proj(pc, i, j)) == 0.0)
@@ -169,14 +249,14 @@ fn is_degenerate(positions: &[DVec3], f: &[u32; 3]) -> bool {
 /// Number of faces whose sorted index triple equals that of an earlier face.
 fn count_duplicates(faces: &[[u32; 3]]) -> usize {
     let mut keys: Vec<[u32; 3]> = faces
-        .iter()
+        .par_iter()
         .map(|f| {
             let mut k = *f;
             k.sort_unstable();
             k
         })
         .collect();
-    keys.sort_unstable();
+    keys.par_sort_unstable();
     keys.windows(2).filter(|w| w[0] == w[1]).count()
 }
 
@@ -258,6 +338,45 @@ mod tests {
         assert_eq!(find_issues(&m).boundary_edges, 7);
     }
 
+    /// A bipyramid over an `n`-gon: two apexes with `n` faces each (closed surface).
+    fn bipyramid(n: usize) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+        let mut p = vec![[0.0, 0.0, 1.0], [0.0, 0.0, -1.0]];
+        let mut f = Vec::new();
+        for i in 0..n {
+            let a = std::f64::consts::TAU * i as f64 / n as f64;
+            p.push([a.cos(), a.sin(), 0.0]);
+            let (u, w) = (2 + i as u32, 2 + ((i + 1) % n) as u32);
+            f.push([0, u, w]);
+            f.push([1, w, u]);
+        }
+        (p, f)
+    }
+
+    #[test]
+    fn large_fans_agree_with_topology() {
+        for n in [5, 31, 32, 33, 100] {
+            let (p, f) = bipyramid(n);
+            let m = mesh(&p, &f);
+            assert_eq!(find_issues(&m), MeshIssues::default(), "n = {n}");
+            // Open it (drop one face at each apex), then pinch it (a bow-tie at apex 0).
+            let open: Vec<[u32; 3]> = f[2..].to_vec();
+            let m = mesh(&p, &open);
+            assert_eq!(lean(&m), from_topology(&m), "open, n = {n}");
+            assert_eq!(find_issues(&m).boundary_edges, 4);
+            let pinched: Vec<[u32; 3]> = f
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != 0 && *i != 2 * (n / 2))
+                .map(|(_, f)| *f)
+                .collect();
+            let m = mesh(&p, &pinched);
+            assert_eq!(lean(&m), from_topology(&m), "pinched, n = {n}");
+            assert_eq!(find_issues(&m).non_manifold_vertices, 1, "pinched, n = {n}");
+        }
+        let cone = shapes::cone_patch(64, 0.5);
+        assert_eq!(lean(&cone), from_topology(&cone));
+    }
+
     #[test]
     fn degenerate_and_duplicate_faces() {
         let p = [
@@ -268,7 +387,14 @@ mod tests {
             [0.0, 1e-300, 0.0],
         ];
         // collinear (0,1,2); tiny but not collinear (0,1,4); repeated index (0,0,3); duplicates
-        let faces = [[0, 1, 2], [0, 1, 4], [0, 0, 3], [0, 1, 3], [3, 0, 1], [1, 0, 3]];
+        let faces = [
+            [0, 1, 2],
+            [0, 1, 4],
+            [0, 0, 3],
+            [0, 1, 3],
+            [3, 0, 1],
+            [1, 0, 3],
+        ];
         let i = count_issues(
             &p.iter().map(|a| DVec3::from_array(*a)).collect::<Vec<_>>(),
             &faces,

@@ -156,13 +156,21 @@ impl LoadReport {
             w.push(format!(
                 "{} with more than 3 vertices {} split into triangles (fan triangulation)",
                 plural(self.polygons_triangulated, "polygon", "polygons"),
-                if self.polygons_triangulated == 1 { "was" } else { "were" },
+                if self.polygons_triangulated == 1 {
+                    "was"
+                } else {
+                    "were"
+                },
             ));
         }
         if self.welded_vertices > 0 {
             w.push(format!(
                 "{} merged into coincident earlier vertices (STL stores no shared vertices)",
-                plural(self.welded_vertices, "triangle corner was", "triangle corners were"),
+                plural(
+                    self.welded_vertices,
+                    "triangle corner was",
+                    "triangle corners were"
+                ),
             ));
         }
         if self.degenerate_faces > 0 {
@@ -193,7 +201,11 @@ impl LoadReport {
             w.push(format!(
                 "{} (more than two faces, or faces of opposite orientation) kept as they are; \
                  the denoiser holds their vertices fixed",
-                plural(self.non_manifold_edges, "non-manifold edge", "non-manifold edges"),
+                plural(
+                    self.non_manifold_edges,
+                    "non-manifold edge",
+                    "non-manifold edges"
+                ),
             ));
         }
         if self.non_manifold_vertices > 0 {
@@ -275,7 +287,7 @@ pub fn read_mesh(path: &Path) -> Result<LoadedMesh, IoError> {
         return Err(IoError::Io {
             file: name,
             action: "cannot read",
-            source: std::io::Error::new(std::io::ErrorKind::Other, "it is a folder"),
+            source: std::io::Error::other("it is a folder"),
         });
     }
     read_mesh_from_reader(file, Some(meta.len()), format, &name)
@@ -456,11 +468,22 @@ mod tests {
     #[test]
     fn coords_read_back_exactly() {
         let mut buf = ryu::Buffer::new();
-        for x in [0.1, -0.0, 1e-310, 1.0 / 3.0, 1e300, f64::MAX, f64::MIN_POSITIVE] {
+        for x in [
+            0.1,
+            -0.0,
+            1e-310,
+            1.0 / 3.0,
+            1e300,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ] {
             let mut v = Vec::new();
             push_coords(&mut v, &mut buf, DVec3::new(x, -x, 2.0 * x));
             let s = String::from_utf8(v).unwrap();
-            let back: Vec<f64> = s.split(' ').map(|t| input::parse_f64(t.as_bytes()).unwrap()).collect();
+            let back: Vec<f64> = s
+                .split(' ')
+                .map(|t| input::parse_f64(t.as_bytes()).unwrap())
+                .collect();
             assert_eq!(back.len(), 3);
             assert_eq!(back[0].to_bits(), x.to_bits(), "{s}");
             assert_eq!(back[1].to_bits(), (-x).to_bits(), "{s}");
@@ -470,7 +493,10 @@ mod tests {
 
     #[test]
     fn extensions_any_case() {
-        assert_eq!(Format::from_path(Path::new("a/B.OBJ")).unwrap(), Format::Obj);
+        assert_eq!(
+            Format::from_path(Path::new("a/B.OBJ")).unwrap(),
+            Format::Obj
+        );
         assert_eq!(Format::from_path(Path::new("x.Ply")).unwrap(), Format::Ply);
         let e = Format::from_path(Path::new("x.3ds")).unwrap_err();
         assert!(matches!(e, IoError::UnknownExtension { .. }));
@@ -505,7 +531,10 @@ mod tests {
         r.welded_vertices = 8;
         let w = r.warnings();
         assert_eq!(w.len(), 8);
-        for (s, n) in w.iter().zip(["1 polygon ", "8 ", "2 ", "3 ", "4 ", "5 ", "6 ", "7 "]) {
+        for (s, n) in w
+            .iter()
+            .zip(["1 polygon ", "8 ", "2 ", "3 ", "4 ", "5 ", "6 ", "7 "])
+        {
             assert!(s.starts_with(n), "{s}");
         }
         assert!(w[0].contains("was split"));

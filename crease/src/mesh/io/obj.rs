@@ -142,7 +142,10 @@ mod tests {
     #[test]
     fn forward_reference_out_of_range_names_its_line() {
         let e = read_str("v 0 0 0\nf 1 2 9\nv 1 0 0\nv 0 1 0\n").unwrap_err();
-        assert!(matches!(e, IoError::IndexOutOfRange { index: 9, .. }), "{e}");
+        assert!(
+            matches!(e, IoError::IndexOutOfRange { index: 9, .. }),
+            "{e}"
+        );
         assert!(e.to_string().contains("line 2"), "{e}");
         // A forward reference that exists by the end is accepted.
         let m = read_str("v 0 0 0\nf 1 2 3\nv 1 0 0\nv 0 1 0\n").unwrap();

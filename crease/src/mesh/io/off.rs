@@ -66,7 +66,10 @@ pub(super) fn read<R: Read>(
         header.push(glued.to_vec());
     }
     header.extend(t.map(<[u8]>::to_vec));
-    if header.first().is_some_and(|h| h.eq_ignore_ascii_case(b"binary")) {
+    if header
+        .first()
+        .is_some_and(|h| h.eq_ignore_ascii_case(b"binary"))
+    {
         return Err(ctx.syntax(at, "binary OFF files are not supported"));
     }
     let mut counts_at = at;
@@ -209,7 +212,10 @@ mod tests {
         let e = read_str("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n").unwrap_err();
         assert!(matches!(e, IoError::CountMismatch { .. }), "{e}");
         let e = read_str("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n").unwrap_err();
-        assert!(matches!(e, IoError::IndexOutOfRange { index: 3, .. }), "{e}");
+        assert!(
+            matches!(e, IoError::IndexOutOfRange { index: 3, .. }),
+            "{e}"
+        );
         let e = read_str("OFF\nx 1 0\n").unwrap_err();
         assert!(matches!(e, IoError::MalformedNumber { .. }), "{e}");
         let e = read_str("4OFF\n1 0 0\n").unwrap_err();

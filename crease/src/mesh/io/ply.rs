@@ -225,14 +225,18 @@ fn read_header<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Header, IoErr
                     if ct.is_float() {
                         return Err(ctx.syntax(at, "a list's count type must be an integer type"));
                     }
-                    let name = t.get(4).ok_or_else(|| ctx.syntax(at, "a property needs a name"))?;
+                    let name = t
+                        .get(4)
+                        .ok_or_else(|| ctx.syntax(at, "a property needs a name"))?;
                     Property {
                         name: name.to_vec(),
                         kind: Kind::List(ct, it),
                     }
                 } else {
                     let s = ty(1)?;
-                    let name = t.get(2).ok_or_else(|| ctx.syntax(at, "a property needs a name"))?;
+                    let name = t
+                        .get(2)
+                        .ok_or_else(|| ctx.syntax(at, "a property needs a name"))?;
                     Property {
                         name: name.to_vec(),
                         kind: Kind::Scalar(s),
@@ -241,10 +245,7 @@ fn read_header<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Header, IoErr
                 el.props.push(prop);
             }
             Some(other) => {
-                return Err(ctx.syntax(
-                    at,
-                    format!("unknown PLY header keyword '{}'", quote(other)),
-                ))
+                return Err(ctx.syntax(at, format!("unknown PLY header keyword '{}'", quote(other))))
             }
         }
     }
@@ -254,10 +255,7 @@ fn read_header<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Header, IoErr
             "the header has no 'format' line",
         )
     })?;
-    Ok(Header {
-        encoding,
-        elements,
-    })
+    Ok(Header { encoding, elements })
 }
 
 fn role(el: &Element, ctx: &Ctx, at: Location) -> Result<Role, IoError> {
@@ -290,7 +288,11 @@ fn role(el: &Element, ctx: &Ctx, at: Location) -> Result<Role, IoError> {
                 .filter(|&i| matches!(el.props[i].kind, Kind::List(..)))
                 .collect();
             let i = named
-                .or(if lists.len() == 1 { Some(lists[0]) } else { None })
+                .or(if lists.len() == 1 {
+                    Some(lists[0])
+                } else {
+                    None
+                })
                 .ok_or_else(|| {
                     ctx.syntax(at, "the face element has no 'vertex_indices' list property")
                 })?;
@@ -510,9 +512,10 @@ fn read_binary<R: Read>(
                                     return Err(ctx.too_small(Location::Byte(start), n as usize));
                                 }
                                 let at_items = input.offset();
-                                let bytes = (n as usize).checked_mul(it.size()).ok_or_else(
-                                    || ctx.truncated(Location::Byte(at_items), what(el, i)),
-                                )?;
+                                let bytes =
+                                    (n as usize).checked_mul(it.size()).ok_or_else(|| {
+                                        ctx.truncated(Location::Byte(at_items), what(el, i))
+                                    })?;
                                 let items = input.take(bytes).map_err(io)?.ok_or_else(|| {
                                     ctx.truncated(Location::Byte(at_items), what(el, i))
                                 })?;
@@ -700,7 +703,11 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, encoding: Encoding) -> std::
             }
             _ => {
                 for c in p.to_array() {
-                    buf.extend_from_slice(&if big { c.to_be_bytes() } else { c.to_le_bytes() });
+                    buf.extend_from_slice(&if big {
+                        c.to_be_bytes()
+                    } else {
+                        c.to_le_bytes()
+                    });
                 }
             }
         }
@@ -719,7 +726,11 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, encoding: Encoding) -> std::
             _ => {
                 buf.push(3);
                 for &v in f {
-                    buf.extend_from_slice(&if big { v.to_be_bytes() } else { v.to_le_bytes() });
+                    buf.extend_from_slice(&if big {
+                        v.to_be_bytes()
+                    } else {
+                        v.to_le_bytes()
+                    });
                 }
             }
         }
@@ -756,11 +767,40 @@ mod tests {
             "property uchar flags\nproperty list ushort short vertex_indices\nproperty float q\n",
             "element edge 1\nproperty int vertex1\nproperty list uchar int more\n",
         );
-        let pts = [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.5]];
-        let f32b = |x: f32| if big { x.to_be_bytes() } else { x.to_le_bytes() };
-        let i16b = |x: i16| if big { x.to_be_bytes() } else { x.to_le_bytes() };
-        let u16b = |x: u16| if big { x.to_be_bytes() } else { x.to_le_bytes() };
-        let i32b = |x: i32| if big { x.to_be_bytes() } else { x.to_le_bytes() };
+        let pts = [
+            [0.0f32, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.5],
+        ];
+        let f32b = |x: f32| {
+            if big {
+                x.to_be_bytes()
+            } else {
+                x.to_le_bytes()
+            }
+        };
+        let i16b = |x: i16| {
+            if big {
+                x.to_be_bytes()
+            } else {
+                x.to_le_bytes()
+            }
+        };
+        let u16b = |x: u16| {
+            if big {
+                x.to_be_bytes()
+            } else {
+                x.to_le_bytes()
+            }
+        };
+        let i32b = |x: i32| {
+            if big {
+                x.to_be_bytes()
+            } else {
+                x.to_le_bytes()
+            }
+        };
         for p in pts {
             b.push(200);
             for c in p {
@@ -815,7 +855,10 @@ mod tests {
         more.extend_from_slice(b"\x01\x02");
         let e = read_mesh_from_bytes(&more, Format::Ply, "t.ply").unwrap_err();
         assert!(matches!(e, IoError::CountMismatch { .. }), "{e}");
-        assert!(e.to_string().contains(&format!("byte {}", full.len())), "{e}");
+        assert!(
+            e.to_string().contains(&format!("byte {}", full.len())),
+            "{e}"
+        );
     }
 
     #[test]
@@ -826,9 +869,7 @@ mod tests {
             "property list uchar int vertex_index\nproperty uchar flag\n",
             "element material 1\nproperty float shine\n",
         );
-        b.extend_from_slice(
-            b"0 0 0 1\n1 0 0 2\n1 1 0 3\n0 1 0 4\n4 0 1 2 3 9\n3 0 2\n 3 1\n0.5\n",
-        );
+        b.extend_from_slice(b"0 0 0 1\n1 0 0 2\n1 1 0 3\n0 1 0 4\n4 0 1 2 3 9\n3 0 2\n 3 1\n0.5\n");
         let m = read_mesh_from_bytes(&b, Format::Ply, "t.ply").unwrap();
         assert_eq!(m.mesh.faces(), &[[0, 1, 2], [0, 2, 3], [0, 2, 3]]);
         assert_eq!(m.report.polygons_triangulated, 1);
@@ -838,10 +879,19 @@ mod tests {
     #[test]
     fn header_errors() {
         let cases: [(&[u8], &str); 6] = [
-            (b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n", "'y'"),
+            (
+                b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n",
+                "'y'",
+            ),
             (b"ply\nformat ebcdic 1.0\nend_header\n", "ebcdic"),
-            (b"ply\nformat ascii 1.0\nproperty float x\nend_header\n", "before any element"),
-            (b"ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\n", "quad"),
+            (
+                b"ply\nformat ascii 1.0\nproperty float x\nend_header\n",
+                "before any element",
+            ),
+            (
+                b"ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\n",
+                "quad",
+            ),
             (b"ply\nformat ascii 1.0\nelement vertex 1\n", "end_header"),
             (b"plx\n", "not a PLY"),
         ];

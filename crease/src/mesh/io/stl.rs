@@ -230,9 +230,7 @@ fn read_ascii<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, IoErro
         State::Outside if seen_solid => {}
         State::Outside => return Err(ctx.syntax(end, "no 'solid' in the file")),
         State::InSolid => return Err(ctx.truncated(end, "the solid (no 'endsolid' line)")),
-        _ => {
-            return Err(ctx.truncated(end, format!("the facet starting at line {facet_line}")))
-        }
+        _ => return Err(ctx.truncated(end, format!("the facet starting at line {facet_line}"))),
     }
     Ok(welder.finish(faces, Encoding::Ascii, polygons))
 }
@@ -321,7 +319,10 @@ mod tests {
         )
         .unwrap_err();
         assert!(matches!(e, IoError::Truncated { .. }), "{e}");
-        assert!(e.to_string().contains("line 5") && e.to_string().contains("line 2"), "{e}");
+        assert!(
+            e.to_string().contains("line 5") && e.to_string().contains("line 2"),
+            "{e}"
+        );
         let e = read_mesh_from_bytes(
             b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nendloop\n",
             Format::Stl,
