@@ -15,3 +15,25 @@ pub fn load_mesh(path: &Path) -> anyhow::Result<crease::Mesh> {
     }
     Ok(loaded.mesh)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn loads_open_mesh_and_names_file_in_errors() {
+        let dir = std::env::temp_dir().join(format!("crease-load-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let ok = dir.join("open.obj");
+        std::fs::write(&ok, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+        let mesh = load_mesh(&ok).unwrap();
+        assert_eq!(mesh.num_faces(), 1);
+        let bad = dir.join("bad.obj");
+        std::fs::write(&bad, "v 0 0 0\nf 1 2 3\n").unwrap();
+        let e = format!("{:#}", load_mesh(&bad).unwrap_err());
+        assert!(e.contains("bad.obj") && e.contains("line 2"), "{e}");
+        let e = format!("{:#}", load_mesh(&dir.join("none.ply")).unwrap_err());
+        assert!(e.contains("none.ply"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -641,6 +641,17 @@ fn garbage_and_truncations_never_panic() {
         b"OFF\n999999999999 999999999999 0\n0 0 0\n",
         Format::Off
     ));
+    let mut list = b"ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\n\
+                     property float y\nproperty float z\nelement face 1\n\
+                     property list uint uint vertex_indices\nend_header\n"
+        .to_vec();
+    list.extend_from_slice(&[0u8; 36]);
+    list.extend_from_slice(&u32::MAX.to_be_bytes());
+    list.extend_from_slice(&[0u8; 12]);
+    assert!(matches!(
+        read_mesh_from_bytes(&list, Format::Ply, "l.ply"),
+        Err(IoError::Truncated { .. })
+    ));
     let mut stl = vec![0u8; 80];
     stl.extend_from_slice(&u32::MAX.to_le_bytes());
     assert!(!read_any(&stl, Format::Stl));

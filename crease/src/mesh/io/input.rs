@@ -118,10 +118,9 @@ impl<R: Read> Input<R> {
 
     /// The next `n` bytes; `None` (consuming nothing) when fewer remain.
     pub fn take(&mut self, n: usize) -> io::Result<Option<&[u8]>> {
+        // The buffer grows only as data arrives (refill doubles a full buffer), so a length
+        // announced by a corrupt file cannot make us allocate more than the file holds.
         while self.end - self.start < n {
-            if self.buf.len() < n {
-                self.buf.resize(n.next_power_of_two(), 0);
-            }
             if !self.refill()? {
                 return Ok(None);
             }
