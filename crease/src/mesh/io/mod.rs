@@ -24,6 +24,19 @@
 //!
 //! Files are read in chunks, not whole: memory is about the mesh's own size plus a corner list
 //! used to count the defects.
+//!
+//! # Example
+//! ```no_run
+//! use crease::mesh::io::{read_mesh, write_mesh};
+//! use std::path::Path;
+//!
+//! let loaded = read_mesh(Path::new("scan.obj"))?;
+//! for warning in loaded.report.warnings() {
+//!     eprintln!("scan.obj: {warning}");
+//! }
+//! write_mesh(Path::new("scan.ply"), &loaded.mesh)?; // binary little-endian PLY
+//! # Ok::<(), crease::mesh::io::IoError>(())
+//! ```
 
 mod atomic;
 mod error;

@@ -842,6 +842,74 @@ mod tests {
         }
     }
 
+    /// Encodes `v` as PLY type `t` (integers truncated to the type's width by the caller).
+    fn encode(t: &str, v: f64, big: bool) -> Vec<u8> {
+        macro_rules! e {
+            ($x:expr) => {
+                if big {
+                    $x.to_be_bytes().to_vec()
+                } else {
+                    $x.to_le_bytes().to_vec()
+                }
+            };
+        }
+        match t {
+            "char" | "int8" => e!(v as i8),
+            "uchar" | "uint8" => e!(v as u8),
+            "short" | "int16" => e!(v as i16),
+            "ushort" | "uint16" => e!(v as u16),
+            "int" | "int32" => e!(v as i32),
+            "uint" | "uint32" => e!(v as u32),
+            "float" | "float32" => e!(v as f32),
+            _ => e!(v),
+        }
+    }
+
+    #[test]
+    fn every_coordinate_count_and_index_type() {
+        let tet = crate::shapes::tetrahedron();
+        let ints = [
+            "char", "uchar", "short", "ushort", "int", "uint", "int8", "uint32",
+        ];
+        for big in [false, true] {
+            for coord in ["float", "double", "short", "float32", "float64"] {
+                for count in ints {
+                    for index in ints {
+                        let fmt = if big {
+                            "binary_big_endian"
+                        } else {
+                            "binary_little_endian"
+                        };
+                        let mut b = format!(
+                            "ply\nformat {fmt} 1.0\nelement vertex 4\nproperty {coord} x\n\
+                             property {coord} y\nproperty {coord} z\nelement face 4\n\
+                             property list {count} {index} vertex_indices\nend_header\n"
+                        )
+                        .into_bytes();
+                        // Integer-valued coordinates, so that every coordinate type holds them.
+                        let pts: Vec<DVec3> =
+                            tet.positions().iter().map(|p| (*p * 4.0).round()).collect();
+                        for p in &pts {
+                            for c in p.to_array() {
+                                b.extend(encode(coord, c, big));
+                            }
+                        }
+                        for f in tet.faces() {
+                            b.extend(encode(count, 3.0, big));
+                            for &v in f {
+                                b.extend(encode(index, f64::from(v), big));
+                            }
+                        }
+                        let what = format!("{fmt} {coord} {count} {index}");
+                        let m = read_mesh_from_bytes(&b, Format::Ply, "t.ply").expect(&what);
+                        assert_eq!(m.mesh.positions(), &pts[..], "{what}");
+                        assert_eq!(m.mesh.faces(), tet.faces(), "{what}");
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn binary_truncated_and_trailing() {
         let full = odd_binary(false);
