@@ -155,10 +155,34 @@ impl<R: Read> Input<R> {
     }
 }
 
-/// Whitespace-separated tokens of a line (space, tab, `\r`, vertical tab, form feed).
-pub(crate) fn tokens(line: &[u8]) -> impl Iterator<Item = &[u8]> {
-    line.split(|b| matches!(b, b' ' | b'\t' | b'\r' | 0x0b | 0x0c))
-        .filter(|t| !t.is_empty())
+/// Whether `b` separates tokens (space, tab, `\r`, vertical tab, form feed).
+#[inline]
+fn is_space(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\r' | 0x0b | 0x0c)
+}
+
+/// Whitespace-separated tokens of a line.
+pub(crate) struct Tokens<'a> {
+    rest: &'a [u8],
+}
+
+impl<'a> Iterator for Tokens<'a> {
+    type Item = &'a [u8];
+
+    #[inline]
+    fn next(&mut self) -> Option<&'a [u8]> {
+        let start = self.rest.iter().position(|&b| !is_space(b))?;
+        let rest = &self.rest[start..];
+        let len = rest.iter().position(|&b| is_space(b)).unwrap_or(rest.len());
+        let (token, after) = rest.split_at(len);
+        self.rest = after;
+        Some(token)
+    }
+}
+
+/// The whitespace-separated tokens of `line`.
+pub(crate) fn tokens(line: &[u8]) -> Tokens<'_> {
+    Tokens { rest: line }
 }
 
 /// Parses a decimal float exactly (correctly rounded). Accepts `nan`/`inf` so that the caller

@@ -248,12 +248,14 @@ fn is_degenerate(positions: &[DVec3], f: &[u32; 3]) -> bool {
 
 /// Number of faces whose sorted index triple equals that of an earlier face.
 fn count_duplicates(faces: &[[u32; 3]]) -> usize {
-    let mut keys: Vec<[u32; 3]> = faces
+    // Sorted triples packed into one integer each: integer sorting is much faster than
+    // lexicographic array comparison.
+    let mut keys: Vec<u128> = faces
         .par_iter()
         .map(|f| {
             let mut k = *f;
             k.sort_unstable();
-            k
+            (u128::from(k[0]) << 64) | (u128::from(k[1]) << 32) | u128::from(k[2])
         })
         .collect();
     keys.par_sort_unstable();

@@ -44,7 +44,7 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
                 poly.clear();
                 let n = positions.len() as i64;
                 for tok in t {
-                    let idx_tok = tok.split(|&b| b == b'/').next().unwrap_or(tok);
+                    let idx_tok = &tok[..memchr::memchr(b'/', tok).unwrap_or(tok.len())];
                     let idx =
                         parse_i64(idx_tok).ok_or_else(|| ctx.number(at, tok, "a vertex index"))?;
                     let zero_based = if idx > 0 {
