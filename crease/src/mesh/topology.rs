@@ -123,6 +123,9 @@ impl Topology {
         for f in faces {
             for k in 0..3 {
                 let (a, b) = (f[k], f[(k + 1) % 3]);
+                if a == b {
+                    continue; // a repeated index is no edge
+                }
                 let e = edge_id(a, b);
                 ef_offsets[e + 1] += 1;
                 if a < b {
@@ -137,6 +140,9 @@ impl Topology {
         let mut edge_faces = vec![0u32; ef_offsets[ne] as usize];
         for (fi, f) in faces.iter().enumerate() {
             for k in 0..3 {
+                if f[k] == f[(k + 1) % 3] {
+                    continue;
+                }
                 let e = edge_id(f[k], f[(k + 1) % 3]);
                 edge_faces[fill[e] as usize] = fi as u32;
                 fill[e] += 1;
@@ -176,11 +182,13 @@ impl Topology {
             for &fi in &vertex_faces[lo..hi] {
                 let f = faces[fi as usize];
                 let k = f.iter().position(|&x| x as usize == v).expect("face has v");
-                if f[(k + 1) % 3] as usize == v || f[(k + 2) % 3] as usize == v {
-                    bad = true; // degenerate index triple
-                }
                 corners.push((f[(k + 1) % 3], f[(k + 2) % 3], fi));
-                if edge_bad[edge_id(v as u32, f[(k + 1) % 3])]
+                if f[(k + 1) % 3] as usize == v
+                    || f[(k + 2) % 3] as usize == v
+                    || f[(k + 1) % 3] == f[(k + 2) % 3]
+                {
+                    bad = true; // degenerate index triple
+                } else if edge_bad[edge_id(v as u32, f[(k + 1) % 3])]
                     || edge_bad[edge_id(v as u32, f[(k + 2) % 3])]
                 {
                     bad = true;
@@ -441,6 +449,16 @@ mod tests {
         assert_eq!(t.non_manifold_edges.len(), 1);
         assert_eq!(t.kind[0], VertexKind::NonManifold);
         assert_eq!(t.kind[1], VertexKind::NonManifold);
+    }
+
+    #[test]
+    fn repeated_indices_do_not_panic() {
+        // regression: a face [0, 0, 1] made the edge lookup fail
+        let faces = vec![[0, 0, 1], [0, 1, 2], [1, 1, 1]];
+        let t = Topology::build(3, &faces);
+        assert_eq!(t.kind[0], VertexKind::NonManifold);
+        assert_eq!(t.kind[1], VertexKind::NonManifold);
+        assert!(t.edges.iter().all(|e| e[0] < e[1]));
     }
 
     #[test]
