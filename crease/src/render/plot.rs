@@ -16,7 +16,6 @@
 use super::image::{write_atomic, Image};
 use super::text::FONT_BYTES;
 use super::RenderError;
-use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
@@ -201,37 +200,35 @@ impl LinePlot {
         (x0, x1, y0, y1)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, plotters::coord::Shift>) -> Result<(), String> {
-        register();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let (x0, x1, y0, y1) = self.ranges();
-        if self.log_y {
-            self.draw_chart(&root, x0..x1, (y0..y1).log_scale())?;
-        } else {
-            self.draw_chart(&root, x0..x1, y0..y1)?;
-        }
-        root.present().map_err(|e| e.to_string())
-    }
-
-    fn draw_chart<DB, Y>(
+    /// Draws the plot on `root`, whose size is `scale` times the plot's (for supersampling).
+    fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, plotters::coord::Shift>,
-        x: std::ops::Range<f64>,
-        y: Y,
-    ) -> Result<(), String>
-    where
-        DB: DrawingBackend,
-        Y: AsRangedCoord<Value = f64>,
-        Y::CoordDescType: ValueFormatter<f64>,
-    {
+        root: DrawingArea<DB, plotters::coord::Shift>,
+        scale: u32,
+    ) -> Result<(), String> {
+        register();
         let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-        let text = self.height.clamp(200, 2000) as f64 / 30.0;
-        let mut chart = ChartBuilder::on(root)
+        root.fill(&WHITE).map_err(err)?;
+        let (x0, x1, y0, y1) = self.ranges();
+        // A log axis is drawn as a linear axis of log10(y), labelled with the values of y.
+        let ty = |y: f64| if self.log_y { y.log10() } else { y };
+        let k = scale as f64;
+        let text = self.height.clamp(200, 2000) as f64 / 30.0 * k;
+        let log_y = self.log_y;
+        let y_fmt = move |v: &f64| {
+            if log_y {
+                super::colormap::format_value(10f64.powf(*v))
+            } else {
+                super::colormap::format_value(*v)
+            }
+        };
+        let x_fmt = |v: &f64| super::colormap::format_value(*v);
+        let mut chart = ChartBuilder::on(&root)
             .caption(&self.title, (FAMILY, text * 1.3))
             .margin(text * 0.8)
             .x_label_area_size(text * 3.0)
             .y_label_area_size(text * 5.0)
-            .build_cartesian_2d(x, y)
+            .build_cartesian_2d(x0..x1, ty(y0)..ty(y1))
             .map_err(err)?;
         chart
             .configure_mesh()
@@ -239,14 +236,24 @@ impl LinePlot {
             .y_desc(self.y_label.as_str())
             .label_style((FAMILY, text * 0.9))
             .axis_desc_style((FAMILY, text))
-            .light_line_style(RGBColor(235, 235, 235))
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&y_fmt)
+            .bold_line_style(RGBColor(215, 215, 215).stroke_width(scale))
+            .light_line_style(RGBColor(240, 240, 240).stroke_width(scale))
+            .max_light_lines(1)
+            .axis_style(BLACK.stroke_width(scale))
             .draw()
             .map_err(err)?;
         for (i, s) in self.series.iter().enumerate() {
             let colour = PALETTE[i % PALETTE.len()];
-            let stroke = colour.stroke_width(2);
-            let pts = self.drawable(s);
-            let r = (text * 0.25).max(2.0) as i32;
+            let stroke = colour.stroke_width(2 * scale);
+            let pts: Vec<(f64, f64)> = self
+                .drawable(s)
+                .into_iter()
+                .map(|(x, y)| (x, ty(y)))
+                .collect();
+            let r = (text * 0.22).max(2.0) as i32;
+            let lw = (20 * scale) as i32;
             let line = matches!(s.style, SeriesStyle::Line | SeriesStyle::LineMarkers);
             let marks = matches!(s.style, SeriesStyle::Markers | SeriesStyle::LineMarkers);
             if line {
@@ -254,19 +261,16 @@ impl LinePlot {
                     .draw_series(LineSeries::new(pts.iter().copied(), stroke))
                     .map_err(err)?;
                 anno.label(s.name.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], stroke)
+                    PathElement::new(vec![(x, y), (x + lw, y)], stroke)
                 });
             }
             if marks {
                 let anno = chart
-                    .draw_series(
-                        pts.iter()
-                            .map(|&p| Circle::new(p, r, colour.filled())),
-                    )
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, r, colour.filled())))
                     .map_err(err)?;
                 if !line {
                     anno.label(s.name.as_str())
-                        .legend(move |(x, y)| Circle::new((x + 10, y), r, colour.filled()));
+                        .legend(move |(x, y)| Circle::new((x + lw / 2, y), r, colour.filled()));
                 }
             }
         }
@@ -275,12 +279,13 @@ impl LinePlot {
                 .configure_series_labels()
                 .label_font((FAMILY, text * 0.9))
                 .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
+                .border_style(BLACK.stroke_width(scale))
+                .legend_area_size((25 * scale) as i32)
                 .position(SeriesLabelPosition::UpperRight)
                 .draw()
                 .map_err(err)?;
         }
-        Ok(())
+        root.present().map_err(err)
     }
 
     /// Draws the plot into an image of `width × height` pixels.
@@ -291,13 +296,16 @@ impl LinePlot {
         if self.width == 0 || self.height == 0 {
             return Err(RenderError::BadOptions("the plot size must be positive".into()));
         }
-        let mut buf = vec![0u8; 3 * self.width as usize * self.height as usize];
+        // Drawn at twice the size and box-filtered down: the backend does not anti-alias lines.
+        const SS: u32 = 2;
+        let (w, h) = (self.width * SS, self.height * SS);
+        let mut buf = vec![0u8; 3 * w as usize * h as usize];
         {
-            let root = BitMapBackend::with_buffer(&mut buf, (self.width, self.height))
-                .into_drawing_area();
-            self.draw(root).map_err(RenderError::Plot)?;
+            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            self.draw(root, SS).map_err(RenderError::Plot)?;
         }
-        Ok(Image::from_raw(self.width, self.height, buf).expect("buffer has the image's size"))
+        let big = Image::from_raw(w, h, buf).expect("buffer has the image's size");
+        Ok(big.downsample(SS))
     }
 
     /// Draws the plot as an SVG document.
@@ -311,7 +319,7 @@ impl LinePlot {
         let mut s = String::new();
         {
             let root = SVGBackend::with_string(&mut s, (self.width, self.height)).into_drawing_area();
-            self.draw(root).map_err(RenderError::Plot)?;
+            self.draw(root, 1).map_err(RenderError::Plot)?;
         }
         Ok(s)
     }

@@ -3,7 +3,7 @@
 //!
 //! Lighting is Blinn–Phong with one directional light fixed relative to the camera (from the upper
 //! left, in front): `c = base · (A + D · max(0, n·l)) + S · max(0, n·h)^P · white`, with
-//! `A = 0.3`, `D = 0.7`, `S = 0.12`, `P = 40`, `h` the half vector between `l` and the direction to
+//! `A = 0.38`, `D = 0.62`, `S = 0.12`, `P = 40`, `h` the half vector between `l` and the direction to
 //! the eye (orthographic: the view direction). Colours are combined in sRGB values.
 //!
 //! Normals: [`Shading::Flat`] uses each face's normal; [`Shading::Smooth`] interpolates the
@@ -36,8 +36,8 @@ pub enum Shading {
 
 /// Light direction in camera coordinates (right, up, towards the eye), normalised at use.
 const LIGHT: [f64; 3] = [-0.45, 0.6, 1.0];
-const AMBIENT: f32 = 0.3;
-const DIFFUSE: f32 = 0.7;
+const AMBIENT: f32 = 0.38;
+const DIFFUSE: f32 = 0.62;
 const SPECULAR: f32 = 0.12;
 const SHININESS: i32 = 40;
 /// Factor applied to the base colour of faces seen from behind.
