@@ -3,7 +3,7 @@
 //! - [`ColorMap::Viridis`]: perceptually uniform, for non-negative scalars (|κ|, distances,
 //!   angles); `t = (s − lo) / (hi − lo)`, dark purple `#440154` at `lo`, yellow `#fde725` at `hi`.
 //! - [`ColorMap::Diverging`]: d3's RdBu reversed, for signed scalars (angle defect `k_G`): blue
-//!   `#053061` at `lo`, near-white `#f7f7f7` at the middle, red `#67001f` at `hi`; its automatic
+//!   `#053061` at `lo`, near-white `(242, 239, 238)` at the middle, red `#67001f` at `hi`; its automatic
 //!   range is symmetric, `[−m, m]` with `m = max |s|`, so zero is white and the sign is the hue.
 //!
 //! The tables are d3-scale-chromatic's, from the `colorous` crate. Scalars outside the range are

@@ -162,6 +162,50 @@ pub fn text_size(options: &RenderOptions) -> f32 {
     }
 }
 
+/// Where the parts of a picture go (see the module documentation), in pixels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    /// Size `[width, height]` of every panel's viewport (the mesh's drawing area).
+    pub viewport: [u32; 2],
+    /// Top-left corner `[x, y]` of each panel's viewport; its caption is centred below it.
+    pub origins: Vec<[i64; 2]>,
+    /// The colour bar's rectangle `[x, y, width, height]`, when there is one.
+    pub bar: Option<[i64; 4]>,
+    /// Text size in pixels.
+    pub text_size: f32,
+}
+
+/// The layout of a picture of `panels` panels, with or without scalars (a colour bar) and
+/// captions.
+pub fn layout(panels: usize, has_scalars: bool, has_captions: bool, options: &RenderOptions) -> Layout {
+    let (w, h) = (options.width as i64, options.height as i64);
+    let ts = text_size(options);
+    let n = panels.max(1);
+    let cols = options.columns.unwrap_or(n).clamp(1, n);
+    let rows = n.div_ceil(cols);
+    let bar_w = if has_scalars {
+        ((6.0 * ts) as i64).max(w / 10).min(w / 2)
+    } else {
+        0
+    };
+    let cap_h = if has_captions {
+        (1.8 * ts).ceil() as i64
+    } else {
+        0
+    };
+    let cell_w = (w - bar_w) / cols as i64;
+    let cell_h = h / rows as i64;
+    let pad = (ts as i64) / 2;
+    Layout {
+        viewport: [cell_w.max(0) as u32, (cell_h - cap_h).max(0) as u32],
+        origins: (0..panels)
+            .map(|i| [(i % cols) as i64 * cell_w, (i / cols) as i64 * cell_h])
+            .collect(),
+        bar: has_scalars.then_some([w - bar_w, pad, bar_w - pad, h - 2 * pad]),
+        text_size: ts,
+    }
+}
+
 /// Renders several meshes side by side, with captions, one shared camera and one colour bar.
 ///
 /// # Errors
@@ -205,28 +249,11 @@ pub fn render_panels(
             }
         }
     }
-    let (w, h) = (options.width as i64, options.height as i64);
-    let ts = text_size(options);
-    let n = panels.len();
-    let cols = options.columns.unwrap_or(n).clamp(1, n);
-    let rows = n.div_ceil(cols);
     let has_scalars = panels.iter().any(|p| p.scalars.is_some());
     let has_captions = panels.iter().any(|p| !p.caption.is_empty());
-    let bar_w = if has_scalars {
-        ((6.0 * ts) as i64).max(w / 10).min(w / 2)
-    } else {
-        0
-    };
-    let cap_h = if has_captions {
-        (1.8 * ts).ceil() as i64
-    } else {
-        0
-    };
-    let cell_w = (w - bar_w) / cols as i64;
-    let cell_h = h / rows as i64;
-    let vp_w = cell_w.max(0) as u32;
-    let vp_h = (cell_h - cap_h).max(0) as u32;
-
+    let lay = layout(panels.len(), has_scalars, has_captions, options);
+    let ts = lay.text_size;
+    let (vp_w, vp_h) = (lay.viewport[0], lay.viewport[1]);
     let resolved = cmap.resolve(panels.iter().flat_map(|p| p.scalars.unwrap_or(&[]).iter()));
     let mut img = Image::new(options.width, options.height, options.background);
 
@@ -247,7 +274,7 @@ pub fn render_panels(
         for (i, p) in panels.iter().enumerate() {
             let view = render_view(p, &cam, vp_w * ss, vp_h * ss, &resolved, options);
             let small = view.downsample(ss);
-            let (cx, cy) = ((i % cols) as i64 * cell_w, (i / cols) as i64 * cell_h);
+            let [cx, cy] = lay.origins[i];
             img.blit(&small, cx, cy);
         }
     }
@@ -255,24 +282,23 @@ pub fn render_panels(
         if p.caption.is_empty() {
             continue;
         }
-        let (cx, cy) = ((i % cols) as i64 * cell_w, (i / cols) as i64 * cell_h);
+        let [cx, cy] = lay.origins[i];
         draw_text(
             &mut img,
             p.caption,
-            (cx + cell_w / 2) as f32,
+            (cx + vp_w as i64 / 2) as f32,
             (cy + vp_h as i64) as f32 + 0.35 * ts,
             ts,
             options.ink,
             Align::Centre,
         );
     }
-    if has_scalars {
-        let pad = (ts as i64) / 2;
+    if let Some(bar) = lay.bar {
         draw_color_bar(
             &mut img,
             &resolved,
             cmap.label.as_deref(),
-            (w - bar_w, pad, bar_w - pad, h - 2 * pad),
+            (bar[0], bar[1], bar[2], bar[3]),
             ts,
             options.ink,
         );
