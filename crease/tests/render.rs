@@ -70,7 +70,11 @@ fn cube_seen_along_an_axis_is_a_square_of_the_fitted_size() {
                 y0 = y0.min(y);
                 y1 = y1.max(y);
             }
-            assert_eq!((x0, x1, y0, y1), (60, 239, 10, 189), "view {az},{el} {up:?} ss {ss}");
+            assert_eq!(
+                (x0, x1, y0, y1),
+                (60, 239, 10, 189),
+                "view {az},{el} {up:?} ss {ss}"
+            );
             // Filled: every pixel of the square is covered (no pinholes along the diagonals).
             assert_eq!(px.len(), 180 * 180, "view {az},{el} {up:?} ss {ss}");
         }
@@ -273,7 +277,10 @@ fn wireframe_draws_the_edges_over_the_surface() {
     // With it, the square's border and one diagonal are dark; elsewhere the face is unchanged.
     let dark = |c: Rgb| c.0.iter().all(|&v| v < face.0[0].saturating_sub(40));
     for t in 20..180 {
-        assert!(dark(wired.get(t, 10)) || dark(wired.get(t, 11)), "top edge at x = {t}");
+        assert!(
+            dark(wired.get(t, 10)) || dark(wired.get(t, 11)),
+            "top edge at x = {t}"
+        );
         let on_diag = dark(wired.get(t, t)) || dark(wired.get(t, 199 - t));
         assert!(on_diag, "diagonal at {t}");
     }
@@ -283,8 +290,10 @@ fn wireframe_draws_the_edges_over_the_surface() {
         .flat_map(|y| (0..200u32).map(move |x| (x, y)))
         .filter(|&(x, y)| wired.get(x, y) != plain.get(x, y))
         .count();
-    // Border (4 × 180, the inner half of the line) and one diagonal (≈ 180·√2 long, 2 wide).
-    assert!(changed > 900 && changed < 1700, "{changed}");
+    // Border: the inner half of a 2-pixel line, one row of 180 per side (720 pixels). Diagonal:
+    // 180·√2 ≈ 255 long, 2 wide, touching about 3 pixels per row once anti-aliased (≈ 760). A
+    // second diagonal (from the hidden back face) would add as many again.
+    assert!(changed > 1200 && changed < 2000, "{changed}");
 }
 
 #[test]
@@ -308,7 +317,12 @@ fn same_input_same_bytes_for_any_thread_count() {
         .unwrap();
         img.encode_png().unwrap()
     };
-    let pool = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
+    let pool = |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+    };
     let one = pool(1).install(render);
     let two = pool(2).install(render);
     let three = pool(3).install(render);
@@ -322,11 +336,23 @@ fn colour_map_end_points_and_ranges() {
     // d3-scale-chromatic's published end colours.
     assert_eq!(ColorMap::Viridis.eval(0.0), Rgb([0x44, 0x01, 0x54]));
     assert_eq!(ColorMap::Viridis.eval(1.0), Rgb([0xfd, 0xe7, 0x25]));
-    assert!(close(ColorMap::Diverging.eval(0.0), Rgb([0x05, 0x30, 0x61]), 1));
-    assert!(close(ColorMap::Diverging.eval(1.0), Rgb([0x67, 0x00, 0x1f]), 1));
+    assert!(close(
+        ColorMap::Diverging.eval(0.0),
+        Rgb([0x05, 0x30, 0x61]),
+        1
+    ));
+    assert!(close(
+        ColorMap::Diverging.eval(1.0),
+        Rgb([0x67, 0x00, 0x1f]),
+        1
+    ));
     // The middle is the B-spline value at the central knot of RdBu's 11 colours,
     // (#fddbc7 + 4·#f7f7f7 + #d1e5f0) / 6 ≈ (241.7, 239.3, 237.8): near-white, near-grey.
-    assert!(close(ColorMap::Diverging.eval(0.5), Rgb([242, 239, 238]), 1));
+    assert!(close(
+        ColorMap::Diverging.eval(0.5),
+        Rgb([242, 239, 238]),
+        1
+    ));
     // Out of range is clamped.
     assert_eq!(ColorMap::Viridis.eval(-3.0), ColorMap::Viridis.eval(0.0));
     assert_eq!(ColorMap::Viridis.eval(7.0), ColorMap::Viridis.eval(1.0));
@@ -342,8 +368,14 @@ fn colour_map_end_points_and_ranges() {
         (ColorMap::Diverging, -2.0, 2.0)
     );
     assert_eq!(signed.colour(0.0), ColorMap::Diverging.eval(0.5));
-    assert!(signed.colour(1.0).0[0] > signed.colour(1.0).0[2], "positive is red");
-    assert!(signed.colour(-1.0).0[0] < signed.colour(-1.0).0[2], "negative is blue");
+    assert!(
+        signed.colour(1.0).0[0] > signed.colour(1.0).0[2],
+        "positive is red"
+    );
+    assert!(
+        signed.colour(-1.0).0[0] < signed.colour(-1.0).0[2],
+        "negative is blue"
+    );
     let fixed = ColorMapSpec {
         range: Some([0.0, 10.0]),
         ..Default::default()
@@ -384,7 +416,12 @@ fn colour_bar_shows_the_map_beside_the_mesh() {
 fn bad_input_is_an_error() {
     let cube = crease::shapes::cube(1);
     let few = vec![0.0; 3];
-    let e = render_mesh(&cube, Some(&few), &ColorMapSpec::default(), &opts(50, 50, 0.0, 0.0, 1));
+    let e = render_mesh(
+        &cube,
+        Some(&few),
+        &ColorMapSpec::default(),
+        &opts(50, 50, 0.0, 0.0, 1),
+    );
     assert!(matches!(
         e,
         Err(RenderError::ScalarCount {
@@ -402,8 +439,13 @@ fn bad_input_is_an_error() {
     assert!(render_panels(&[], &ColorMapSpec::default(), &RenderOptions::default()).is_err());
     // An empty mesh renders as background.
     let empty = Mesh::new(Vec::new(), Vec::new()).unwrap();
-    let img = render_mesh(&empty, None, &ColorMapSpec::default(), &opts(20, 10, 0.0, 0.0, 2))
-        .unwrap();
+    let img = render_mesh(
+        &empty,
+        None,
+        &ColorMapSpec::default(),
+        &opts(20, 10, 0.0, 0.0, 2),
+    )
+    .unwrap();
     assert_eq!(img, Image::new(20, 10, Rgb::WHITE));
     // Writing into a missing folder fails with the path in the message, leaving nothing behind.
     let dir = tempfile::tempdir().unwrap();
@@ -467,7 +509,12 @@ fn plots_write_valid_png_and_svg() {
         fig7_plot(&computed),
         fig8_plot(&kp, &km, &ka),
         steps_plot("Energy", "E20", &[("flow", &energy)], true),
-        steps_plot("Normal angle", "degrees", &[("a", &energy), ("b", &[1.0, 2.0])], false),
+        steps_plot(
+            "Normal angle",
+            "degrees",
+            &[("a", &energy), ("b", &[1.0, 2.0])],
+            false,
+        ),
         LinePlot::new("empty"),
     ];
     for (i, plot) in plots.iter().enumerate() {
@@ -489,7 +536,11 @@ fn plots_write_valid_png_and_svg() {
             .flat_map(|y| (0..400).map(move |x| (x, y)))
             .filter(|&(x, y)| close(img.get(x, y), Rgb([31, 119, 180]), 30))
             .count();
-        assert_eq!(blue > 20, !plot.series.is_empty(), "plot {i}: {blue} blue pixels");
+        assert_eq!(
+            blue > 20,
+            !plot.series.is_empty(),
+            "plot {i}: {blue} blue pixels"
+        );
         let text = std::fs::read_to_string(&svg).unwrap();
         assert!(text.trim_start().starts_with("<svg") && text.trim_end().ends_with("</svg>"));
         assert!(text.contains(&plot.title));

@@ -1,10 +1,329 @@
-//! `crease render`.
+//! `crease render`: meshes to a PNG picture, side by side from one camera, optionally coloured by
+//! a per-vertex scalar with a colour bar.
+//!
+//! Colourings (`--color`):
+//! - `k_abs`: the Banchoff–Kühnel `|κ|` per vertex (radians, integrated over the star);
+//! - `k_gauss`: the angle defect `2π − Θ` (radians; diverging map, red positive, blue negative);
+//! - `error:REFERENCE`: the distance from each vertex to the reference's vertex with the same index
+//!   (mesh units; the meshes must have as many vertices as the reference);
+//! - `angle:REFERENCE`: the angle in degrees between each vertex normal and the reference's.
+//!
+//! Vertices without a value (curvature at boundary vertices) are grey.
+
+use anyhow::bail;
+use crease::render::{render_panels, ColorMapSpec, Panel, RenderOptions, Shading, UpAxis};
+use crease::Mesh;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+/// What the surface is coloured by.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ColorBy {
+    /// Banchoff–Kühnel |κ| per vertex.
+    KAbs,
+    /// Angle defect per vertex.
+    KGauss,
+    /// Distance to the same-index vertex of a reference mesh.
+    Error(PathBuf),
+    /// Angle between vertex normals and the reference's, degrees.
+    Angle(PathBuf),
+}
+
+impl FromStr for ColorBy {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "k_abs" => Ok(ColorBy::KAbs),
+            "k_gauss" => Ok(ColorBy::KGauss),
+            _ => {
+                if let Some(p) = s.strip_prefix("error:").filter(|p| !p.is_empty()) {
+                    Ok(ColorBy::Error(PathBuf::from(p)))
+                } else if let Some(p) = s.strip_prefix("angle:").filter(|p| !p.is_empty()) {
+                    Ok(ColorBy::Angle(PathBuf::from(p)))
+                } else {
+                    Err(format!(
+                        "`{s}`: expected k_abs, k_gauss, error:REFERENCE or angle:REFERENCE"
+                    ))
+                }
+            }
+        }
+    }
+}
+
+/// A view direction `AZ,EL` in degrees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct View {
+    /// Azimuth, degrees.
+    pub azimuth: f64,
+    /// Elevation, degrees.
+    pub elevation: f64,
+}
+
+impl FromStr for View {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("`{s}`: expected AZ,EL in degrees, e.g. 30,20");
+        let (a, e) = s.split_once(',').ok_or_else(bad)?;
+        let azimuth: f64 = a.trim().parse().map_err(|_| bad())?;
+        let elevation: f64 = e.trim().parse().map_err(|_| bad())?;
+        if !azimuth.is_finite() || !elevation.is_finite() {
+            return Err(bad());
+        }
+        Ok(View { azimuth, elevation })
+    }
+}
+
+/// A picture size `WxH` in pixels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Size {
+    /// Width, pixels.
+    pub width: u32,
+    /// Height, pixels.
+    pub height: u32,
+}
+
+impl FromStr for Size {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("`{s}`: expected WIDTHxHEIGHT in pixels (1 to 16384), e.g. 800x600");
+        let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+        let width: u32 = w.trim().parse().map_err(|_| bad())?;
+        let height: u32 = h.trim().parse().map_err(|_| bad())?;
+        if !(1..=16384).contains(&width) || !(1..=16384).contains(&height) {
+            return Err(bad());
+        }
+        Ok(Size { width, height })
+    }
+}
+
+/// The world axis shown upwards.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Up {
+    /// +Y up (most mesh files).
+    Y,
+    /// +Z up (CAD and scientific data).
+    Z,
+}
 
 /// Arguments of `crease render`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Mesh files; several are drawn side by side from one camera, captioned with their names.
+    #[arg(required = true, value_name = "MESH")]
+    pub meshes: Vec<PathBuf>,
+    /// The PNG file to write.
+    #[arg(short, long, value_name = "OUT.png")]
+    pub output: PathBuf,
+    /// Colour by k_abs, k_gauss, error:REFERENCE (distance to the same-index vertex) or
+    /// angle:REFERENCE (vertex-normal angle, degrees). Default: uniform grey.
+    #[arg(long, value_name = "WHAT")]
+    pub color: Option<ColorBy>,
+    /// View direction: azimuth,elevation in degrees.
+    #[arg(
+        long,
+        default_value = "30,20",
+        allow_hyphen_values = true,
+        value_name = "AZ,EL"
+    )]
+    pub view: View,
+    /// Size of the whole picture in pixels.
+    #[arg(long, default_value = "800x600", value_name = "WxH")]
+    pub size: Size,
+    /// Draw the mesh edges over the surface.
+    #[arg(long)]
+    pub wireframe: bool,
+    /// Flat shading (one normal per face) instead of smooth.
+    #[arg(long)]
+    pub flat: bool,
+    /// The world axis shown upwards.
+    #[arg(long, value_enum, default_value = "y")]
+    pub up: Up,
+    /// Supersampling factor per direction (anti-aliasing), 1 to 8.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=8))]
+    pub supersample: u32,
+    /// Panels per row (default: all in one row).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub columns: Option<u64>,
+}
+
+/// Per-vertex values that may be missing, as `f64` with NaN for "missing".
+trait AsScalar {
+    fn as_scalar(&self) -> f64;
+}
+
+impl AsScalar for f64 {
+    fn as_scalar(&self) -> f64 {
+        *self
+    }
+}
+
+impl AsScalar for Option<f64> {
+    fn as_scalar(&self) -> f64 {
+        self.unwrap_or(f64::NAN)
+    }
+}
+
+fn to_scalars<T: AsScalar>(v: &[T]) -> Vec<f64> {
+    v.iter().map(AsScalar::as_scalar).collect()
+}
+
+fn caption(path: &Path) -> String {
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| path.display().to_string())
+}
+
+/// Per-vertex comparison with a reference of the same vertex count.
+fn compare(
+    mesh: &Mesh,
+    path: &Path,
+    reference: &Mesh,
+    ref_path: &Path,
+    f: impl Fn(usize) -> f64,
+) -> anyhow::Result<Vec<f64>> {
+    if mesh.num_vertices() != reference.num_vertices() {
+        bail!(
+            "{}: has {} vertices but the reference {} has {}; error colouring compares vertices \
+             of the same index",
+            path.display(),
+            mesh.num_vertices(),
+            ref_path.display(),
+            reference.num_vertices()
+        );
+    }
+    Ok((0..mesh.num_vertices()).map(f).collect())
+}
+
+/// The scalars of each mesh for the colouring, and the colour bar's title.
+fn colour_values(
+    color: &ColorBy,
+    meshes: &[Mesh],
+    paths: &[PathBuf],
+) -> anyhow::Result<(Vec<Vec<f64>>, String)> {
+    match color {
+        ColorBy::KAbs => Ok((
+            meshes
+                .iter()
+                .map(|m| to_scalars(&crease::curvature::vertex_curvatures(m).k_abs))
+                .collect(),
+            "|κ| (rad)".into(),
+        )),
+        ColorBy::KGauss => Ok((
+            meshes
+                .iter()
+                .map(|m| to_scalars(&crease::curvature::vertex_curvatures(m).k_gauss))
+                .collect(),
+            "k_G (rad)".into(),
+        )),
+        ColorBy::Error(r) | ColorBy::Angle(r) => {
+            let reference = crate::load::load_mesh(r)?;
+            let ref_normals = reference.vertex_normals();
+            let angle = matches!(color, ColorBy::Angle(_));
+            let mut out = Vec::with_capacity(meshes.len());
+            for (m, p) in meshes.iter().zip(paths) {
+                let values = if angle {
+                    let normals = m.vertex_normals();
+                    compare(m, p, &reference, r, |v| {
+                        let (a, b) = (normals[v], ref_normals[v]);
+                        if a.length() == 0.0 || b.length() == 0.0 {
+                            f64::NAN
+                        } else {
+                            a.angle_between(b).to_degrees()
+                        }
+                    })?
+                } else {
+                    compare(m, p, &reference, r, |v| {
+                        (m.positions()[v] - reference.positions()[v]).length()
+                    })?
+                };
+                out.push(values);
+            }
+            let title = if angle {
+                "normal angle (°)"
+            } else {
+                "distance"
+            };
+            Ok((out, title.into()))
+        }
+    }
+}
 
 /// Runs `crease render`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`crease render` is not available in this build yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let png = args
+        .output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !png {
+        bail!("{}: the output must be a .png file", args.output.display());
+    }
+    let meshes: Vec<Mesh> = args
+        .meshes
+        .iter()
+        .map(|p| crate::load::load_mesh(p))
+        .collect::<anyhow::Result<_>>()?;
+    let captions: Vec<String> = args.meshes.iter().map(|p| caption(p)).collect();
+    let (values, title) = match &args.color {
+        Some(c) => {
+            let (v, t) = colour_values(c, &meshes, &args.meshes)?;
+            (Some(v), Some(t))
+        }
+        None => (None, None),
+    };
+    let panels: Vec<Panel<'_>> = meshes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| Panel {
+            mesh: m,
+            scalars: values.as_ref().map(|v| v[i].as_slice()),
+            caption: if meshes.len() > 1 { &captions[i] } else { "" },
+        })
+        .collect();
+    let options = RenderOptions {
+        width: args.size.width,
+        height: args.size.height,
+        azimuth_deg: args.view.azimuth,
+        elevation_deg: args.view.elevation,
+        up: match args.up {
+            Up::Y => UpAxis::Y,
+            Up::Z => UpAxis::Z,
+        },
+        shading: if args.flat {
+            Shading::Flat
+        } else {
+            Shading::Smooth
+        },
+        wireframe: args.wireframe,
+        supersample: args.supersample,
+        columns: args.columns.map(|c| c as usize),
+        ..Default::default()
+    };
+    let spec = ColorMapSpec {
+        label: title,
+        ..Default::default()
+    };
+    let img = render_panels(&panels, &spec, &options)?;
+    img.save_png(&args.output)?;
+    let range = values.as_ref().map(|v| spec.resolve(v.iter().flatten()));
+    match range {
+        Some(r) => println!(
+            "wrote {} ({}x{}, {} mesh{}; colour range {} to {})",
+            args.output.display(),
+            img.width(),
+            img.height(),
+            meshes.len(),
+            if meshes.len() == 1 { "" } else { "es" },
+            r.lo,
+            r.hi
+        ),
+        None => println!(
+            "wrote {} ({}x{}, {} mesh{})",
+            args.output.display(),
+            img.width(),
+            img.height(),
+            meshes.len(),
+            if meshes.len() == 1 { "" } else { "es" }
+        ),
+    }
+    Ok(())
 }

@@ -177,7 +177,12 @@ pub struct Layout {
 
 /// The layout of a picture of `panels` panels, with or without scalars (a colour bar) and
 /// captions.
-pub fn layout(panels: usize, has_scalars: bool, has_captions: bool, options: &RenderOptions) -> Layout {
+pub fn layout(
+    panels: usize,
+    has_scalars: bool,
+    has_captions: bool,
+    options: &RenderOptions,
+) -> Layout {
     let (w, h) = (options.width as i64, options.height as i64);
     let ts = text_size(options);
     let n = panels.max(1);
@@ -228,7 +233,9 @@ pub fn render_panels(
     options: &RenderOptions,
 ) -> Result<Image, RenderError> {
     if options.width == 0 || options.height == 0 {
-        return Err(RenderError::BadOptions("the picture size must be positive".into()));
+        return Err(RenderError::BadOptions(
+            "the picture size must be positive".into(),
+        ));
     }
     if options.supersample == 0 || options.supersample > 8 {
         return Err(RenderError::BadOptions(
@@ -257,9 +264,10 @@ pub fn render_panels(
     let resolved = cmap.resolve(panels.iter().flat_map(|p| p.scalars.unwrap_or(&[]).iter()));
     let mut img = Image::new(options.width, options.height, options.background);
 
-    let bbox = panels.iter().filter_map(|p| p.mesh.bounding_box()).reduce(
-        |(lo, hi): (DVec3, DVec3), (l, u)| (lo.min(l), hi.max(u)),
-    );
+    let bbox = panels
+        .iter()
+        .filter_map(|p| p.mesh.bounding_box())
+        .reduce(|(lo, hi): (DVec3, DVec3), (l, u)| (lo.min(l), hi.max(u)));
     if let (Some(bbox), true) = (bbox, vp_w > 0 && vp_h > 0) {
         let camera = Camera::fit(
             bbox,

@@ -11,7 +11,9 @@ use std::io::Write;
 use std::path::Path;
 
 /// An 8-bit sRGB colour.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub struct Rgb(pub [u8; 3]);
 
 impl Rgb {

@@ -169,7 +169,12 @@ impl LinePlot {
 
     /// The axis ranges `(x0, x1, y0, y1)` from the drawable data, padded.
     fn ranges(&self) -> (f64, f64, f64, f64) {
-        let mut r = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+        let mut r = [
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
         for s in &self.series {
             for (x, y) in self.drawable(s) {
                 r[0] = r[0].min(x);
@@ -260,9 +265,8 @@ impl LinePlot {
                 let anno = chart
                     .draw_series(LineSeries::new(pts.iter().copied(), stroke))
                     .map_err(err)?;
-                anno.label(s.name.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + lw, y)], stroke)
-                });
+                anno.label(s.name.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + lw, y)], stroke));
             }
             if marks {
                 let anno = chart
@@ -294,7 +298,9 @@ impl LinePlot {
     /// [`RenderError::Plot`] if drawing fails; [`RenderError::BadOptions`] for a zero size.
     pub fn to_image(&self) -> Result<Image, RenderError> {
         if self.width == 0 || self.height == 0 {
-            return Err(RenderError::BadOptions("the plot size must be positive".into()));
+            return Err(RenderError::BadOptions(
+                "the plot size must be positive".into(),
+            ));
         }
         // Drawn at twice the size and box-filtered down: the backend does not anti-alias lines.
         const SS: u32 = 2;
@@ -314,11 +320,14 @@ impl LinePlot {
     /// [`RenderError::Plot`] if drawing fails; [`RenderError::BadOptions`] for a zero size.
     pub fn to_svg(&self) -> Result<String, RenderError> {
         if self.width == 0 || self.height == 0 {
-            return Err(RenderError::BadOptions("the plot size must be positive".into()));
+            return Err(RenderError::BadOptions(
+                "the plot size must be positive".into(),
+            ));
         }
         let mut s = String::new();
         {
-            let root = SVGBackend::with_string(&mut s, (self.width, self.height)).into_drawing_area();
+            let root =
+                SVGBackend::with_string(&mut s, (self.width, self.height)).into_drawing_area();
             self.draw(root, 1).map_err(RenderError::Plot)?;
         }
         Ok(s)
@@ -411,11 +420,7 @@ pub fn fig7_plot(computed: &[(f64, f64)]) -> LinePlot {
 
 /// The paper's Fig. 8: `k⁺`, `k⁻` and `|κ|` at a centre vertex against a perturbation amplitude,
 /// each series given as `(amplitude, value)` points (radians).
-pub fn fig8_plot(
-    k_plus: &[(f64, f64)],
-    k_minus: &[(f64, f64)],
-    k_abs: &[(f64, f64)],
-) -> LinePlot {
+pub fn fig8_plot(k_plus: &[(f64, f64)], k_minus: &[(f64, f64)], k_abs: &[(f64, f64)]) -> LinePlot {
     LinePlot::new("Fig. 8: curvatures at a centre vertex")
         .x_label("perturbation amplitude")
         .y_label("curvature (rad)")

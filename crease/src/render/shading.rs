@@ -65,7 +65,8 @@ pub struct ShadeInput<'a> {
 
 /// Lights `base` for unit normal `n` (already facing the eye).
 pub fn light(base: Rgb, n: DVec3, camera: &Camera) -> Rgb {
-    let l = (camera.right * LIGHT[0] + camera.up * LIGHT[1] + camera.forward * LIGHT[2]).normalize();
+    let l =
+        (camera.right * LIGHT[0] + camera.up * LIGHT[1] + camera.forward * LIGHT[2]).normalize();
     let h = (l + camera.forward).normalize();
     let diff = n.dot(l).max(0.0) as f32;
     let spec = n.dot(h).max(0.0).powi(SHININESS) as f32;
