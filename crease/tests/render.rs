@@ -430,7 +430,12 @@ fn bad_input_is_an_error() {
             ..
         })
     ));
-    for o in [opts(0, 50, 0.0, 0.0, 1), opts(50, 50, 0.0, 0.0, 0)] {
+    for o in [
+        opts(0, 50, 0.0, 0.0, 1),
+        opts(50, 50, 0.0, 0.0, 0),
+        opts(50, 50, 0.0, 0.0, 9),
+        opts(20_000, 20_000, 0.0, 0.0, 1),
+    ] {
         assert!(matches!(
             render_mesh(&cube, None, &ColorMapSpec::default(), &o),
             Err(RenderError::BadOptions(_))

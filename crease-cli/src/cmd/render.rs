@@ -73,6 +73,29 @@ impl FromStr for View {
     }
 }
 
+/// A colour range `LO,HI` in the scalar's unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    /// Value at the map's start.
+    pub lo: f64,
+    /// Value at the map's end.
+    pub hi: f64,
+}
+
+impl FromStr for Range {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("`{s}`: expected LO,HI with LO < HI, e.g. 0,0.5");
+        let (a, b) = s.split_once(',').ok_or_else(bad)?;
+        let lo: f64 = a.trim().parse().map_err(|_| bad())?;
+        let hi: f64 = b.trim().parse().map_err(|_| bad())?;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(bad());
+        }
+        Ok(Range { lo, hi })
+    }
+}
+
 /// A picture size `WxH` in pixels.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Size {
@@ -118,6 +141,15 @@ pub struct Args {
     /// angle:REFERENCE (vertex-normal angle, degrees). Default: uniform grey.
     #[arg(long, value_name = "WHAT")]
     pub color: Option<ColorBy>,
+    /// Colour range LO,HI (default: from the data, symmetric about 0 for signed values); values
+    /// outside are shown in the end colours.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "LO,HI",
+        requires = "color"
+    )]
+    pub range: Option<Range>,
     /// View direction: azimuth,elevation in degrees.
     #[arg(
         long,
@@ -300,6 +332,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let spec = ColorMapSpec {
         label: title,
+        range: args.range.map(|r| [r.lo, r.hi]),
         ..Default::default()
     };
     let img = render_panels(&panels, &spec, &options)?;
@@ -326,4 +359,62 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ),
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_parse() {
+        assert_eq!("k_abs".parse::<ColorBy>(), Ok(ColorBy::KAbs));
+        assert_eq!("k_gauss".parse::<ColorBy>(), Ok(ColorBy::KGauss));
+        assert_eq!(
+            "error:a/b.obj".parse::<ColorBy>(),
+            Ok(ColorBy::Error("a/b.obj".into()))
+        );
+        assert_eq!(
+            "angle:c.off".parse::<ColorBy>(),
+            Ok(ColorBy::Angle("c.off".into()))
+        );
+        assert!("error:".parse::<ColorBy>().is_err());
+        assert!("mean".parse::<ColorBy>().is_err());
+        assert_eq!(
+            "-30, 12.5".parse::<View>(),
+            Ok(View {
+                azimuth: -30.0,
+                elevation: 12.5
+            })
+        );
+        assert!("30".parse::<View>().is_err());
+        assert!("nan,0".parse::<View>().is_err());
+        assert_eq!(
+            "640x480".parse::<Size>(),
+            Ok(Size {
+                width: 640,
+                height: 480
+            })
+        );
+        assert!("0x10".parse::<Size>().is_err());
+        assert!("640".parse::<Size>().is_err());
+        assert_eq!("-1,2".parse::<Range>(), Ok(Range { lo: -1.0, hi: 2.0 }));
+        assert!("2,1".parse::<Range>().is_err());
+    }
+
+    #[test]
+    fn error_colouring_needs_equal_vertex_counts() {
+        let a = crease::shapes::cube(1);
+        let b = crease::shapes::cube(2);
+        let e = compare(&a, Path::new("a.obj"), &b, Path::new("b.obj"), |_| 0.0).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("a.obj") && msg.contains("b.obj") && msg.contains("8 vertices"));
+        let same = compare(&a, Path::new("a.obj"), &a, Path::new("a.obj"), |v| v as f64).unwrap();
+        assert_eq!(same.len(), 8);
+    }
+
+    #[test]
+    fn missing_values_become_nan() {
+        assert!(to_scalars(&[Some(1.0), None])[1].is_nan());
+        assert_eq!(to_scalars(&[2.0f64]), vec![2.0]);
+    }
 }

@@ -87,6 +87,10 @@ impl Default for RenderOptions {
     }
 }
 
+/// Largest number of samples (pixels × supersample²) of one picture: 150 million, some 2.4 GB of
+/// z-buffer.
+pub const MAX_SAMPLES: u64 = 150_000_000;
+
 /// One panel of a side-by-side picture.
 #[derive(Debug, Clone, Copy)]
 pub struct Panel<'a> {
@@ -215,7 +219,8 @@ pub fn layout(
 ///
 /// # Errors
 /// [`RenderError::ScalarCount`] when a panel's scalars do not have one value per vertex;
-/// [`RenderError::BadOptions`] for a zero size or supersampling factor, or no panels.
+/// [`RenderError::BadOptions`] for a zero size, a supersampling factor outside 1..=8, more than
+/// [`MAX_SAMPLES`] samples, or no panels.
 ///
 /// # Example
 /// ```
@@ -244,6 +249,15 @@ pub fn render_panels(
     }
     if panels.is_empty() {
         return Err(RenderError::BadOptions("there is nothing to render".into()));
+    }
+    let samples = (options.width as u64 * options.supersample as u64)
+        * (options.height as u64 * options.supersample as u64);
+    if samples > MAX_SAMPLES {
+        return Err(RenderError::BadOptions(format!(
+            "{}x{} pixels with {}x{} supersampling is more than {MAX_SAMPLES} samples; \
+             reduce the size or the supersampling",
+            options.width, options.height, options.supersample, options.supersample
+        )));
     }
     for (i, p) in panels.iter().enumerate() {
         if let Some(s) = p.scalars {

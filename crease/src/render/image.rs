@@ -7,6 +7,7 @@
 //! reader never sees a half-written picture.
 
 use super::RenderError;
+use rayon::prelude::*;
 use std::io::Write;
 use std::path::Path;
 
@@ -169,22 +170,24 @@ impl Image {
         let sw = self.width as usize;
         let n = (f * f) as u32;
         let mut out = vec![0u8; 3 * w as usize * h as usize];
-        for (oy, row) in out.chunks_mut(3 * w as usize).enumerate() {
-            for ox in 0..w as usize {
-                let mut sum = [0u32; 3];
-                for dy in 0..f {
-                    let base = 3 * ((oy * f + dy) * sw + ox * f);
-                    for dx in 0..f {
-                        for (k, s) in sum.iter_mut().enumerate() {
-                            *s += self.data[base + 3 * dx + k] as u32;
+        out.par_chunks_mut(3 * w as usize)
+            .enumerate()
+            .for_each(|(oy, row)| {
+                for ox in 0..w as usize {
+                    let mut sum = [0u32; 3];
+                    for dy in 0..f {
+                        let base = 3 * ((oy * f + dy) * sw + ox * f);
+                        for dx in 0..f {
+                            for (k, s) in sum.iter_mut().enumerate() {
+                                *s += self.data[base + 3 * dx + k] as u32;
+                            }
                         }
                     }
+                    for k in 0..3 {
+                        row[3 * ox + k] = ((sum[k] + n / 2) / n) as u8;
+                    }
                 }
-                for k in 0..3 {
-                    row[3 * ox + k] = ((sum[k] + n / 2) / n) as u8;
-                }
-            }
-        }
+            });
         Image {
             width: w,
             height: h,

@@ -184,7 +184,7 @@ impl LinePlot {
             }
         }
         let pad = |lo: f64, hi: f64, log: bool| -> (f64, f64) {
-            if !(lo <= hi) {
+            if lo > hi {
                 return if log { (0.1, 10.0) } else { (0.0, 1.0) };
             }
             if log {
@@ -402,7 +402,7 @@ pub fn fig7_plot(computed: &[(f64, f64)]) -> LinePlot {
             hi = hi.max(h);
         }
     }
-    if !(lo < hi) {
+    if lo >= hi {
         (lo, hi) = (0.0, 2.0);
     }
     let exact = (0..200)

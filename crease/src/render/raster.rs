@@ -174,13 +174,30 @@ fn draw(
     });
     for j in s.rows[0].max(row0)..=s.rows[1].min(row1 - 1) {
         let y = j as f64 + 0.5;
+        // The row's span from the edges' crossings, widened by one sample on each side against
+        // rounding; inside it every sample is tested exactly.
+        let (mut x0, mut x1) = (s.cols[0] as f64, s.cols[1] as f64);
+        for &(u, v, f) in &edges {
+            // f · e(u, v, (x, y)) = k − d · x.
+            let d = f * (v[1] - u[1]);
+            let k = f * ((v[0] - u[0]) * (y - u[1]) + (v[1] - u[1]) * u[0]);
+            if d > 0.0 {
+                x1 = x1.min((k / d - 0.5).floor() + 1.0);
+            } else if d < 0.0 {
+                x0 = x0.max((k / d - 0.5).ceil() - 1.0);
+            } else if k < 0.0 {
+                x1 = -1.0;
+            }
+        }
+        if x1 < x0 {
+            continue;
+        }
+        let (i0, i1) = (
+            x0.max(s.cols[0] as f64) as usize,
+            x1.min(s.cols[1] as f64) as usize,
+        );
         let row = &mut out[(j - row0) * width..(j - row0 + 1) * width];
-        for (i, frag) in row
-            .iter_mut()
-            .enumerate()
-            .take(s.cols[1] + 1)
-            .skip(s.cols[0])
-        {
+        for (i, frag) in row.iter_mut().enumerate().take(i1 + 1).skip(i0) {
             let q = [i as f64 + 0.5, y];
             let w = edges.map(|(u, v, f)| f * edge(u, v, q));
             if w[0] < 0.0 || w[1] < 0.0 || w[2] < 0.0 {

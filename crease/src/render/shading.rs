@@ -63,15 +63,29 @@ pub struct ShadeInput<'a> {
     pub wireframe: Option<(Rgb, f64)>,
 }
 
-/// Lights `base` for unit normal `n` (already facing the eye).
-pub fn light(base: Rgb, n: DVec3, camera: &Camera) -> Rgb {
-    let l =
-        (camera.right * LIGHT[0] + camera.up * LIGHT[1] + camera.forward * LIGHT[2]).normalize();
-    let h = (l + camera.forward).normalize();
-    let diff = n.dot(l).max(0.0) as f32;
-    let spec = n.dot(h).max(0.0).powi(SHININESS) as f32;
-    let b = base.to_f32();
-    Rgb::from_f32(b.map(|c| c * (AMBIENT + DIFFUSE * diff) + SPECULAR * spec))
+/// The fixed light of a camera: its direction and the half vector, in world space.
+#[derive(Debug, Clone, Copy)]
+pub struct Light {
+    l: DVec3,
+    h: DVec3,
+}
+
+impl Light {
+    /// The light fixed relative to `camera`.
+    pub fn new(camera: &Camera) -> Light {
+        let l = (camera.right * LIGHT[0] + camera.up * LIGHT[1] + camera.forward * LIGHT[2])
+            .normalize();
+        let h = (l + camera.forward).normalize();
+        Light { l, h }
+    }
+
+    /// Lights `base` for unit normal `n` (already facing the eye).
+    pub fn apply(&self, base: Rgb, n: DVec3) -> Rgb {
+        let diff = n.dot(self.l).max(0.0) as f32;
+        let spec = n.dot(self.h).max(0.0).powi(SHININESS) as f32;
+        let b = base.to_f32();
+        Rgb::from_f32(b.map(|c| c * (AMBIENT + DIFFUSE * diff) + SPECULAR * spec))
+    }
 }
 
 fn scale(c: Rgb, k: f32) -> Rgb {
@@ -87,6 +101,7 @@ pub fn shade(fb: &FragmentBuffer, input: &ShadeInput<'_>) -> Image {
         Shading::Smooth => mesh.vertex_normals(),
         Shading::Flat => Vec::new(),
     };
+    let light = Light::new(input.camera);
     let mut img = Image::new(fb.width as u32, fb.height as u32, input.background);
     if fb.width == 0 {
         return img;
@@ -134,7 +149,7 @@ pub fn shade(fb: &FragmentBuffer, input: &ShadeInput<'_>) -> Image {
                 if !front {
                     base = scale(base, BACK_FACTOR);
                 }
-                let mut c = light(base, n, input.camera);
+                let mut c = light.apply(base, n);
                 if let Some((wire, half)) = input.wireframe {
                     let p = f.map(|v| input.screen[v as usize]);
                     let area2 = ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1])
@@ -142,7 +157,7 @@ pub fn shade(fb: &FragmentBuffer, input: &ShadeInput<'_>) -> Image {
                         .abs();
                     let near = (0..3).any(|k| {
                         let (a, c) = (p[(k + 1) % 3], p[(k + 2) % 3]);
-                        let len = (a[0] - c[0]).hypot(a[1] - c[1]);
+                        let len = ((a[0] - c[0]).powi(2) + (a[1] - c[1]).powi(2)).sqrt();
                         len > 0.0 && b[k] * area2 < half * len
                     });
                     if near {
