@@ -220,14 +220,17 @@ impl LinePlot {
         let k = scale as f64;
         let text = self.height.clamp(200, 2000) as f64 / 30.0 * k;
         let log_y = self.log_y;
+        // Tick values within rounding of zero (e.g. −1.1e−16) are labelled 0.
+        let (xs, ys) = (x1 - x0, ty(y1) - ty(y0));
+        let snap = |v: f64, span: f64| if v.abs() < 1e-9 * span { 0.0 } else { v };
         let y_fmt = move |v: &f64| {
             if log_y {
                 super::colormap::format_value(10f64.powf(*v))
             } else {
-                super::colormap::format_value(*v)
+                super::colormap::format_value(snap(*v, ys))
             }
         };
-        let x_fmt = |v: &f64| super::colormap::format_value(*v);
+        let x_fmt = move |v: &f64| super::colormap::format_value(snap(*v, xs));
         let mut chart = ChartBuilder::on(&root)
             .caption(&self.title, (FAMILY, text * 1.3))
             .margin(text * 0.8)
