@@ -5,9 +5,12 @@
 //!   one orthographic camera fitted to their bounding boxes ([`camera`]), rasterised with a
 //!   z-buffer ([`raster`]), shaded flat or smooth with a fixed light and an optional wireframe
 //!   ([`shading`]), optionally coloured by a per-vertex scalar with a colour bar ([`colormap`]),
-//!   supersampled and box-filtered for anti-aliasing ([`compose`]).
+//!   supersampled and box-filtered for anti-aliasing ([`compose`]; [`compose::layout`] tells
+//!   where panels, captions and the colour bar go). [`Image::save_png`] writes atomically.
 //! - [`LinePlot`]: named `(x, y)` series with axis labels and an optional log-y axis ([`plot`]),
-//!   and the paper's Fig. 7 and Fig. 8 plots ([`fig7_plot`], [`fig8_plot`]).
+//!   per-step histories such as energy and mean normal angle ([`steps_plot`]), and the paper's
+//!   Fig. 7 and Fig. 8 plots ([`fig7_plot`], [`fig8_plot`]), saved with [`LinePlot::save`]
+//!   (`.svg` → SVG, else PNG).
 //! - Text uses an embedded TrueType font ([`text`]): no system fonts are needed.
 //!
 //! Output is deterministic: the same input and options give the same bytes, for any number of
@@ -38,7 +41,7 @@ pub mod text;
 
 pub use camera::{Camera, UpAxis};
 pub use colormap::{ColorMap, ColorMapSpec, ResolvedColorMap};
-pub use compose::{render_mesh, render_panels, Panel, RenderOptions};
+pub use compose::{layout, render_mesh, render_panels, Layout, Panel, RenderOptions};
 pub use image::{Image, Rgb};
 pub use plot::{fig7_exact, fig7_plot, fig8_plot, steps_plot, LinePlot, Series, SeriesStyle};
 pub use shading::Shading;
