@@ -2,10 +2,10 @@
 //! seen from one camera.
 //!
 //! Layout of a `width × height` picture with `n` panels in `c` columns and `r = ⌈n / c⌉` rows:
-//! when any panel has scalars, a strip of width `max(6·t, width/10)` on the right holds the colour
-//! bar (`t` the text size); the rest is divided into `c × r` equal cells. When any panel has a
-//! caption, each cell keeps a strip of height `1.8·t` at its bottom for it. The remaining viewport
-//! of each cell shows its mesh.
+//! when any panel has scalars, a strip of width `min(max(6·t, width/10), width/2)` on the right
+//! holds the colour bar (`t` the text size); the rest is divided into `c × r` equal cells. When
+//! any panel has a caption, each cell keeps a strip of height `1.8·t` at its bottom for it. The
+//! remaining viewport of each cell shows its mesh.
 //!
 //! Camera: one orthographic [`Camera`] fitted to the union of the meshes' bounding boxes (see
 //! [`super::camera`]) and used for every panel, so that meshes in the same place appear in the same
