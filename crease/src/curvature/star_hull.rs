@@ -13,23 +13,36 @@
 //!
 //! Otherwise `v` lies inside the hull (or in a face or on an edge of it: a flat star) and `Φ = 2π`.
 //!
-//! Every combinatorial decision here uses Shewchuk's exact `orient3d` (crate `robust`) on the
-//! input coordinates, with the apex `v` as first point: `O(a, b, c) = orient3d(v, u_a, u_b, u_c)`,
-//! whose sign is that of `−(d_a × d_b)·d_c`. Inside a pointed cone these signs are exactly the 2D
-//! orientations of the rays' central projection onto a plane that cuts the cone, so a planar
-//! incremental hull run on them is exact. Flat and near-flat stars (relative height down to the
-//! last bit) are therefore classified correctly; only the angle sum itself is rounded.
+//! Every combinatorial decision here is exact, made with Shewchuk's predicates (crate `robust`) on
+//! the input coordinates, with the apex `v` as first point: `O(a, b, c) = orient3d(v, u_a, u_b,
+//! u_c)`, whose sign is that of `−(d_a × d_b)·d_c`; collinearity of `v, u_a, u_b` is decided by
+//! `orient2d` on the three coordinate projections, and orientations inside a plane through `v` by
+//! `orient2d` on a coordinate projection that does not degenerate that plane. Only the angle sum
+//! itself is rounded, so flat and near-flat stars (relative height down to the last bit) are
+//! classified correctly.
 //!
-//! Deciding pointedness: (1) the star's area vector `n = Σ d_j × d_{j+1}` gives a candidate plane
-//! through `v` (built exactly from two float points); if every `u_j` lies strictly on one side, the
-//! cone is pointed. (2) Otherwise every plane through `v` and two neighbours is tried; one with all
-//! other neighbours strictly on one side proves pointedness. (3) If neither succeeds, `v` is taken
-//! to be inside its hull. Step (2) is complete for stars in general position; an exactly degenerate
-//! pointed star (every hull facet holding three coplanar rays) that step (1) cannot certify is
-//! treated as interior.
+//! The rays are inserted one by one into the cone they span, which is kept in one of three states:
+//! a single ray; a planar wedge (two extreme rays, angle `< π`); or a three-dimensional pointed cone,
+//! given by its extreme rays `h_0 … h_{m−1}` in the cyclic order for which
+//! `(d_{h_j} × d_{h_{j+1}})·d_{h_{j+2}} > 0`. The cone of a pointed `H` is
+//! `{x : (d_{h_j} × d_{h_{j+1}})·x ≥ 0 ∀j}`, so adding a ray `c` keeps it pointed exactly when some
+//! `(d_{h_j} × d_{h_{j+1}})·d_c > 0` (otherwise `−d_c` lies in the cone and the cone contains a
+//! line: `v` is inside its hull, or in a face or on an edge of it). Inside a pointed cone these signs
+//! are the 2D orientations of the rays' central projection onto a plane that cuts the cone, so the
+//! insertion is a planar incremental hull run on exact signs: the edges that see `c` strictly form
+//! one cyclic run, replaced by `c`. In the planar state the same happens in the plane of the wedge;
+//! a ray opposite to the wedge, or one that would open it to `π` or more, makes the cone contain a
+//! line. Rays of length zero (`u_j = v`) have no direction and are skipped. The cost is
+//! `O(k · m)` predicate calls for `k` neighbours and `m` extreme rays, with no allocation once the
+//! buffers have grown.
+//!
+//! A vertex whose rays span a planar wedge (the star is exactly flat with `v` on the rim of its
+//! polygon, as on the rim of a doubly covered polygon) is a vertex of a flat hull: both sides of the
+//! hull meet at `v`, so `Φ` is twice the wedge angle. Extreme rays that lie on a great-circle arc
+//! between two others (coplanar hull facets) may be kept; they do not change `Φ`.
 
 use glam::DVec3;
-use robust::{orient3d, Coord3D};
+use robust::{orient2d, orient3d, Coord, Coord3D};
 
 #[inline]
 fn c3(p: DVec3) -> Coord3D<f64> {
@@ -61,155 +74,208 @@ fn left(v: Coord3D<f64>, a: DVec3, b: DVec3, c: DVec3) -> f64 {
     -orient3d(v, c3(a), c3(b), c3(c))
 }
 
-/// Computes the extreme rays of the star of `v` with neighbour positions `ring`.
-///
-/// Returns `true` when `v` is a vertex of the convex hull of its star; then `hull` holds the
-/// indices (into `ring`) of the extreme rays in cyclic order, consecutive entries (and last →
-/// first) being the hull faces at `v`. Returns `false` (and clears `hull`) when `v` is inside its
-/// hull, so that `Φ = 2π`. In the exactly planar pointed case (all neighbours coplanar with `v`,
-/// `v` on the rim of their polygon) `hull` holds the two extreme rays and the hull is flat, so its
-/// total angle at `v` is twice the angle between them, which [`hull_angle`] returns.
-pub fn star_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullScratch) -> bool {
-    hull.clear();
-    let k = ring.len();
-    if k < 3 {
-        // A vertex with fewer than three neighbours cannot be surrounded.
-        if k == 0 {
-            return false;
+/// Exact collinearity of `v`, `a`, `b` (all three coordinate projections collinear).
+#[inline]
+fn collinear(v: DVec3, a: DVec3, b: DVec3) -> bool {
+    (0..3).all(|drop| orient2d(c2(v, drop), c2(a, drop), c2(b, drop)) == 0.0)
+}
+
+/// Given `a`, `b` collinear with `v` and different from it: whether `a − v` and `b − v` point the
+/// same way (the sign of a float difference is exact).
+#[inline]
+fn same_direction(v: DVec3, a: DVec3, b: DVec3) -> bool {
+    for i in 0..3 {
+        let da = a[i] - v[i];
+        if da != 0.0 {
+            return (da > 0.0) == (b[i] - v[i] > 0.0);
         }
-        hull.extend(0..k as u32);
-        return true;
-    }
-    let vc = c3(v);
-    if !pointed(v, ring) {
-        return false;
-    }
-    // Initial non-degenerate triangle of rays.
-    let mut init = None;
-    'outer: for i1 in 1..k {
-        for i2 in (i1 + 1)..k {
-            let s = left(vc, ring[0], ring[i1], ring[i2]);
-            if s != 0.0 {
-                init = Some(if s > 0.0 {
-                    [0, i1 as u32, i2 as u32]
-                } else {
-                    [0, i2 as u32, i1 as u32]
-                });
-                break 'outer;
-            }
-        }
-    }
-    let Some(init) = init else {
-        flat_extremes(v, ring, hull);
-        return true;
-    };
-    hull.extend_from_slice(&init);
-    for c in 1..k as u32 {
-        if init.contains(&c) {
-            continue;
-        }
-        let pc = ring[c as usize];
-        let h = hull.len();
-        scratch.vis.clear();
-        let mut any = false;
-        for j in 0..h {
-            let a = ring[hull[j] as usize];
-            let b = ring[hull[(j + 1) % h] as usize];
-            let vis = left(vc, a, b, pc) < 0.0;
-            any |= vis;
-            scratch.vis.push(vis);
-        }
-        if !any {
-            continue; // inside (or on an edge): not extreme
-        }
-        // Visible edges form one cyclic run [start, end].
-        let start = (0..h)
-            .find(|&j| scratch.vis[j] && !scratch.vis[(j + h - 1) % h])
-            .unwrap_or(0);
-        let mut end = start;
-        while scratch.vis[(end + 1) % h] && (end + 1) % h != start {
-            end = (end + 1) % h;
-        }
-        scratch.tmp.clear();
-        scratch.tmp.push(c);
-        let mut t = (end + 1) % h;
-        loop {
-            scratch.tmp.push(hull[t]);
-            if t == start {
-                break;
-            }
-            t = (t + 1) % h;
-        }
-        std::mem::swap(hull, &mut scratch.tmp);
     }
     true
 }
 
-/// Whether the cone of directions `ring − v` is pointed (see the module docs, steps 1–3).
-fn pointed(v: DVec3, ring: &[DVec3]) -> bool {
-    let k = ring.len();
-    let vc = c3(v);
-    // (1) candidate plane from the star's area vector.
-    let mut n = DVec3::ZERO;
-    let mut scale = 0.0f64;
-    for j in 0..k {
-        let a = ring[j] - v;
-        let b = ring[(j + 1) % k] - v;
-        n += a.cross(b);
-        scale = scale.max(a.length());
+/// The point `p` projected along coordinate axis `drop`.
+#[inline]
+fn c2(p: DVec3, drop: usize) -> Coord<f64> {
+    match drop {
+        0 => Coord { x: p.y, y: p.z },
+        1 => Coord { x: p.z, y: p.x },
+        _ => Coord { x: p.x, y: p.y },
     }
-    if n.length() > 0.0 && scale > 0.0 {
-        let nn = n.normalize();
-        let t1 = nn.any_orthonormal_vector();
-        let t2 = nn.cross(t1);
-        let p = c3(v + t1 * scale);
-        let q = c3(v + t2 * scale);
-        let s0 = orient3d(vc, p, q, c3(ring[0]));
-        if s0 != 0.0
-            && ring[1..]
-                .iter()
-                .all(|&u| orient3d(vc, p, q, c3(u)) * s0 > 0.0)
-        {
-            return true;
-        }
-    }
-    // (2) planes through v and two neighbours.
-    for a in 0..k {
-        for b in (a + 1)..k {
-            let mut sign = 0.0f64;
-            let mut ok = true;
-            for (c, &u) in ring.iter().enumerate() {
-                if c == a || c == b {
-                    continue;
-                }
-                let s = left(vc, ring[a], ring[b], u);
-                if s == 0.0 || (sign != 0.0 && s * sign < 0.0) {
-                    ok = false;
-                    break;
-                }
-                sign = s;
-            }
-            if ok {
-                return true;
-            }
-        }
-    }
-    false
 }
 
-/// All rays coplanar with `v` and pointed: the two extreme rays are the pair with the largest angle.
-fn flat_extremes(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>) {
-    let mut best = (0, 1, -1.0);
-    for a in 0..ring.len() {
-        for b in (a + 1)..ring.len() {
-            let ang = angle_between(ring[a] - v, ring[b] - v);
-            if ang > best.2 {
-                best = (a, b, ang);
+/// Orientation inside a plane through `v`: `orient2d` of the projection along `drop`, times `sign`.
+#[derive(Clone, Copy)]
+struct PlaneOrient {
+    v: Coord<f64>,
+    drop: usize,
+    sign: f64,
+}
+
+impl PlaneOrient {
+    /// For the plane of `v`, `a`, `b` (not collinear), oriented so that `o(a, b) > 0`.
+    fn new(v: DVec3, a: DVec3, b: DVec3) -> PlaneOrient {
+        for drop in [2, 0, 1] {
+            let s = orient2d(c2(v, drop), c2(a, drop), c2(b, drop));
+            if s != 0.0 {
+                return PlaneOrient {
+                    v: c2(v, drop),
+                    drop,
+                    sign: s.signum(),
+                };
             }
         }
+        unreachable!("the points are not collinear")
     }
-    hull.push(best.0 as u32);
-    hull.push(best.1 as u32);
+    /// Positive when `b` is counter-clockwise of `a` by less than `π` (exact sign).
+    #[inline]
+    fn o(&self, a: DVec3, b: DVec3) -> f64 {
+        self.sign * orient2d(self.v, c2(a, self.drop), c2(b, self.drop))
+    }
+}
+
+/// Computes the extreme rays of the star of `v` with neighbour positions `ring` (in any order;
+/// see the module docs for the method).
+///
+/// Returns `true` when `v` is a vertex of the convex hull of its star; then `hull` holds the
+/// indices (into `ring`) of the extreme rays in cyclic order, consecutive entries (and last →
+/// first) being the hull faces at `v`: with `d = u − v`, every consecutive triple satisfies
+/// `(d_{h_j} × d_{h_{j+1}})·d_{h_{j+2}} > 0`, so the triangle `(v, u_{h_j}, u_{h_{j+1}})` has its
+/// normal pointing into the hull (for a convex star of an outward-oriented mesh this is the
+/// reverse of the ring order). Returns `false` (and clears `hull`) when `v` is inside its hull, or
+/// in a face or on an edge of it, so that `Φ = 2π`. In the exactly planar pointed case (all
+/// neighbours coplanar with `v`, `v` on the rim of their polygon) `hull` holds the two extreme rays
+/// and the hull is flat, so its total angle at `v` is twice the angle between them, which
+/// [`hull_angle`] returns. If all neighbours lie on one ray from `v`, `hull` holds one of them
+/// (`Φ = 0`). Neighbours equal to `v` are skipped; if there are none other, or no neighbours at
+/// all, the result is `false`.
+pub fn star_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullScratch) -> bool {
+    hull.clear();
+    let k = ring.len();
+    // State 1: a single ray.
+    let Some(a) = ring.iter().position(|&u| u != v) else {
+        return false;
+    };
+    let mut next = a + 1;
+    let mut wedge = None;
+    while next < k {
+        let c = next;
+        next += 1;
+        let pc = ring[c];
+        if pc == v {
+            continue;
+        }
+        if collinear(v, ring[a], pc) {
+            if same_direction(v, ring[a], pc) {
+                continue;
+            }
+            return false; // opposite rays: v lies on an edge of the hull
+        }
+        wedge = Some((a, c));
+        break;
+    }
+    let Some((a, b)) = wedge else {
+        hull.push(a as u32);
+        return true;
+    };
+    // State 2: a planar wedge [lo, hi], o(lo, hi) > 0.
+    let vc = c3(v);
+    let plane = PlaneOrient::new(v, ring[a], ring[b]);
+    let (mut lo, mut hi) = (a, b);
+    let mut apex = None;
+    while next < k {
+        let c = next;
+        next += 1;
+        let pc = ring[c];
+        if pc == v {
+            continue;
+        }
+        let s = left(vc, ring[lo], ring[hi], pc);
+        if s != 0.0 {
+            apex = Some((c, s));
+            break;
+        }
+        let olc = plane.o(ring[lo], pc);
+        let och = plane.o(pc, ring[hi]);
+        match (olc < 0.0, och < 0.0) {
+            (false, false) => {
+                // Inside the closed wedge; a ray opposite to `lo` would have `och < 0`.
+            }
+            (true, false) => {
+                if och <= 0.0 {
+                    return false; // the wedge would open to π or more
+                }
+                lo = c;
+            }
+            (false, true) => {
+                if olc <= 0.0 {
+                    return false;
+                }
+                hi = c;
+            }
+            (true, true) => return false, // −d_c inside the wedge
+        }
+    }
+    let Some((c, s)) = apex else {
+        hull.push(lo as u32);
+        hull.push(hi as u32);
+        return true;
+    };
+    // State 3: a pointed 3D cone.
+    if s > 0.0 {
+        hull.extend_from_slice(&[lo as u32, hi as u32, c as u32]);
+    } else {
+        hull.extend_from_slice(&[hi as u32, lo as u32, c as u32]);
+    }
+    while next < k {
+        let c = next as u32;
+        next += 1;
+        let pc = ring[c as usize];
+        if pc == v {
+            continue;
+        }
+        let h = hull.len();
+        scratch.vis.clear();
+        let mut any_visible = false;
+        let mut any_inner = false;
+        let mut prev = ring[hull[h - 1] as usize];
+        // Edge j runs from hull[j − 1] to hull[j] (cyclically); vis[j] is its visibility.
+        for j in 0..h {
+            let cur = ring[hull[j] as usize];
+            let s = left(vc, prev, cur, pc);
+            any_visible |= s < 0.0;
+            any_inner |= s > 0.0;
+            scratch.vis.push(s < 0.0);
+            prev = cur;
+        }
+        if !any_inner {
+            return false; // −d_c lies in the cone: the cone contains a line
+        }
+        if !any_visible {
+            continue; // inside the cone or on its boundary: not extreme
+        }
+        // Visible edges form one cyclic run; the hull vertices strictly inside it are removed and
+        // `c` is inserted in their place. Edge j is (hull[j−1], hull[j]).
+        let first = (0..h)
+            .find(|&j| scratch.vis[j] && !scratch.vis[(j + h - 1) % h])
+            .expect("a proper subset of the edges is visible");
+        let mut last = first;
+        while scratch.vis[(last + 1) % h] {
+            last = (last + 1) % h;
+        }
+        // Keep hull[last], hull[last+1], …, hull[first−1] (cyclically), then c.
+        scratch.tmp.clear();
+        let mut t = last;
+        loop {
+            scratch.tmp.push(hull[t]);
+            if t == (first + h - 1) % h {
+                break;
+            }
+            t = (t + 1) % h;
+        }
+        scratch.tmp.push(c);
+        std::mem::swap(hull, &mut scratch.tmp);
+    }
+    true
 }
 
 /// Total angle `Φ` at `v` on the boundary of the hull of its star, given the output of
