@@ -63,15 +63,38 @@ pub fn angle_between(a: DVec3, b: DVec3) -> f64 {
 /// Reusable buffers for [`star_hull`], so the hot path does not allocate.
 #[derive(Debug, Default, Clone)]
 pub struct HullScratch {
+    d: Vec<DVec3>,
     vis: Vec<bool>,
     tmp: Vec<u32>,
 }
 
-/// Sign of `O(a, b, c) = orient3d(v, a, b, c)`, negated so that positive means `c` is to the left of
-/// `a → b` (`(d_a × d_b) · d_c > 0`).
-#[inline]
-fn left(v: Coord3D<f64>, a: DVec3, b: DVec3, c: DVec3) -> f64 {
-    -orient3d(v, c3(a), c3(b), c3(c))
+/// `2^−53`, the unit roundoff of `f64`.
+const EPS: f64 = f64::EPSILON / 2.0;
+/// Shewchuk's error bound for the floating-point evaluation of `orient3d`.
+const O3D_ERRBOUND_A: f64 = (7.0 + 56.0 * EPS) * EPS;
+
+/// A value with the exact sign of `(d_a × d_b) · d_c` for `d = u − v` (positive: `c` to the left of
+/// `a → b`), i.e. of `orient3d(u_a, u_b, u_c, v) = −O(a, b, c)`. `d` holds the rounded differences,
+/// which are exactly the ones Shewchuk's predicate forms first, so this is its floating-point
+/// filter evaluated inline; when the filter cannot decide, the exact adaptive `orient3d` is called.
+#[inline(always)]
+fn left(ring: &[DVec3], d: &[DVec3], v: DVec3, a: usize, b: usize, c: usize) -> f64 {
+    let (da, db, dc) = (d[a], d[b], d[c]);
+    let bdxcdy = db.x * dc.y;
+    let cdxbdy = dc.x * db.y;
+    let cdxady = dc.x * da.y;
+    let adxcdy = da.x * dc.y;
+    let adxbdy = da.x * db.y;
+    let bdxady = db.x * da.y;
+    let det = da.z * (bdxcdy - cdxbdy) + db.z * (cdxady - adxcdy) + dc.z * (adxbdy - bdxady);
+    let permanent = (bdxcdy.abs() + cdxbdy.abs()) * da.z.abs()
+        + (cdxady.abs() + adxcdy.abs()) * db.z.abs()
+        + (adxbdy.abs() + bdxady.abs()) * dc.z.abs();
+    let errbound = O3D_ERRBOUND_A * permanent;
+    if det > errbound || -det > errbound {
+        return det;
+    }
+    orient3d(c3(ring[a]), c3(ring[b]), c3(ring[c]), c3(v))
 }
 
 /// Exact collinearity of `v`, `a`, `b` (all three coordinate projections collinear).
@@ -178,7 +201,9 @@ pub fn star_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut Hu
         return true;
     };
     // State 2: a planar wedge [lo, hi], o(lo, hi) > 0.
-    let vc = c3(v);
+    scratch.d.clear();
+    scratch.d.extend(ring.iter().map(|&u| u - v));
+    let d = &scratch.d;
     let plane = PlaneOrient::new(v, ring[a], ring[b]);
     let (mut lo, mut hi) = (a, b);
     let mut apex = None;
@@ -189,7 +214,7 @@ pub fn star_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut Hu
         if pc == v {
             continue;
         }
-        let s = left(vc, ring[lo], ring[hi], pc);
+        let s = left(ring, d, v, lo, hi, c);
         if s != 0.0 {
             apex = Some((c, s));
             break;
@@ -227,21 +252,20 @@ pub fn star_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut Hu
         hull.extend_from_slice(&[hi as u32, lo as u32, c as u32]);
     }
     while next < k {
-        let c = next as u32;
+        let c = next;
         next += 1;
-        let pc = ring[c as usize];
-        if pc == v {
+        if ring[c] == v {
             continue;
         }
         let h = hull.len();
         scratch.vis.clear();
         let mut any_visible = false;
         let mut any_inner = false;
-        let mut prev = ring[hull[h - 1] as usize];
+        let mut prev = hull[h - 1] as usize;
         // Edge j runs from hull[j − 1] to hull[j] (cyclically); vis[j] is its visibility.
         for j in 0..h {
-            let cur = ring[hull[j] as usize];
-            let s = left(vc, prev, cur, pc);
+            let cur = hull[j] as usize;
+            let s = left(ring, &scratch.d, v, prev, cur, c);
             any_visible |= s < 0.0;
             any_inner |= s > 0.0;
             scratch.vis.push(s < 0.0);
@@ -272,7 +296,7 @@ pub fn star_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut Hu
             }
             t = (t + 1) % h;
         }
-        scratch.tmp.push(c);
+        scratch.tmp.push(c as u32);
         std::mem::swap(hull, &mut scratch.tmp);
     }
     true

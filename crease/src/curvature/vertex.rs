@@ -1,7 +1,18 @@
 //! Per-vertex curvatures Θ, k_G, Φ, k⁺, k⁻, |κ| (eqs. 18–20) and their totals.
+//!
+//! All values are integrated over the vertex neighbourhood, in radians:
+//! `Θ_i = Σ_{f ∋ v_i} θ(v_i, f)`, `k_G,i = 2π − Θ_i` (eq. 18), `Φ_i` from [`star_hull`] and
+//! [`hull_angle`], `k⁺_i = 2π − Φ_i`, `k⁻_i = Θ_i − Φ_i`, `|κ|_i = k⁺_i + k⁻_i = 2π − 2Φ_i + Θ_i`
+//! (eq. 20). Totals: `E18 = Σ k_G,i`, `E19 = Σ |k_G,i|` (eq. 19), `E20 = Σ |κ|_i` (eq. 20), over
+//! **interior vertices only** (closed manifold fans); boundary, non-manifold and isolated vertices
+//! are flagged in [`VertexCurvatures::interior`] and left out of every sum.
+//!
+//! The work per vertex uses the one-ring in fan order (no face lookups) and thread-local buffers;
+//! vertices are processed in parallel and the totals summed sequentially in vertex order, so the
+//! output is bit-identical for any number of threads.
 
 use super::star_hull::{angle_between, hull_angle, star_hull, HullScratch};
-use crate::mesh::{Mesh, VertexKind};
+use crate::mesh::{Mesh, Topology, VertexKind};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::f64::consts::TAU;
@@ -61,12 +72,12 @@ pub struct CurvatureTotals {
     pub k_minus: f64,
 }
 
-/// Θ of vertex `v` from its faces.
-fn total_angle(mesh: &Mesh, v: usize) -> f64 {
+/// Θ of vertex `v` from its incident faces, in the topology's face order (used for non-manifold
+/// vertices, whose faces do not form one fan).
+fn total_angle_from_faces(mesh: &Mesh, topo: &Topology, v: usize) -> f64 {
     let p = mesh.positions();
     let c = p[v];
-    mesh.topology()
-        .faces_of(v)
+    topo.faces_of(v)
         .iter()
         .map(|&f| {
             let face = mesh.faces()[f as usize];
@@ -78,18 +89,50 @@ fn total_angle(mesh: &Mesh, v: usize) -> f64 {
         .sum()
 }
 
-/// Curvatures of vertex `v`, with caller-provided buffers.
-pub fn vertex_curvature(
-    mesh: &Mesh,
-    v: usize,
-    ring_pos: &mut Vec<DVec3>,
-    hull: &mut Vec<u32>,
-    scratch: &mut HullScratch,
-) -> VertexCurvature {
-    let theta = total_angle(mesh, v);
+/// Per-thread buffers, so that the per-vertex work does not allocate.
+#[derive(Debug, Default)]
+struct Buffers {
+    ring: Vec<DVec3>,
+    alpha: Vec<f64>,
+    hull: Vec<u32>,
+    scratch: HullScratch,
+}
+
+/// The curvatures of vertex `v`.
+///
+/// The face angles are taken from the fan: face `j` of a manifold vertex is `(v, r_j, r_{j+1})`
+/// (see [`Topology`]), so `θ_j = ∠(r_j − v, r_{j+1} − v)` and `Θ = Σ_j θ_j` in fan order, with no
+/// face lookups. `Φ` reuses `θ_j` for every hull face that is a face of the star (bit-identical
+/// to [`hull_angle`], since [`angle_between`] is symmetric bit for bit).
+fn curvature_of(mesh: &Mesh, topo: &Topology, v: usize, buf: &mut Buffers) -> VertexCurvature {
+    let p = mesh.positions();
+    let c = p[v];
+    let kind = topo.kind[v];
+    let theta = match kind {
+        VertexKind::Interior | VertexKind::Boundary => {
+            let ring = topo.ring(v);
+            buf.ring.clear();
+            buf.ring.extend(ring.iter().map(|&u| p[u as usize]));
+            let k = buf.ring.len();
+            buf.alpha.clear();
+            let mut theta = -0.0f64;
+            let fans = if kind == VertexKind::Interior {
+                k
+            } else {
+                k.saturating_sub(1)
+            };
+            for j in 0..fans {
+                let a = angle_between(buf.ring[j] - c, buf.ring[(j + 1) % k] - c);
+                buf.alpha.push(a);
+                theta += a;
+            }
+            theta
+        }
+        VertexKind::NonManifold => total_angle_from_faces(mesh, topo, v),
+        VertexKind::Isolated => 0.0,
+    };
     let k_gauss = TAU - theta;
-    let topo = mesh.topology();
-    if topo.kind[v] != VertexKind::Interior {
+    if kind != VertexKind::Interior {
         return VertexCurvature {
             theta,
             phi: f64::NAN,
@@ -99,11 +142,12 @@ pub fn vertex_curvature(
             k_abs: f64::NAN,
         };
     }
-    let c = mesh.positions()[v];
-    ring_pos.clear();
-    ring_pos.extend(topo.ring(v).iter().map(|&u| mesh.positions()[u as usize]));
-    let pointed = star_hull(c, ring_pos, hull, scratch);
-    let phi = hull_angle(c, ring_pos, hull, pointed);
+    let pointed = star_hull(c, &buf.ring, &mut buf.hull, &mut buf.scratch);
+    let phi = if pointed && buf.hull.len() != 2 {
+        hull_angle_reusing(c, &buf.ring, &buf.alpha, &buf.hull)
+    } else {
+        hull_angle(c, &buf.ring, &buf.hull, pointed)
+    };
     let k_plus = TAU - phi;
     let k_minus = theta - phi;
     VertexCurvature {
@@ -116,32 +160,83 @@ pub fn vertex_curvature(
     }
 }
 
-/// Curvatures of every vertex, computed in parallel (the result does not depend on the number of
-/// threads), and their totals over interior vertices.
+/// [`hull_angle`] of a pointed 3D hull, taking the angle of a hull face that is also a face of the
+/// star (`alpha[j] = ∠(r_j, r_{j+1})`) from `alpha`.
+fn hull_angle_reusing(c: DVec3, ring: &[DVec3], alpha: &[f64], hull: &[u32]) -> f64 {
+    let k = ring.len();
+    let h = hull.len();
+    let mut sum = -0.0f64;
+    for j in 0..h {
+        let a = hull[j] as usize;
+        let b = hull[(j + 1) % h] as usize;
+        sum += if b == (a + 1) % k {
+            alpha[a]
+        } else if a == (b + 1) % k {
+            alpha[b]
+        } else {
+            angle_between(ring[a] - c, ring[b] - c)
+        };
+    }
+    sum.min(TAU)
+}
+
+/// Curvatures of vertex `v`, with caller-provided buffers (`ring_pos` receives the positions of
+/// the one-ring, `hull` the extreme rays as returned by [`star_hull`]).
+pub fn vertex_curvature(
+    mesh: &Mesh,
+    v: usize,
+    ring_pos: &mut Vec<DVec3>,
+    hull: &mut Vec<u32>,
+    scratch: &mut HullScratch,
+) -> VertexCurvature {
+    let mut buf = Buffers {
+        ring: std::mem::take(ring_pos),
+        alpha: Vec::new(),
+        hull: std::mem::take(hull),
+        scratch: std::mem::take(scratch),
+    };
+    let out = curvature_of(mesh, mesh.topology(), v, &mut buf);
+    *ring_pos = buf.ring;
+    *hull = buf.hull;
+    *scratch = buf.scratch;
+    out
+}
+
+/// Curvatures of every vertex, computed in parallel, and their totals over interior vertices
+/// (summed sequentially in vertex order, so that the result is bit-identical for any number of
+/// threads). Boundary, non-manifold and isolated vertices get `Θ` and `k_G` but NaN `Φ`, `k⁺`,
+/// `k⁻`, `|κ|`, and are left out of the totals.
 pub fn vertex_curvatures(mesh: &Mesh) -> VertexCurvatures {
     let topo = mesh.topology();
-    let per: Vec<VertexCurvature> = (0..mesh.num_vertices())
+    let n = mesh.num_vertices();
+    let per: Vec<VertexCurvature> = (0..n)
         .into_par_iter()
-        .map_init(
-            || (Vec::new(), Vec::new(), HullScratch::default()),
-            |(r, h, s), v| vertex_curvature(mesh, v, r, h, s),
-        )
+        .with_min_len(1024)
+        .map_init(Buffers::default, |b, v| curvature_of(mesh, topo, v, b))
         .collect();
     let mut out = VertexCurvatures {
-        interior: (0..mesh.num_vertices())
-            .map(|v| topo.is_interior(v))
+        interior: topo
+            .kind
+            .iter()
+            .map(|&k| k == VertexKind::Interior)
             .collect(),
-        ..Default::default()
+        theta: Vec::with_capacity(n),
+        phi: Vec::with_capacity(n),
+        k_gauss: Vec::with_capacity(n),
+        k_plus: Vec::with_capacity(n),
+        k_minus: Vec::with_capacity(n),
+        k_abs: Vec::with_capacity(n),
+        totals: CurvatureTotals::default(),
     };
     let mut t = CurvatureTotals::default();
-    for (v, c) in per.iter().enumerate() {
+    for (c, &interior) in per.iter().zip(&out.interior) {
         out.theta.push(c.theta);
         out.phi.push(c.phi);
         out.k_gauss.push(c.k_gauss);
         out.k_plus.push(c.k_plus);
         out.k_minus.push(c.k_minus);
         out.k_abs.push(c.k_abs);
-        if out.interior[v] {
+        if interior {
             t.interior_vertices += 1;
             t.e18 += c.k_gauss;
             t.e19 += c.k_gauss.abs();
