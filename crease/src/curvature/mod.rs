@@ -15,6 +15,7 @@
 //! Boundary, non-manifold and isolated vertices have no closed star: their `Φ`, `k⁺`, `k⁻` and
 //! `|κ|` are NaN, `Θ` and `k_G` are still given, and they are **left out of every total**.
 
+pub mod figures;
 pub mod star_hull;
 mod vertex;
 

@@ -6,8 +6,10 @@
 //! from outside).
 
 mod cad;
+mod hull;
 
 pub use cad::cad_part;
+pub use hull::convex_hull;
 
 use crate::mesh::Mesh;
 use crate::rng::StableRng;
