@@ -418,3 +418,432 @@ fn star_hull_regressions() {
         .max(flat[0].cross(flat[2]).length().atan2(flat[0].dot(flat[2])));
     assert!((phi_of(DVec3::ZERO, &flat).1 - 2.0 * widest).abs() < 1e-14);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Whole meshes.
+
+/// Every closed shape of `crease::shapes`, at a few resolutions.
+fn clean_closed_shapes() -> Vec<(String, Mesh)> {
+    vec![
+        ("cube(1)".into(), shapes::cube(1)),
+        ("cube(4)".into(), shapes::cube(4)),
+        (
+            "box_mesh".into(),
+            shapes::box_mesh(DVec3::new(2.0, 1.0, 0.5), [4, 3, 2]),
+        ),
+        ("icosphere(0)".into(), shapes::icosphere(0)),
+        ("icosphere(3)".into(), shapes::icosphere(3)),
+        ("torus(2,0.7,24,12)".into(), shapes::torus(2.0, 0.7, 24, 12)),
+        ("torus(3,1,40,18)".into(), shapes::torus(3.0, 1.0, 40, 18)),
+        ("tetrahedron".into(), shapes::tetrahedron()),
+        ("octahedron".into(), shapes::octahedron()),
+        ("icosahedron".into(), shapes::icosahedron()),
+        ("dodecahedron".into(), shapes::dodecahedron()),
+        ("folded_cube(0.3)".into(), shapes::folded_cube(0.3)),
+        ("cad_part(0.1)".into(), shapes::cad_part(0.1)),
+    ]
+}
+
+/// The clean shapes and noisy versions of them: strong noise (folds and saddles everywhere) and
+/// tiny noise (near-flat stars in flat regions).
+fn closed_shapes() -> Vec<(String, Mesh)> {
+    let mut out = Vec::new();
+    for (i, (name, m)) in clean_closed_shapes().into_iter().enumerate() {
+        for (sigma, tag) in [(0.3, "noisy"), (1e-7, "barely noisy")] {
+            out.push((
+                format!("{tag} {name}"),
+                shapes::add_normal_noise(&m, sigma, 100 + i as u64),
+            ));
+        }
+        out.push((name, m));
+    }
+    out
+}
+
+/// Convex hulls of noisy but convex point sets, built by the exact hull.
+fn convex_hull_shapes() -> Vec<(String, Mesh)> {
+    let mut rng = StableRng::new(42);
+    let mut out = Vec::new();
+    let sphere: Vec<DVec3> = (0..400).map(|_| rng.unit_vector()).collect();
+    out.push(("hull of sphere points".to_string(), sphere.clone()));
+    let near: Vec<DVec3> = (0..400)
+        .map(|_| rng.unit_vector() * (1.0 + 1e-3 * rng.normal()))
+        .collect();
+    out.push(("hull of points near a sphere".to_string(), near));
+    // Points on a cube's faces, moved by 1e-12 in random directions: near-coplanar hull faces.
+    let grid: Vec<DVec3> = shapes::cube(6)
+        .positions()
+        .iter()
+        .map(|&p| p + rng.unit_vector() * 1e-12)
+        .collect();
+    out.push(("hull of a cube grid with 1e-12 noise".to_string(), grid));
+    // Points on a sphere of radius 1e3 far from the origin, 1e-9 relative noise.
+    let far: Vec<DVec3> = (0..300)
+        .map(|_| DVec3::new(5e3, -2e3, 7e3) + rng.unit_vector() * 1e3 * (1.0 + 1e-9 * rng.normal()))
+        .collect();
+    out.push(("hull of far-away sphere points".to_string(), far));
+    out.into_iter()
+        .map(|(name, pts)| (name, shapes::convex_hull(&pts).expect("3D point set")))
+        .collect()
+}
+
+#[test]
+fn gauss_bonnet_on_every_closed_shape() {
+    for (name, m) in closed_shapes().into_iter().chain(convex_hull_shapes()) {
+        let t = m.topology();
+        assert!(t.is_closed_manifold(), "{name}");
+        let c = vertex_curvatures(&m);
+        assert!(c.interior.iter().all(|&i| i), "{name}");
+        assert_eq!(c.totals.interior_vertices, m.num_vertices());
+        let chi = t.euler_characteristic as f64;
+        let sum: f64 = c.k_gauss.iter().sum();
+        assert!(
+            (sum - TAU * chi).abs() < 1e-9,
+            "{name}: Σ k_G = {sum}, 2πχ = {}",
+            TAU * chi
+        );
+        assert!((c.totals.e18 - TAU * chi).abs() < 1e-9, "{name}");
+    }
+}
+
+#[test]
+fn banchoff_kuehnel_bound_and_sign_conditions_on_every_closed_shape() {
+    for (name, m) in closed_shapes().into_iter().chain(convex_hull_shapes()) {
+        let c = vertex_curvatures(&m);
+        let chi = m.topology().euler_characteristic as f64;
+        let bound = TAU * (4.0 - chi);
+        assert!(
+            c.totals.e20 >= bound - 1e-9,
+            "{name}: E20 = {} < {bound}",
+            c.totals.e20
+        );
+        for v in 0..m.num_vertices() {
+            assert!(c.k_plus[v] >= 0.0, "{name} v{v}: k⁺ = {}", c.k_plus[v]);
+            assert!(c.k_minus[v] >= -1e-12, "{name} v{v}: k⁻ = {}", c.k_minus[v]);
+            assert!(c.phi[v] <= TAU && c.phi[v] >= 0.0);
+            // |κ| = k⁺ + k⁻ ≥ |k⁺ − k⁻| = |k_G|.
+            assert!(c.k_abs[v] >= c.k_gauss[v].abs() - 1e-12, "{name} v{v}");
+            assert_eq!(c.k_abs[v], c.k_plus[v] + c.k_minus[v]);
+        }
+        assert!(c.totals.e20 >= c.totals.e19 - 1e-9, "{name}");
+        // Σ Θ = mπ, hence E20 = 2πn + mπ − 2ΣΦ (the paper's eq. 21 form).
+        let sum_theta: f64 = c.theta.iter().sum();
+        let sum_phi: f64 = c.phi.iter().sum();
+        let (n, f) = (m.num_vertices() as f64, m.num_faces() as f64);
+        assert!((sum_theta - f * PI).abs() < 1e-8, "{name}");
+        assert!(
+            (c.totals.e20 - (TAU * n + f * PI - 2.0 * sum_phi)).abs() < 1e-8,
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn convex_shapes_have_e20_four_pi() {
+    let mut convex = vec![
+        ("cube(1)".to_string(), shapes::cube(1)),
+        ("cube(5)".to_string(), shapes::cube(5)),
+        (
+            "box_mesh".to_string(),
+            shapes::box_mesh(DVec3::new(3.0, 1.0, 0.2), [7, 3, 1]),
+        ),
+        ("icosphere(4)".to_string(), shapes::icosphere(4)),
+        ("tetrahedron".to_string(), shapes::tetrahedron()),
+        ("octahedron".to_string(), shapes::octahedron()),
+        ("icosahedron".to_string(), shapes::icosahedron()),
+        ("dodecahedron".to_string(), shapes::dodecahedron()),
+    ];
+    convex.extend(convex_hull_shapes());
+    for (name, m) in convex {
+        let c = vertex_curvatures(&m);
+        assert!(
+            (c.totals.e20 - 4.0 * PI).abs() < 1e-9,
+            "{name}: E20 = {} (4π = {})",
+            c.totals.e20,
+            4.0 * PI
+        );
+        assert!(
+            c.totals.k_minus.abs() < 1e-9,
+            "{name}: a convex surface has no k⁻"
+        );
+    }
+}
+
+#[test]
+fn torus_of_revolution_is_tight() {
+    for (big_r, r, nu, nv) in [
+        (2.0, 0.7, 48, 24),
+        (2.0, 0.7, 12, 8),
+        (3.0, 1.0, 40, 18),
+        (3.0, 1.0, 64, 7),
+        (1.5, 1.0, 100, 50),
+    ] {
+        let m = shapes::torus(big_r, r, nu, nv);
+        let c = vertex_curvatures(&m);
+        assert!(c.totals.e18.abs() < 1e-9);
+        assert!(
+            (c.totals.e20 - 8.0 * PI).abs() < 1e-9,
+            "torus({big_r}, {r}, {nu}, {nv}): E20 = {}, 8π = {}",
+            c.totals.e20,
+            8.0 * PI
+        );
+    }
+    // A noisy torus is not tight.
+    let noisy = shapes::add_normal_noise(&shapes::torus(2.0, 0.7, 48, 24), 0.2, 9);
+    assert!(vertex_curvatures(&noisy).totals.e20 > 8.0 * PI + 1.0);
+}
+
+#[test]
+fn folded_cube_fools_the_naive_energy() {
+    // (Beyond a depth of about 0.707 the lowered corners get Θ > 2π and E19 > 4π.)
+    for depth in [0.05, 0.3, 0.5, 0.7] {
+        let c = vertex_curvatures(&shapes::folded_cube(depth));
+        assert!(
+            (c.totals.e19 - 4.0 * PI).abs() < 1e-12,
+            "depth {depth}: E19 = {}",
+            c.totals.e19
+        );
+        assert!(
+            c.totals.e20 > 4.0 * PI + 1e-3,
+            "depth {depth}: E20 = {}",
+            c.totals.e20
+        );
+        assert!(c.k_gauss.iter().all(|&k| k >= 0.0), "every Θ_i ≤ 2π");
+    }
+}
+
+/// A doubly covered convex polygon (two copies of a fan glued along the rim): a closed surface
+/// whose rim stars are exactly flat wedges. The hull of each rim star is flat, both its sides meet
+/// at the vertex, so Φ is twice the polygon's angle and the surface is tight: E20 = 4π.
+#[test]
+fn doubly_covered_polygon_is_convex() {
+    for n in [3usize, 4, 7] {
+        let mut p: Vec<DVec3> = (0..n)
+            .map(|j| {
+                let a = TAU * j as f64 / n as f64;
+                DVec3::new(a.cos(), a.sin(), 0.0)
+            })
+            .collect();
+        p.push(DVec3::ZERO); // top centre, index n
+        p.push(DVec3::ZERO); // bottom centre, index n + 1
+        let mut faces = Vec::new();
+        for j in 0..n as u32 {
+            let k = (j + 1) % n as u32;
+            faces.push([n as u32, j, k]);
+            faces.push([n as u32 + 1, k, j]);
+        }
+        let m = Mesh::new(p, faces).unwrap();
+        assert!(m.topology().is_closed_manifold());
+        let c = vertex_curvatures(&m);
+        assert!(
+            (c.totals.e20 - 4.0 * PI).abs() < 1e-12,
+            "n={n}: {}",
+            c.totals.e20
+        );
+        for v in 0..n {
+            let interior_angle = PI * (n as f64 - 2.0) / n as f64;
+            assert!((c.phi[v] - 2.0 * interior_angle).abs() < 1e-12);
+            assert!(c.k_minus[v].abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn boundary_vertices_are_left_out_of_the_sums() {
+    let m = shapes::cone_patch(12, 0.4);
+    let c = vertex_curvatures(&m);
+    assert_eq!(c.totals.interior_vertices, 1);
+    assert!(c.interior[0] && c.interior[1..].iter().all(|&i| !i));
+    assert_eq!(c.totals.e18, c.k_gauss[0]);
+    assert_eq!(c.totals.e20, c.k_abs[0]);
+    for v in 1..m.num_vertices() {
+        assert!(c.phi[v].is_nan() && c.k_plus[v].is_nan() && c.k_abs[v].is_nan());
+        // Θ is still given: each rim vertex has two face angles.
+        assert!(c.theta[v] > 0.0 && c.theta[v] < PI);
+    }
+}
+
+/// The per-vertex fast path (fan-order angles, reused hull angles) agrees bit for bit with the
+/// public building blocks: Θ from the faces, Φ from `star_hull` + `hull_angle`.
+#[test]
+fn fast_path_matches_public_building_blocks() {
+    for (name, m) in closed_shapes() {
+        let c = vertex_curvatures(&m);
+        let topo = m.topology();
+        let p = m.positions();
+        let mut hull = Vec::new();
+        let mut s = HullScratch::default();
+        for v in 0..m.num_vertices() {
+            let theta: f64 = topo
+                .faces_of(v)
+                .iter()
+                .map(|&f| {
+                    let face = m.faces()[f as usize];
+                    let k = face.iter().position(|&x| x as usize == v).unwrap();
+                    let a = p[face[(k + 1) % 3] as usize] - p[v];
+                    let b = p[face[(k + 2) % 3] as usize] - p[v];
+                    crease::curvature::angle_between(a, b)
+                })
+                .sum();
+            assert_eq!(theta.to_bits(), c.theta[v].to_bits(), "{name} v{v}");
+            let ring: Vec<DVec3> = topo.ring(v).iter().map(|&u| p[u as usize]).collect();
+            let pointed = star_hull(p[v], &ring, &mut hull, &mut s);
+            let phi = hull_angle(p[v], &ring, &hull, pointed);
+            assert_eq!(phi.to_bits(), c.phi[v].to_bits(), "{name} v{v}");
+        }
+    }
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let meshes = [
+        shapes::add_normal_noise(&shapes::icosphere(5), 0.3, 1),
+        shapes::add_normal_noise(&shapes::torus(2.0, 0.7, 200, 90), 0.2, 2),
+    ];
+    for m in &meshes {
+        m.topology();
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| vertex_curvatures(m))
+        };
+        let (a, b) = (run(1), run(2));
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(a.interior, b.interior);
+        for (x, y) in [
+            (&a.theta, &b.theta),
+            (&a.phi, &b.phi),
+            (&a.k_gauss, &b.k_gauss),
+            (&a.k_plus, &b.k_plus),
+            (&a.k_minus, &b.k_minus),
+            (&a.k_abs, &b.k_abs),
+        ] {
+            assert_eq!(bits(x), bits(y));
+        }
+        assert_eq!(a.totals.e18.to_bits(), b.totals.e18.to_bits());
+        assert_eq!(a.totals.e19.to_bits(), b.totals.e19.to_bits());
+        assert_eq!(a.totals.e20.to_bits(), b.totals.e20.to_bits());
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The paper's Fig. 7 and Fig. 8.
+
+#[test]
+fn fig7_cone_tip_converges_to_the_circular_cone() {
+    use crease::curvature::figures::{cone_tip_exact, cone_tip_series};
+    let heights = [0.01, 0.05, 0.2, 0.5, 1.0, 2.0, 5.0];
+    let mut prev: Option<Vec<f64>> = None;
+    for n in [8usize, 16, 32, 64, 128, 256] {
+        let series = cone_tip_series(n, &heights);
+        let errs: Vec<f64> = series
+            .iter()
+            .map(|&(h, computed, exact)| {
+                assert_eq!(exact, cone_tip_exact(h));
+                // The discrete value in closed form: 2π − 2n·asin(sin(π/n)/√(1+h²)).
+                let closed =
+                    TAU - 2.0 * n as f64 * ((PI / n as f64).sin() / (1.0 + h * h).sqrt()).asin();
+                assert!(
+                    (computed - closed).abs() < 1e-12 + 1e-9 * closed,
+                    "n={n} h={h}"
+                );
+                (computed - exact).abs() / exact
+            })
+            .collect();
+        if let Some(p) = &prev {
+            for (e, q) in errs.iter().zip(p) {
+                assert!(
+                    e < q,
+                    "n={n}: error must decrease as the ring gets finer ({e} vs {q})"
+                );
+            }
+        }
+        if n == 256 {
+            assert!(errs.iter().all(|&e| e < 0.01), "{errs:?}");
+        }
+        prev = Some(errs);
+    }
+}
+
+#[test]
+fn fig7_cone_tip_is_continuous_and_even_in_h_through_zero() {
+    use crease::curvature::figures::cone_tip_series;
+    let hs: Vec<f64> = (-40..=40).map(|i| i as f64 * 0.025).collect();
+    let s = cone_tip_series(64, &hs);
+    // Flat at h = 0; k(h) ≈ π h² c_n near 0; even in h; no jumps between samples.
+    let zero = s.iter().find(|x| x.0 == 0.0).unwrap();
+    assert!(zero.1.abs() < 1e-15);
+    for w in s.windows(2) {
+        // Lipschitz with the circular cone's largest slope, 2π·h/(1 + h²)^1.5 ≤ 2.42.
+        let bound = 2.5 * (w[1].0 - w[0].0);
+        assert!(
+            (w[1].1 - w[0].1).abs() < bound,
+            "jump between h={} and h={}",
+            w[0].0,
+            w[1].0
+        );
+    }
+    for (a, b) in s.iter().zip(s.iter().rev()) {
+        assert!((a.1 - b.1).abs() < 1e-12, "not even at h = {}", a.0);
+    }
+    for &h in &[1e-2, 1e-3, 1e-4, 1e-5, -1e-5] {
+        let k = cone_tip_series(64, &[h])[0].1;
+        assert!(
+            k > 0.0 && (k / (PI * h * h) - 1.0).abs() < 0.01,
+            "h={h}: {k}"
+        );
+    }
+}
+
+#[test]
+fn fig8_star_type_switch_is_continuous() {
+    use crease::curvature::figures::{star_type_patch, star_type_series, STAR_TYPE_DEPTH};
+    let c = STAR_TYPE_DEPTH;
+    let a1 = c * (1.0 - 1.0 / 2f64.sqrt());
+    let amps: Vec<f64> = (0..=200).map(|i| i as f64 * 0.01).collect();
+    let s = star_type_series(&amps);
+    for &(a, kp, km, ka) in &s {
+        assert!(kp >= 0.0 && km >= -1e-12);
+        assert!((ka - (kp + km)).abs() < 1e-15);
+        let m = star_type_patch(a);
+        let mut hull = Vec::new();
+        let ring: Vec<DVec3> = m.positions()[1..].to_vec();
+        let vertex = star_hull(DVec3::ZERO, &ring, &mut hull, &mut HullScratch::default());
+        assert_eq!(
+            vertex,
+            a < c,
+            "a={a}: the centre is a hull vertex exactly below a = c"
+        );
+        if a < a1 - 1e-9 {
+            assert_eq!(hull.len(), 8, "a={a}");
+            assert!(km.abs() < 1e-12, "a={a}: the star is its own hull");
+        } else if a > a1 + 1e-9 && a < c {
+            assert_eq!(hull.len(), 4, "a={a}: only the raised rays are extreme");
+            assert!(kp > 0.0 && km > 0.0);
+        } else if a >= c {
+            assert_eq!(kp, 0.0);
+        }
+    }
+    for w in s.windows(2) {
+        assert!((w[1].3 - w[0].3).abs() < 0.1, "|κ| jumps at a = {}", w[0].0);
+        assert!((w[1].1 - w[0].1).abs() < 0.1, "k⁺ jumps at a = {}", w[0].0);
+    }
+    // k⁺ → 0 as a → c from below (quadratically), and |κ| is continuous through the switch.
+    let mut prev = f64::INFINITY;
+    for &d in &[1e-1, 1e-2, 1e-3, 1e-4, 1e-6] {
+        let below = star_type_series(&[c - d])[0];
+        let above = star_type_series(&[c + d])[0];
+        assert!(
+            below.1 > 0.0 && below.1 < prev && below.1 < 10.0 * d * d,
+            "d={d}: {below:?}"
+        );
+        prev = below.1;
+        assert_eq!(above.1, 0.0);
+        assert!(
+            (below.3 - above.3).abs() < 20.0 * d,
+            "d={d}: {below:?} vs {above:?}"
+        );
+    }
+}
