@@ -16,9 +16,11 @@
 //! `|κ|` are NaN, `Θ` and `k_G` are still given, and they are **left out of every total**.
 
 pub mod figures;
+mod report;
 pub mod star_hull;
 mod vertex;
 
+pub use report::{curvature_report, CurvatureReport};
 pub use star_hull::{angle_between, hull_angle, star_hull, HullScratch};
 pub use vertex::{
     vertex_curvature, vertex_curvatures, CurvatureTotals, VertexCurvature, VertexCurvatures,

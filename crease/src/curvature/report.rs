@@ -1,0 +1,89 @@
+//! A serialisable summary of a mesh's discrete curvatures (counts and the totals E18, E19, E20 of
+//! eqs. 18–20, in radians), as printed by the command line.
+//!
+//! The totals run over interior vertices only (closed manifold fans); boundary, non-manifold and
+//! isolated vertices are counted here but excluded from every sum.
+
+use super::VertexCurvatures;
+use crate::mesh::Mesh;
+use std::f64::consts::TAU;
+
+/// Counts and curvature totals of one mesh. Angles in radians (integrated curvature).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CurvatureReport {
+    /// Number of vertices (including unreferenced ones).
+    pub vertices: usize,
+    /// Number of triangles.
+    pub faces: usize,
+    /// Euler characteristic `V − E + F` over referenced vertices.
+    pub euler_characteristic: i64,
+    /// Number of connected components (of faces).
+    pub components: usize,
+    /// Vertices on a boundary loop (excluded from the sums).
+    pub boundary_vertices: usize,
+    /// Non-manifold vertices (excluded from the sums).
+    pub non_manifold_vertices: usize,
+    /// Vertices no face uses (excluded from the sums).
+    pub isolated_vertices: usize,
+    /// Interior vertices, the ones summed over.
+    pub interior_vertices: usize,
+    /// Whether the mesh is a closed, consistently oriented manifold.
+    pub closed: bool,
+    /// `E18 = Σ k_G` (equals `2πχ` on a closed mesh).
+    pub e18: f64,
+    /// `E19 = Σ |k_G|`, the naive energy (eq. 19).
+    pub e19: f64,
+    /// `E20 = Σ |κ|`, the Banchoff–Kühnel energy (eq. 20).
+    pub e20: f64,
+    /// `Σ k⁺`.
+    pub k_plus: f64,
+    /// `Σ k⁻`.
+    pub k_minus: f64,
+    /// `2π(4 − χ)`, the least E20 of a closed surface with this Euler characteristic (reached
+    /// exactly by tight surfaces); meaningful when `closed`.
+    pub e20_lower_bound: f64,
+}
+
+/// Summarises `curvatures` (from [`super::vertex_curvatures`]`(mesh)`) with the mesh's counts.
+pub fn curvature_report(mesh: &Mesh, curvatures: &VertexCurvatures) -> CurvatureReport {
+    let t = mesh.topology();
+    let chi = t.euler_characteristic;
+    CurvatureReport {
+        vertices: mesh.num_vertices(),
+        faces: mesh.num_faces(),
+        euler_characteristic: chi,
+        components: t.num_components,
+        boundary_vertices: t.num_boundary_vertices(),
+        non_manifold_vertices: t.num_non_manifold_vertices(),
+        isolated_vertices: t.unreferenced_vertices,
+        interior_vertices: curvatures.totals.interior_vertices,
+        closed: t.is_closed_manifold(),
+        e18: curvatures.totals.e18,
+        e19: curvatures.totals.e19,
+        e20: curvatures.totals.e20,
+        k_plus: curvatures.totals.k_plus,
+        k_minus: curvatures.totals.k_minus,
+        e20_lower_bound: TAU * (4 - chi) as f64,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curvature::vertex_curvatures;
+    use crate::shapes;
+
+    #[test]
+    fn report_counts_an_open_patch() {
+        let m = shapes::cone_patch(10, 0.3);
+        let r = curvature_report(&m, &vertex_curvatures(&m));
+        assert_eq!((r.vertices, r.faces), (11, 10));
+        assert_eq!((r.boundary_vertices, r.interior_vertices), (10, 1));
+        assert_eq!(r.euler_characteristic, 1);
+        assert!(!r.closed);
+        let torus = shapes::torus(2.0, 0.7, 12, 8);
+        let r = curvature_report(&torus, &vertex_curvatures(&torus));
+        assert!(r.closed && r.boundary_vertices == 0 && r.components == 1);
+        assert_eq!(r.e20_lower_bound, 4.0 * TAU);
+    }
+}
