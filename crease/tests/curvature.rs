@@ -195,7 +195,7 @@ fn check_star(v: DVec3, ring: &[DVec3], what: &str) -> bool {
             (phi - want_phi).abs() <= 1e-12,
             "{what} ({name}): Φ = {phi}, reference {want_phi}; v = {v:?}, ring = {r:?}"
         );
-        assert!(phi <= TAU && phi >= 0.0);
+        assert!((0.0..=TAU).contains(&phi));
     }
     want_vertex
 }

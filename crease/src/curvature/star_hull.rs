@@ -263,8 +263,8 @@ pub fn star_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut Hu
         let mut any_inner = false;
         let mut prev = hull[h - 1] as usize;
         // Edge j runs from hull[j − 1] to hull[j] (cyclically); vis[j] is its visibility.
-        for j in 0..h {
-            let cur = hull[j] as usize;
+        for &cur in hull.iter() {
+            let cur = cur as usize;
             let s = left(ring, &scratch.d, v, prev, cur, c);
             any_visible |= s < 0.0;
             any_inner |= s > 0.0;
@@ -364,6 +364,27 @@ mod tests {
             let exact: f64 = 12.0 * angle_between(ring[0], ring[1]);
             assert!((got - exact).abs() < 1e-12, "z={z}: {got} vs {exact}");
             assert!(got <= TAU);
+        }
+    }
+
+    #[test]
+    fn hull_of_a_convex_cone_runs_against_the_ring() {
+        // Tip above a counter-clockwise ring (an outward-oriented cone): the hull lists the ring
+        // in reverse cyclic order, and its faces (v, h_j, h_{j+1}) have normals into the hull.
+        let ring = regular_ring(9, -0.4);
+        let mut hull = Vec::new();
+        assert!(star_hull(
+            DVec3::ZERO,
+            &ring,
+            &mut hull,
+            &mut HullScratch::default()
+        ));
+        assert_eq!(hull.len(), 9);
+        for j in 0..9 {
+            assert_eq!((hull[j] + 1) % 9, hull[(j + 8) % 9], "{hull:?}");
+            let (a, b) = (ring[hull[j] as usize], ring[hull[(j + 1) % 9] as usize]);
+            let inward = a.cross(b).dot(DVec3::new(0.0, 0.0, -1.0));
+            assert!(inward > 0.0);
         }
     }
 
