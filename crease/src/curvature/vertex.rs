@@ -207,42 +207,55 @@ pub fn vertex_curvature(
 /// threads). Boundary, non-manifold and isolated vertices get `Θ` and `k_G` but NaN `Φ`, `k⁺`,
 /// `k⁻`, `|κ|`, and are left out of the totals.
 pub fn vertex_curvatures(mesh: &Mesh) -> VertexCurvatures {
+    /// Vertices per parallel task (a fixed split: it does not change any value).
+    const CHUNK: usize = 2048;
     let topo = mesh.topology();
     let n = mesh.num_vertices();
-    let per: Vec<VertexCurvature> = (0..n)
-        .into_par_iter()
-        .with_min_len(1024)
-        .map_init(Buffers::default, |b, v| curvature_of(mesh, topo, v, b))
-        .collect();
     let mut out = VertexCurvatures {
         interior: topo
             .kind
             .iter()
             .map(|&k| k == VertexKind::Interior)
             .collect(),
-        theta: Vec::with_capacity(n),
-        phi: Vec::with_capacity(n),
-        k_gauss: Vec::with_capacity(n),
-        k_plus: Vec::with_capacity(n),
-        k_minus: Vec::with_capacity(n),
-        k_abs: Vec::with_capacity(n),
+        theta: vec![0.0; n],
+        phi: vec![0.0; n],
+        k_gauss: vec![0.0; n],
+        k_plus: vec![0.0; n],
+        k_minus: vec![0.0; n],
+        k_abs: vec![0.0; n],
         totals: CurvatureTotals::default(),
     };
+    out.theta
+        .par_chunks_mut(CHUNK)
+        .zip(out.phi.par_chunks_mut(CHUNK))
+        .zip(out.k_gauss.par_chunks_mut(CHUNK))
+        .zip(out.k_plus.par_chunks_mut(CHUNK))
+        .zip(out.k_minus.par_chunks_mut(CHUNK))
+        .zip(out.k_abs.par_chunks_mut(CHUNK))
+        .enumerate()
+        .for_each_init(
+            Buffers::default,
+            |buf, (chunk, (((((theta, phi), k_gauss), k_plus), k_minus), k_abs))| {
+                for i in 0..theta.len() {
+                    let c = curvature_of(mesh, topo, chunk * CHUNK + i, buf);
+                    theta[i] = c.theta;
+                    phi[i] = c.phi;
+                    k_gauss[i] = c.k_gauss;
+                    k_plus[i] = c.k_plus;
+                    k_minus[i] = c.k_minus;
+                    k_abs[i] = c.k_abs;
+                }
+            },
+        );
     let mut t = CurvatureTotals::default();
-    for (c, &interior) in per.iter().zip(&out.interior) {
-        out.theta.push(c.theta);
-        out.phi.push(c.phi);
-        out.k_gauss.push(c.k_gauss);
-        out.k_plus.push(c.k_plus);
-        out.k_minus.push(c.k_minus);
-        out.k_abs.push(c.k_abs);
-        if interior {
+    for v in 0..n {
+        if out.interior[v] {
             t.interior_vertices += 1;
-            t.e18 += c.k_gauss;
-            t.e19 += c.k_gauss.abs();
-            t.e20 += c.k_abs;
-            t.k_plus += c.k_plus;
-            t.k_minus += c.k_minus;
+            t.e18 += out.k_gauss[v];
+            t.e19 += out.k_gauss[v].abs();
+            t.e20 += out.k_abs[v];
+            t.k_plus += out.k_plus[v];
+            t.k_minus += out.k_minus[v];
         }
     }
     out.totals = t;
