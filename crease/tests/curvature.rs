@@ -165,10 +165,34 @@ fn random_frame(rng: &mut StableRng) -> [DVec3; 3] {
     [t1, n.cross(t1), n]
 }
 
+/// Runs star_hull, checks that its hull faces lie in supporting planes with every neighbour on
+/// their inner side (exactly), and returns the vertex decision and Φ.
 fn phi_of(v: DVec3, ring: &[DVec3]) -> (bool, f64) {
     let mut hull = Vec::new();
     let mut s = HullScratch::default();
     let pointed = star_hull(v, ring, &mut hull, &mut s);
+    let c3 = |p: DVec3| robust::Coord3D {
+        x: p.x,
+        y: p.y,
+        z: p.z,
+    };
+    if pointed && hull.len() >= 3 {
+        for j in 0..hull.len() {
+            let a = ring[hull[j] as usize];
+            let b = ring[hull[(j + 1) % hull.len()] as usize];
+            for &c in ring {
+                // orient3d(a, b, c, v) has the sign of ((a − v) × (b − v)) · (c − v).
+                let side = robust::orient3d(c3(a), c3(b), c3(c), c3(v));
+                assert!(
+                    side >= 0.0,
+                    "hull face {j} of {hull:?} is not supporting: ring {ring:?}"
+                );
+            }
+        }
+    }
+    if !pointed {
+        assert!(hull.is_empty());
+    }
     (pointed, hull_angle(v, ring, &hull, pointed))
 }
 

@@ -161,10 +161,11 @@ impl PlaneOrient {
 ///
 /// Returns `true` when `v` is a vertex of the convex hull of its star; then `hull` holds the
 /// indices (into `ring`) of the extreme rays in cyclic order, consecutive entries (and last →
-/// first) being the hull faces at `v`: with `d = u − v`, every consecutive triple satisfies
-/// `(d_{h_j} × d_{h_{j+1}})·d_{h_{j+2}} > 0`, so the triangle `(v, u_{h_j}, u_{h_{j+1}})` has its
-/// normal pointing into the hull (for a convex star of an outward-oriented mesh this is the
-/// reverse of the ring order). Returns `false` (and clears `hull`) when `v` is inside its hull, or
+/// first) being the hull faces at `v`: with `d = u − v`, every neighbour `c` satisfies
+/// `(d_{h_j} × d_{h_{j+1}})·d_c ≥ 0` for every `j` (exactly), so the triangle
+/// `(v, u_{h_j}, u_{h_{j+1}})` lies in a supporting plane of the hull and has its normal pointing
+/// into the hull (for a convex star of an outward-oriented mesh the hull runs against the ring
+/// order). Consecutive hull faces may be coplanar. Returns `false` (and clears `hull`) when `v` is inside its hull, or
 /// in a face or on an edge of it, so that `Φ = 2π`. In the exactly planar pointed case (all
 /// neighbours coplanar with `v`, `v` on the rim of their polygon) `hull` holds the two extreme rays
 /// and the hull is flat, so its total angle at `v` is twice the angle between them, which
@@ -172,6 +173,15 @@ impl PlaneOrient {
 /// (`Φ = 0`). Neighbours equal to `v` are skipped; if there are none other, or no neighbours at
 /// all, the result is `false`.
 pub fn star_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullScratch) -> bool {
+    let pointed = cone_hull(v, ring, hull, scratch);
+    if !pointed {
+        hull.clear();
+    }
+    pointed
+}
+
+/// [`star_hull`] without the final clearing of `hull` when the cone is not pointed.
+fn cone_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullScratch) -> bool {
     hull.clear();
     let k = ring.len();
     // State 1: a single ray.
