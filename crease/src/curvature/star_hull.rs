@@ -185,75 +185,22 @@ fn cone_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullSc
     hull.clear();
     let k = ring.len();
     // State 1: a single ray.
-    let Some(a) = ring.iter().position(|&u| u != v) else {
-        return false;
-    };
-    let mut next = a + 1;
-    let mut wedge = None;
-    while next < k {
-        let c = next;
-        next += 1;
-        let pc = ring[c];
-        if pc == v {
-            continue;
-        }
-        if collinear(v, ring[a], pc) {
-            if same_direction(v, ring[a], pc) {
-                continue;
-            }
-            return false; // opposite rays: v lies on an edge of the hull
-        }
-        wedge = Some((a, c));
-        break;
-    }
-    let Some((a, b)) = wedge else {
-        hull.push(a as u32);
-        return true;
-    };
-    // State 2: a planar wedge [lo, hi], o(lo, hi) > 0.
     scratch.d.clear();
     scratch.d.extend(ring.iter().map(|&u| u - v));
-    let d = &scratch.d;
-    let plane = PlaneOrient::new(v, ring[a], ring[b]);
-    let (mut lo, mut hi) = (a, b);
-    let mut apex = None;
-    while next < k {
-        let c = next;
-        next += 1;
-        let pc = ring[c];
-        if pc == v {
-            continue;
-        }
-        let s = left(ring, d, v, lo, hi, c);
-        if s != 0.0 {
-            apex = Some((c, s));
-            break;
-        }
-        let olc = plane.o(ring[lo], pc);
-        let och = plane.o(pc, ring[hi]);
-        match (olc < 0.0, och < 0.0) {
-            (false, false) => {
-                // Inside the closed wedge; a ray opposite to `lo` would have `och < 0`.
-            }
-            (true, false) => {
-                if och <= 0.0 {
-                    return false; // the wedge would open to π or more
-                }
-                lo = c;
-            }
-            (false, true) => {
-                if olc <= 0.0 {
-                    return false;
-                }
-                hi = c;
-            }
-            (true, true) => return false, // −d_c inside the wedge
-        }
-    }
-    let Some((c, s)) = apex else {
-        hull.push(lo as u32);
-        hull.push(hi as u32);
-        return true;
+    // Usual case: the first three rays already span a 3D cone (a nonzero determinant also means
+    // that none of them is zero or collinear with another).
+    let fast = if k >= 3 {
+        let s = left(ring, &scratch.d, v, 0, 1, 2);
+        (s != 0.0).then_some((0, 1, 2, s, 3))
+    } else {
+        None
+    };
+    let (lo, hi, c, s, mut next) = match fast {
+        Some(x) => x,
+        None => match planar_start(v, ring, &scratch.d, hull) {
+            Some(x) => x,
+            None => return !hull.is_empty(),
+        },
     };
     // State 3: a pointed 3D cone.
     if s > 0.0 {
@@ -310,6 +257,85 @@ fn cone_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullSc
         std::mem::swap(hull, &mut scratch.tmp);
     }
     true
+}
+
+/// States 1 and 2 of [`star_hull`] (a single ray, then a planar wedge), for stars whose first
+/// three rays do not span a 3D cone. Returns the wedge `(lo, hi)`, the first ray `c` off its plane
+/// with the sign `s` of `(d_lo × d_hi)·d_c`, and the index of the next ray to insert; or `None`,
+/// with `hull` holding the final answer (empty: not pointed; one ray or a flat wedge: pointed).
+fn planar_start(
+    v: DVec3,
+    ring: &[DVec3],
+    d: &[DVec3],
+    hull: &mut Vec<u32>,
+) -> Option<(usize, usize, usize, f64, usize)> {
+    let k = ring.len();
+    let a = ring.iter().position(|&u| u != v)?;
+    let mut next = a + 1;
+    let mut wedge = None;
+    while next < k {
+        let c = next;
+        next += 1;
+        let pc = ring[c];
+        if pc == v {
+            continue;
+        }
+        if collinear(v, ring[a], pc) {
+            if same_direction(v, ring[a], pc) {
+                continue;
+            }
+            return None; // opposite rays: v lies on an edge of the hull
+        }
+        wedge = Some((a, c));
+        break;
+    }
+    let Some((a, b)) = wedge else {
+        hull.push(a as u32);
+        return None;
+    };
+    // State 2: a planar wedge [lo, hi], o(lo, hi) > 0.
+    let plane = PlaneOrient::new(v, ring[a], ring[b]);
+    let (mut lo, mut hi) = (a, b);
+    let mut apex = None;
+    while next < k {
+        let c = next;
+        next += 1;
+        let pc = ring[c];
+        if pc == v {
+            continue;
+        }
+        let s = left(ring, d, v, lo, hi, c);
+        if s != 0.0 {
+            apex = Some((c, s));
+            break;
+        }
+        let olc = plane.o(ring[lo], pc);
+        let och = plane.o(pc, ring[hi]);
+        match (olc < 0.0, och < 0.0) {
+            (false, false) => {
+                // Inside the closed wedge; a ray opposite to `lo` would have `och < 0`.
+            }
+            (true, false) => {
+                if och <= 0.0 {
+                    return None; // the wedge would open to π or more
+                }
+                lo = c;
+            }
+            (false, true) => {
+                if olc <= 0.0 {
+                    return None;
+                }
+                hi = c;
+            }
+            (true, true) => return None, // −d_c inside the wedge
+        }
+    }
+    let Some((c, s)) = apex else {
+        hull.push(lo as u32);
+        hull.push(hi as u32);
+        return None;
+    };
+    Some((lo, hi, c, s, next))
 }
 
 /// Total angle `Φ` at `v` on the boundary of the hull of its star, given the output of
