@@ -697,6 +697,7 @@ fn fast_path_matches_public_building_blocks() {
         let p = m.positions();
         let mut hull = Vec::new();
         let mut s = HullScratch::default();
+        let mut ring_buf = Vec::new();
         for v in 0..m.num_vertices() {
             let theta: f64 = topo
                 .faces_of(v)
@@ -714,6 +715,9 @@ fn fast_path_matches_public_building_blocks() {
             let pointed = star_hull(p[v], &ring, &mut hull, &mut s);
             let phi = hull_angle(p[v], &ring, &hull, pointed);
             assert_eq!(phi.to_bits(), c.phi[v].to_bits(), "{name} v{v}");
+            let one = crease::curvature::vertex_curvature(&m, v, &mut ring_buf, &mut hull, &mut s);
+            assert_eq!(one.k_abs.to_bits(), c.k_abs[v].to_bits(), "{name} v{v}");
+            assert_eq!(one.theta.to_bits(), c.theta[v].to_bits(), "{name} v{v}");
         }
     }
 }

@@ -63,6 +63,8 @@ pub fn angle_between(a: DVec3, b: DVec3) -> f64 {
 /// Reusable buffers for [`star_hull`], so the hot path does not allocate.
 #[derive(Debug, Default, Clone)]
 pub struct HullScratch {
+    /// Face angles of the star, kept here for the per-vertex curvature code.
+    pub(crate) alpha: Vec<f64>,
     d: Vec<DVec3>,
     vis: Vec<bool>,
     tmp: Vec<u32>,

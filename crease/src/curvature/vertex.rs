@@ -93,7 +93,6 @@ fn total_angle_from_faces(mesh: &Mesh, topo: &Topology, v: usize) -> f64 {
 #[derive(Debug, Default)]
 struct Buffers {
     ring: Vec<DVec3>,
-    alpha: Vec<f64>,
     hull: Vec<u32>,
     scratch: HullScratch,
 }
@@ -114,7 +113,7 @@ fn curvature_of(mesh: &Mesh, topo: &Topology, v: usize, buf: &mut Buffers) -> Ve
             buf.ring.clear();
             buf.ring.extend(ring.iter().map(|&u| p[u as usize]));
             let k = buf.ring.len();
-            buf.alpha.clear();
+            buf.scratch.alpha.clear();
             let mut theta = -0.0f64;
             let fans = if kind == VertexKind::Interior {
                 k
@@ -123,7 +122,7 @@ fn curvature_of(mesh: &Mesh, topo: &Topology, v: usize, buf: &mut Buffers) -> Ve
             };
             for j in 0..fans {
                 let a = angle_between(buf.ring[j] - c, buf.ring[(j + 1) % k] - c);
-                buf.alpha.push(a);
+                buf.scratch.alpha.push(a);
                 theta += a;
             }
             theta
@@ -144,7 +143,7 @@ fn curvature_of(mesh: &Mesh, topo: &Topology, v: usize, buf: &mut Buffers) -> Ve
     }
     let pointed = star_hull(c, &buf.ring, &mut buf.hull, &mut buf.scratch);
     let phi = if pointed && buf.hull.len() != 2 {
-        hull_angle_reusing(c, &buf.ring, &buf.alpha, &buf.hull)
+        hull_angle_reusing(c, &buf.ring, &buf.scratch.alpha, &buf.hull)
     } else {
         hull_angle(c, &buf.ring, &buf.hull, pointed)
     };
@@ -191,7 +190,6 @@ pub fn vertex_curvature(
 ) -> VertexCurvature {
     let mut buf = Buffers {
         ring: std::mem::take(ring_pos),
-        alpha: Vec::new(),
         hull: std::mem::take(hull),
         scratch: std::mem::take(scratch),
     };
