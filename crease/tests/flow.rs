@@ -119,20 +119,49 @@ fn the_papers_contrast_naive_stalls_banchoff_kuehnel_gets_to_the_cube() {
 }
 
 #[test]
-fn scaling_the_input_scales_the_default_output() {
+fn scaling_by_a_power_of_two_scales_the_output_exactly() {
+    // Every time, step, weight and threshold is relative to the mean edge length, so the
+    // computation commutes with an exact rescaling: the output is the scaled output, bit for bit.
     let noisy = shapes::add_normal_noise(&shapes::cube(5), 0.2, 3);
+    for scale in [1024.0, 1.0 / 64.0] {
+        let mut big = noisy.clone();
+        big.transform(scale, DVec3::ZERO);
+        let (a, ra) = run(&noisy, &FlowOptions::default());
+        let (b, rb) = run(&big, &FlowOptions::default());
+        assert_eq!(ra.steps_taken, rb.steps_taken);
+        assert_eq!(ra.stop_reason, rb.stop_reason);
+        for (p, q) in a.positions().iter().zip(b.positions()) {
+            assert_eq!(*p * scale, *q);
+        }
+    }
+}
+
+#[test]
+fn scaling_by_1000_gives_the_same_denoising() {
+    // ×1000 is not exact in binary: the inputs differ by rounding in the last bit, and the
+    // non-convex flow amplifies such differences, so positions agree only approximately; the
+    // result's quality and energy do not depend on the unit.
+    let clean = shapes::cube(6);
+    let noisy = shapes::add_normal_noise(&clean, 0.2, 3);
     let mut big = noisy.clone();
     big.transform(1000.0, DVec3::ZERO);
+    let mut big_clean = clean.clone();
+    big_clean.transform(1000.0, DVec3::ZERO);
     let (a, ra) = run(&noisy, &FlowOptions::default());
     let (b, rb) = run(&big, &FlowOptions::default());
-    assert_eq!(ra.steps_taken, rb.steps_taken);
+    let (qa, qb) = (mean_angle_deg(&a, &clean), mean_angle_deg(&b, &big_clean));
+    assert!((qa - qb).abs() < 0.05 * qa, "mean angle {qa} vs {qb}");
+    assert!((ra.energy_final - rb.energy_final).abs() < 0.02 * ra.energy_final);
+    assert!((ra.noise_estimate - rb.noise_estimate).abs() < 1e-9);
     let h = noisy.mean_edge_length();
-    for (p, q) in a.positions().iter().zip(b.positions()) {
-        assert!(
-            (*p * 1000.0 - *q).length() <= 1e-6 * 1000.0 * h,
-            "{p} vs {q}"
-        );
-    }
+    let mean_dev = a
+        .positions()
+        .iter()
+        .zip(b.positions())
+        .map(|(p, q)| (*p * 1000.0 - *q).length() / (1000.0 * h))
+        .sum::<f64>()
+        / a.num_vertices() as f64;
+    assert!(mean_dev < 0.02, "mean deviation {mean_dev} h");
 }
 
 #[test]

@@ -72,7 +72,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let bar = crate::progress::bar(mode, 1000, "{spinner} [{elapsed_precise}] {wide_bar} {msg}");
     let mut cb = |p: &crease::flow::Progress| {
         if let Some(b) = &bar {
-            let f = p.fraction.unwrap_or(0.0).max(p.step as f64 / p.max_steps as f64);
+            let f = p
+                .fraction
+                .unwrap_or(0.0)
+                .max(p.step as f64 / p.max_steps as f64);
             b.set_position((f * 1000.0) as u64);
             b.set_message(format!("step {} E={:.3}", p.step, p.energy));
         }
@@ -83,7 +86,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         b.finish_and_clear();
     }
     let mut files = Vec::new();
-    for (name, mesh) in [("clean.obj", &clean), ("noisy.obj", &noisy), ("denoised.obj", &denoised)] {
+    for (name, mesh) in [
+        ("clean.obj", &clean),
+        ("noisy.obj", &noisy),
+        ("denoised.obj", &denoised),
+    ] {
         let path = args.dir.join(name);
         write_mesh(&path, mesh)?;
         files.push(path.display().to_string());
