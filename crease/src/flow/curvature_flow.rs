@@ -59,8 +59,10 @@ pub enum Descent {
     /// Explicit steps of the whole mesh only (the paper's scheme); the run stops as stationary
     /// when no step decreases the energy.
     Explicit,
-    /// Explicit steps; when one fails to decrease the energy after a few halvings, a sweep by
-    /// independent vertex sets ([`super::local_descent`]) takes its place (default).
+    /// Explicit steps and sweeps by independent vertex sets ([`super::local_descent`]), each step
+    /// taking whichever has lately lowered the energy more per unit of work (a sweep also stands
+    /// in for an explicit step that fails to decrease the energy). Work is counted in star
+    /// evaluations, not seconds, so the choice is the same on every machine (default).
     #[default]
     Hybrid,
     /// Every step is a sweep by independent vertex sets.
@@ -95,9 +97,9 @@ pub struct FlowOptions {
     /// Which vertex sets the step: `dt` is chosen so that the vertex at this quantile of
     /// `|velocity| / ℓ_i` moves `max_displacement × ℓ_i`, and faster vertices are clipped to
     /// that displacement (a positive per-vertex rescaling of the velocity, so still a descent
-    /// direction). 1.0 gives plain explicit steps bounded by the fastest vertex. Default 1.0.
+    /// direction). 1.0 gives plain explicit steps bounded by the fastest vertex. Default 0.7.
     pub step_quantile: f64,
-    /// Maximum number of accepted steps. Default 3000.
+    /// Maximum number of accepted steps. Default 1000.
     pub max_steps: usize,
     /// Stop when the energy fell by less than this fraction over the last `window` steps.
     /// Default 1e-6.
@@ -131,8 +133,8 @@ impl Default for FlowOptions {
             strength: Strength::Discrepancy(DEFAULT_DISCREPANCY),
             max_displacement: 0.02,
             descent: Descent::Hybrid,
-            step_quantile: 1.0,
-            max_steps: 3000,
+            step_quantile: 0.7,
+            max_steps: 1000,
             tolerance: 1e-6,
             window: 50,
             wall_clock: None,
@@ -389,7 +391,12 @@ pub fn curvature_flow(
     let mut dt_scale = 1.0f64; // remembered shrink factor from rejections
     let moving: usize = n - fixed_count;
     let mut coloring: Option<Coloring> = None;
-    let mut sweep_streak = 0usize;
+    let mut rate_explicit: Option<f64> = None;
+    let mut rate_sweep: Option<f64> = None;
+    let ema = |old: Option<f64>, new: f64| match old {
+        Some(o) => 0.7 * o + 0.3 * new,
+        None => new,
+    };
     let mut trust = vec![1.0f64; n];
     loop {
         if step >= opts.max_steps {
@@ -468,11 +475,23 @@ pub fn curvature_flow(
         let mut rejected = 0u32;
         let mut swept = 0usize;
         let mut accepted = None;
-        // after a sweep, retry explicit steps only every 10th step
+        // Hybrid: the scheme with the better recent decrease per unit of work, the other one
+        // every 8th step to keep its rate current
         let try_explicit = match opts.descent {
             Descent::Explicit => true,
             Descent::Sweeps => false,
-            Descent::Hybrid => sweep_streak % 10 == 0,
+            Descent::Hybrid => {
+                let prefer_explicit = match (rate_explicit, rate_sweep) {
+                    (_, None) => true,
+                    (None, _) => true,
+                    (Some(a), Some(b)) => a >= b,
+                };
+                if step % 8 == 7 {
+                    !prefer_explicit
+                } else {
+                    prefer_explicit
+                }
+            }
         };
         while try_explicit {
             trial.par_iter_mut().enumerate().for_each(|(i, p)| {
@@ -498,6 +517,13 @@ pub fn curvature_flow(
                 break;
             }
         }
+        let work = 1.0 + (rejected as f64) + if accepted.is_some() { 1.0 } else { 0.0 };
+        if try_explicit && accepted.is_some() {
+            let dec = (e_total - accepted.map(|a| a.1).unwrap_or(e_total)) / work;
+            rate_explicit = Some(ema(rate_explicit, dec));
+        } else if try_explicit {
+            rate_explicit = Some(ema(rate_explicit, 0.0));
+        }
         if accepted.is_none() && opts.descent != Descent::Explicit {
             let coloring = coloring.get_or_insert_with(|| {
                 let movable: Vec<bool> = fixed.iter().map(|f| !f).collect();
@@ -520,6 +546,7 @@ pub fn curvature_flow(
                     return Err(FlowError::NonFinite(step + 1));
                 }
                 // every local change is a decrease; the re-summed total must show it too
+                rate_sweep = Some(ema(rate_sweep, (e_total - et).max(0.0) / work));
                 if et < e_total - round_off {
                     swept = moved_count;
                     dt = dt0; // a sweep counts as the time of the step it replaces
@@ -531,7 +558,6 @@ pub fn curvature_flow(
             report.stop_reason = StopReason::Stationary;
             break;
         };
-        sweep_streak = if swept > 0 { sweep_streak + 1 } else { 0 };
         // remember how much the step had to shrink; grow back slowly
         dt_scale = if swept > 0 {
             dt_scale

@@ -113,7 +113,7 @@ const MAX_TRUST: f64 = 4.0;
 
 /// One sweep over all colours. `disp[v]` is the proposed displacement of `v` (zero for fixed
 /// vertices); `trust[v]` its trust factor, updated in place. Returns the number of vertices moved
-/// and the sum of the local energy changes.
+/// and the number of vertices that tried a move.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn sweep(
     x: &mut [DVec3],
@@ -124,7 +124,7 @@ pub(crate) fn sweep(
     energy: Energy,
     fidelity: &Fidelity<'_>,
     coloring: &Coloring,
-) -> (usize, f64) {
+) -> (usize, usize) {
     let n = topo.num_vertices;
     // energy of every star at the current positions, kept up to date as vertices move
     let mut star_e: Vec<f64> = {
@@ -138,7 +138,7 @@ pub(crate) fn sweep(
     };
     let mut moved_flag = vec![false; n];
     let mut moved = 0usize;
-    let mut delta = 0.0f64;
+    let mut tried = 0usize;
     for class in &coloring.classes {
         let xs: &[DVec3] = x;
         let se: &[f64] = &star_e;
@@ -175,10 +175,11 @@ pub(crate) fn sweep(
                 }
             })
             .collect();
+        tried += results.len();
         for (v, result) in results {
             let vi = v as usize;
             match result {
-                Some((to, de, es)) => {
+                Some((to, _, es)) => {
                     x[vi] = to;
                     star_e[vi] = es[0];
                     for (k, &s) in topo.ring(vi).iter().enumerate() {
@@ -187,7 +188,6 @@ pub(crate) fn sweep(
                     trust[vi] = (trust[vi] * 2.0).min(MAX_TRUST);
                     moved_flag[vi] = true;
                     moved += 1;
-                    delta += de;
                 }
                 None => trust[vi] *= 0.25,
             }
@@ -199,7 +199,7 @@ pub(crate) fn sweep(
             trust[v] = 1.0 / 16.0;
         }
     }
-    (moved, delta)
+    (moved, tried)
 }
 
 #[cfg(test)]
