@@ -1,1 +1,38 @@
-//! (module under construction)
+//! Planar shapes: the curve models of the paper's §3.3 (total absolute curvature of the boundary
+//! of a planar set), in the two representations the paper uses.
+//!
+//! - **Polygon model** ([`polygon_flow`]): closed polygons evolved vertex by vertex by gradient
+//!   descent of the discrete total absolute curvature `E = Σ|θ_i|` (eq. 11) or its regularised
+//!   form `Σ √(θ_i² + ε)` (eq. 12), optionally with the fidelity `λ |Σ Δ Ω|` (area of the
+//!   symmetric difference with the input shape Ω).
+//! - **Level-set model** ([`level_set_flow`]): `Σ = {φ > 0}` on a uniform grid, the descent PDE
+//!   printed in the paper for `∫ Ψ_ε(κ)|∇H(φ)| + λ(H(φ) − 1_Ω)²`, with periodic reinitialisation
+//!   and the zero contour extracted by marching squares.
+//!
+//! Conventions shared by every file here:
+//! - A [`Shape`] is a set of disjoint simple closed polygons; outer boundaries run
+//!   counter-clockwise and holes clockwise, so the shape is always on the left of the direction of
+//!   travel and the "outer normal" of a vertex points to the right.
+//! - Every user-facing time, step and weight is relative to a length unit `h` (the mean edge
+//!   length of the input polygon, or the grid spacing of the level set), so results do not depend
+//!   on the shape's units: see [`polygon_flow`] and [`level_set_flow`].
+//! - Library functions never print; they return a [`CurveReport`].
+
+mod error;
+mod fidelity;
+mod gradient;
+mod polygon_flow;
+mod redistribute;
+mod report;
+mod shape;
+pub mod shapes;
+mod turning;
+
+pub use error::CurveError;
+pub use fidelity::{fidelity_sign, symmetric_difference_area};
+pub use gradient::{energy_gradient, energy_gradient_eq13, length_gradient};
+pub use polygon_flow::{polygon_flow, PolygonFlowOptions, Regulariser};
+pub use redistribute::{redistribute_tangentially, subdivide};
+pub use report::{CurveReport, StepRecord, StopReason};
+pub use shape::Shape;
+pub use turning::{energy_eq11, energy_eq12, turning_angle, turning_angles};

@@ -1,0 +1,344 @@
+//! Tests of the planar curve models (polygon and level set) and of curve file I/O.
+
+use crease::curve::shapes::{self, L_SHAPE_AREA, L_SHAPE_CORNERS};
+use crease::curve::*;
+use crease::rng::StableRng;
+use glam::DVec2;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// Independent convexity test: every cross product of consecutive edges has the same sign.
+fn is_convex(p: &[DVec2]) -> bool {
+    let n = p.len();
+    let c: Vec<f64> = (0..n)
+        .map(|i| {
+            let a = p[(i + 1) % n] - p[i];
+            let b = p[(i + 2) % n] - p[(i + 1) % n];
+            a.perp_dot(b)
+        })
+        .collect();
+    c.iter().all(|&x| x > 0.0) || c.iter().all(|&x| x < 0.0)
+}
+
+/// A random star-shaped polygon: sorted random angles, random radii in `[r0, 1]`.
+fn random_star(rng: &mut StableRng, n: usize, r0: f64) -> Vec<DVec2> {
+    let mut ang: Vec<f64> = (0..n).map(|_| rng.range(0.0, TAU)).collect();
+    ang.sort_by(f64::total_cmp);
+    ang.iter()
+        .map(|&a| rng.range(r0, 1.0) * DVec2::new(a.cos(), a.sin()))
+        .collect()
+}
+
+/// A random convex polygon: points on an ellipse at sorted random angles.
+fn random_convex(rng: &mut StableRng, n: usize) -> Vec<DVec2> {
+    let (ax, by) = (rng.range(0.5, 2.0), rng.range(0.5, 2.0));
+    let mut ang: Vec<f64> = (0..n).map(|_| rng.range(0.0, TAU)).collect();
+    ang.sort_by(f64::total_cmp);
+    ang.dedup();
+    ang.iter()
+        .map(|&a| DVec2::new(ax * a.cos(), by * a.sin()))
+        .collect()
+}
+
+/// Σ|θ| over the vertices farther than `2h` from every corner of the L, and the turning summed
+/// over the vertices within `2h` of each corner (degrees).
+fn l_stats(s: &Shape, h: f64) -> (f64, [f64; 6]) {
+    let mut straight = 0.0;
+    let mut corners = [0.0; 6];
+    for p in &s.polygons {
+        let th = turning_angles(p);
+        for (i, v) in p.iter().enumerate() {
+            let mut near = false;
+            for (c, cp) in L_SHAPE_CORNERS.iter().enumerate() {
+                if v.distance(*cp) <= 2.0 * h {
+                    corners[c] += th[i];
+                    near = true;
+                }
+            }
+            if !near {
+                straight += th[i].abs();
+            }
+        }
+    }
+    (straight, corners.map(f64::to_degrees))
+}
+
+fn corner_ok(corners: &[f64; 6]) -> bool {
+    corners
+        .iter()
+        .enumerate()
+        .all(|(c, &d)| (d - if c == 3 { -90.0 } else { 90.0 }).abs() <= 10.0)
+}
+
+#[test]
+fn energy_is_at_least_two_pi_with_equality_exactly_for_convex() {
+    let mut rng = StableRng::new(11);
+    let (mut convex_seen, mut concave_seen) = (0, 0);
+    for k in 0..400 {
+        let n = 3 + (k % 20);
+        let p = if k % 3 == 0 {
+            random_convex(&mut rng, n)
+        } else {
+            random_star(&mut rng, n, 0.2)
+        };
+        let Ok(shape) = Shape::new(vec![p.clone()]) else {
+            continue;
+        };
+        for poly in [p.clone(), p.iter().rev().copied().collect()] {
+            let s = Shape::from_oriented(vec![poly.clone()]);
+            let e = energy_eq11(&s);
+            assert!(e >= TAU - 1e-9, "E = {e} < 2π");
+            if is_convex(&poly) {
+                convex_seen += 1;
+                assert!((e - TAU).abs() < 1e-9, "convex polygon with E = {e}");
+            } else {
+                concave_seen += 1;
+                assert!(e > TAU + 1e-9, "non-convex polygon with E = {e}");
+                // The total turning is ±2π (winding number one), the excess is reflex turning.
+                let total: f64 = turning_angles(&poly).iter().sum();
+                assert!((total.abs() - TAU).abs() < 1e-9);
+            }
+        }
+        assert!(energy_eq12(&shape, 1e-3) > energy_eq11(&shape));
+    }
+    assert!(convex_seen > 100 && concave_seen > 100);
+}
+
+#[test]
+fn gradient_matches_finite_differences() {
+    let mut rng = StableRng::new(5);
+    for k in 0..20 {
+        let p = random_star(&mut rng, 7 + k, 0.3);
+        for eps in [1e-2, 1e-4, 0.0] {
+            let mut g = Vec::new();
+            let e0 = energy_gradient(&p, eps, &mut g);
+            let g13 = energy_gradient_eq13(&p, eps);
+            let s = Shape::from_oriented(vec![p.clone()]);
+            assert!((e0 - energy_eq12(&s, eps)).abs() < 1e-12);
+            let scale = g.iter().map(|v| v.length()).fold(0.0, f64::max);
+            for i in 0..p.len() {
+                for d in 0..2 {
+                    let step = 1e-6;
+                    let mut a = p.clone();
+                    let mut b = p.clone();
+                    a[i][d] += step;
+                    b[i][d] -= step;
+                    let fd = (energy_eq12(&Shape::from_oriented(vec![a]), eps)
+                        - energy_eq12(&Shape::from_oriented(vec![b]), eps))
+                        / (2.0 * step);
+                    assert!(
+                        (fd - g[i][d]).abs() < 1e-5 * scale.max(1.0),
+                        "atan2 gradient: fd {fd} vs {}",
+                        g[i][d]
+                    );
+                    assert!(
+                        (fd - g13[i][d]).abs() < 1e-5 * scale.max(1.0),
+                        "eq. 13 gradient: fd {fd} vs {}",
+                        g13[i][d]
+                    );
+                }
+            }
+        }
+    }
+    // Length gradient.
+    let p = random_star(&mut rng, 9, 0.3);
+    let mut g = Vec::new();
+    length_gradient(&p, &mut g);
+    let mut a = p.clone();
+    a[4].x += 1e-6;
+    let mut b = p.clone();
+    b[4].x -= 1e-6;
+    let fd = (Shape::from_oriented(vec![a]).perimeter() - Shape::from_oriented(vec![b]).perimeter())
+        / 2e-6;
+    assert!((fd - g[4].x).abs() < 1e-6);
+}
+
+#[test]
+fn convex_polygon_barely_moves_and_noisy_convex_becomes_convex() {
+    let mut rng = StableRng::new(3);
+    let p = random_convex(&mut rng, 80);
+    let shape = Shape::new(vec![p]).unwrap();
+    let h = shape.mean_edge_length();
+    let opts = PolygonFlowOptions {
+        epsilon: 0.0,
+        redistribution: 0.0,
+        ..Default::default()
+    };
+    let (out, rep) = polygon_flow(&shape, &opts).unwrap();
+    let moved = out.polygons[0]
+        .iter()
+        .zip(&shape.polygons[0])
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f64::max);
+    assert!(moved < 1e-9 * h, "convex polygon moved by {moved}");
+    assert!(rep.steps > 100);
+    // With the default redistribution the vertices slide, but the shape stays put.
+    let (out, _) = polygon_flow(
+        &shape,
+        &PolygonFlowOptions {
+            epsilon: 0.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let off = out.polygons[0]
+        .iter()
+        .map(|v| shape.boundary_distance(*v))
+        .fold(0.0, f64::max);
+    assert!(off < 0.1 * h, "convex polygon left its boundary by {off} (h = {h})");
+
+    let noisy = shapes::noisy_circle(DVec2::new(0.3, -0.2), 1.0, 120, 0.3, 9);
+    assert!(!is_convex(&noisy.polygons[0]));
+    let (out, rep) = polygon_flow(&noisy, &PolygonFlowOptions::default()).unwrap();
+    assert!(rep.final_energy() < rep.initial_energy());
+    let e = energy_eq11(&out);
+    assert!(e - TAU < 0.01, "energy {e} after the flow, 2π = {TAU}");
+    let min_turn = turning_angles(&out.polygons[0])
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+    assert!(min_turn > -2e-3, "reflex turn {min_turn} left");
+}
+
+#[test]
+fn l_shape_keeps_corners_while_curve_shortening_rounds_them() {
+    let h = 0.05;
+    let clean = shapes::l_shape(h);
+    for seed in [1, 2, 3] {
+        let noisy = shapes::noisy_l_shape(h, 0.3, seed);
+        let (s0, _) = l_stats(&noisy, h);
+        let (out, rep) = polygon_flow(&noisy, &PolygonFlowOptions::default()).unwrap();
+        assert_eq!(rep.stop_reason, StopReason::TimeReached);
+        let (s1, c1) = l_stats(&out, h);
+        assert!(s1 * 5.0 <= s0, "straight-run turning {s0} -> {s1}");
+        assert!(corner_ok(&c1), "corners {c1:?}");
+        let band = out.polygons[0]
+            .iter()
+            .map(|v| clean.boundary_distance(*v))
+            .fold(0.0, f64::max);
+        assert!(band <= 2.0 * h, "result leaves the band: {band}");
+
+        // Curve shortening, run until it has removed as much noise, rounds the corners.
+        let mut t = 0.25;
+        let csf = loop {
+            let (o, _) = polygon_flow(
+                &noisy,
+                &PolygonFlowOptions {
+                    regulariser: Regulariser::Length,
+                    time: Some(t),
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            let (s, _) = l_stats(&o, h);
+            if s * 5.0 <= s0 || t > 64.0 {
+                break o;
+            }
+            t *= 2.0;
+        };
+        let (_, cc) = l_stats(&csf, h);
+        assert!(!corner_ok(&cc), "curve shortening kept the corners: {cc:?}");
+        let err = |c: &[f64; 6]| -> f64 {
+            c.iter()
+                .enumerate()
+                .map(|(k, &d)| (d - if k == 3 { -90.0 } else { 90.0 }).abs())
+                .sum()
+        };
+        assert!(err(&cc) > 2.0 * err(&c1), "{cc:?} vs {c1:?}");
+    }
+}
+
+#[test]
+fn polygon_model_is_scale_invariant_and_does_not_shrink_a_circle() {
+    let noisy = shapes::noisy_l_shape(0.1, 0.3, 4);
+    let (a, ra) = polygon_flow(&noisy, &PolygonFlowOptions::default()).unwrap();
+    let (s, off) = (7.25, DVec2::new(-3.0, 11.5));
+    let scaled = Shape::from_oriented(vec![noisy.polygons[0]
+        .iter()
+        .map(|v| s * *v + off)
+        .collect()]);
+    let (b, rb) = polygon_flow(&scaled, &PolygonFlowOptions::default()).unwrap();
+    assert_eq!(ra.steps, rb.steps);
+    let mut worst: f64 = 0.0;
+    for (p, q) in a.polygons[0].iter().zip(&b.polygons[0]) {
+        let d = (s * *p + off).distance(*q) / (s * ra.length_unit);
+        worst = worst.max(d);
+    }
+    // Not bit-identical: rounding differs between the two scales and the explicit flow's chatter
+    // at flat vertices (see the polygon flow's doc) amplifies it, but far below one edge length.
+    assert!(worst < 2e-3, "scaled result differs by {worst} edge lengths");
+    assert!((ra.final_energy() - rb.final_energy()).abs() < 1e-6);
+
+    let r = 2.0;
+    let noisy = shapes::noisy_circle(DVec2::ZERO, r, 150, 0.3, 2);
+    let (out, _) = polygon_flow(&noisy, &PolygonFlowOptions::default()).unwrap();
+    let area = PI * r * r;
+    assert!(
+        (out.area() - area).abs() < 0.02 * area,
+        "area {} vs {area}",
+        out.area()
+    );
+    // Curve shortening with the same smoothing shrinks it more.
+    let (csf, _) = polygon_flow(
+        &noisy,
+        &PolygonFlowOptions {
+            regulariser: Regulariser::Length,
+            time: Some(16.0),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!((csf.area() - area).abs() > (out.area() - area).abs());
+}
+
+#[test]
+fn fidelity_flow_reaches_a_stationary_state_near_the_input() {
+    let h = 0.05;
+    let noisy = shapes::noisy_l_shape(h, 0.3, 7);
+    let clean = shapes::l_shape(h);
+    let opts = PolygonFlowOptions {
+        lambda: 0.3,
+        ..Default::default()
+    };
+    let (out, rep) = polygon_flow(&noisy, &opts).unwrap();
+    assert_eq!(rep.stop_reason, StopReason::Stationary);
+    let first = rep.history.first().unwrap().total.unwrap();
+    let last = rep.history.last().unwrap().total.unwrap();
+    assert!(last < first, "total energy {first} -> {last}");
+    let d_in = symmetric_difference_area(&noisy, &clean);
+    let d_out = symmetric_difference_area(&out, &clean);
+    assert!(d_out < d_in, "distance to the clean L {d_in} -> {d_out}");
+    let (_, c) = l_stats(&out, h);
+    assert!(corner_ok(&c), "{c:?}");
+}
+
+#[test]
+fn shape_with_a_hole_is_denoised_as_a_whole() {
+    let sq = |c: f64, n: usize| -> Vec<DVec2> {
+        let mut v = Vec::new();
+        let corners = [
+            DVec2::new(-c, -c),
+            DVec2::new(c, -c),
+            DVec2::new(c, c),
+            DVec2::new(-c, c),
+        ];
+        for k in 0..4 {
+            for s in 0..n {
+                v.push(corners[k].lerp(corners[(k + 1) % 4], s as f64 / n as f64));
+            }
+        }
+        v
+    };
+    let clean = Shape::new(vec![sq(2.0, 40), sq(1.0, 20)]).unwrap();
+    assert!(shapes::add_normal_noise(&clean, 0.0, 1) == clean);
+    let noisy = shapes::add_normal_noise(&clean, 0.3 * 0.1, 3);
+    let (out, rep) = polygon_flow(&noisy, &PolygonFlowOptions::default()).unwrap();
+    assert!(rep.final_energy() < rep.initial_energy());
+    // Outer boundary counter-clockwise, hole clockwise, both convex now: E ≈ 2 · 2π.
+    let (e_in, e_out) = (energy_eq11(&noisy), energy_eq11(&out));
+    assert!(e_out >= 2.0 * TAU - 1e-9);
+    assert!(e_out - 2.0 * TAU < 0.02 * (e_in - 2.0 * TAU), "{e_in} -> {e_out}");
+    let area = 16.0 - 4.0;
+    assert!((out.area() - area).abs() < 0.01 * area);
+    out.check_simple().unwrap();
+    let _ = FRAC_PI_2;
+    let _ = L_SHAPE_AREA;
+}
