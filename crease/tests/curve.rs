@@ -342,3 +342,58 @@ fn shape_with_a_hole_is_denoised_as_a_whole() {
     let _ = FRAC_PI_2;
     let _ = L_SHAPE_AREA;
 }
+
+#[test]
+fn level_set_of_a_noisy_l_mask_keeps_area_and_corners() {
+    // The noisy L (edge spacing h, noise 0.3 h) rasterised on a grid of spacing h/2, so that the
+    // noise shows in the mask; the corner criterion uses a radius of 2h = 4 cells.
+    let h = 0.05;
+    let dx = h / 2.0;
+    let clean = shapes::l_shape(h);
+    for seed in [1, 2] {
+        let noisy = shapes::noisy_l_shape(h, 0.3, seed);
+        let mask = Mask::covering(&noisy, dx, 4);
+        let input = marching_squares(&mask.to_grid(), 0.0);
+        let (s_in, _) = l_stats(&input, h);
+        let opts = LevelSetOptions {
+            lambda: 0.3,
+            time: Some(30.0),
+            ..Default::default()
+        };
+        let (res, rep) = level_set_from_mask(&mask, &opts).unwrap();
+        assert_eq!(rep.stop_reason, StopReason::TimeReached);
+        assert!(rep.final_energy() < rep.initial_energy());
+        assert_eq!(res.contour.polygons.len(), 1);
+        let d = symmetric_difference_area(&res.contour, &clean);
+        assert!(d < 0.03 * L_SHAPE_AREA, "symmetric difference {d}");
+        let (s_out, c) = l_stats(&res.contour, h);
+        assert!(corner_ok(&c), "corners {c:?}");
+        assert!(s_out * 5.0 < s_in, "straight-run turning {s_in} -> {s_out}");
+        // φ stays a signed distance near the contour.
+        let g = &res.phi;
+        let mut checked = 0;
+        for j in 1..g.ny - 1 {
+            for i in 1..g.nx - 1 {
+                if g.at(i, j).abs() < 3.0 * dx {
+                    let gx = (g.at(i + 1, j) - g.at(i - 1, j)) / (2.0 * dx);
+                    let gy = (g.at(i, j + 1) - g.at(i, j - 1)) / (2.0 * dx);
+                    let n = (gx * gx + gy * gy).sqrt();
+                    assert!(n > 0.3 && n < 1.5, "|∇φ| = {n}");
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 100);
+    }
+    let empty = Mask {
+        nx: 4,
+        ny: 4,
+        origin: DVec2::ZERO,
+        dx: 1.0,
+        inside: vec![false; 16],
+    };
+    assert!(matches!(
+        level_set_from_mask(&empty, &LevelSetOptions::default()),
+        Err(CurveError::EmptyMask)
+    ));
+}

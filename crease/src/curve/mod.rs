@@ -21,8 +21,13 @@
 mod error;
 mod fidelity;
 mod gradient;
+mod grid;
+
+mod levelset;
+mod marching;
 mod polygon_flow;
 mod redistribute;
+mod reinit;
 mod report;
 mod shape;
 pub mod shapes;
@@ -31,8 +36,15 @@ mod turning;
 pub use error::CurveError;
 pub use fidelity::{fidelity_sign, symmetric_difference_area};
 pub use gradient::{energy_gradient, energy_gradient_eq13, length_gradient};
+pub use grid::{Grid, Mask};
+pub use levelset::{
+    level_set_flow, level_set_from_mask, level_set_from_shape, smoothed_delta,
+    smoothed_heaviside, LevelSetOptions, LevelSetResult,
+};
+pub use marching::marching_squares;
 pub use polygon_flow::{polygon_flow, PolygonFlowOptions, Regulariser};
 pub use redistribute::{redistribute_tangentially, subdivide};
+pub use reinit::{reinitialise, signed_distance_to_shape};
 pub use report::{CurveReport, StepRecord, StopReason};
 pub use shape::Shape;
 pub use turning::{energy_eq11, energy_eq12, turning_angle, turning_angles};
