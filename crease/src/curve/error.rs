@@ -55,12 +55,12 @@ pub enum CurveError {
         step: usize,
     },
     /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
         /// The operating system's error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// A file's content could not be understood.
     #[error("{}: {message}", path.display())]
@@ -71,12 +71,12 @@ pub enum CurveError {
         message: String,
     },
     /// A file was read but its shape is invalid.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     InvalidFile {
         /// The file.
         path: PathBuf,
         /// What is wrong with the shape.
-        source: Box<CurveError>,
+        error: Box<CurveError>,
     },
     /// A file name whose extension names no supported format.
     #[error("{}: unsupported file type (expected .svg, .csv or .png)", path.display())]

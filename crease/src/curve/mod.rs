@@ -22,7 +22,7 @@ mod error;
 mod fidelity;
 mod gradient;
 mod grid;
-
+pub mod io;
 mod levelset;
 mod marching;
 mod polygon_flow;
