@@ -147,7 +147,8 @@ fn gradient_matches_finite_differences() {
     a[4].x += 1e-6;
     let mut b = p.clone();
     b[4].x -= 1e-6;
-    let fd = (Shape::from_oriented(vec![a]).perimeter() - Shape::from_oriented(vec![b]).perimeter())
+    let fd = (Shape::from_oriented(vec![a]).perimeter()
+        - Shape::from_oriented(vec![b]).perimeter())
         / 2e-6;
     assert!((fd - g[4].x).abs() < 1e-6);
 }
@@ -184,7 +185,10 @@ fn convex_polygon_barely_moves_and_noisy_convex_becomes_convex() {
         .iter()
         .map(|v| shape.boundary_distance(*v))
         .fold(0.0, f64::max);
-    assert!(off < 0.1 * h, "convex polygon left its boundary by {off} (h = {h})");
+    assert!(
+        off < 0.1 * h,
+        "convex polygon left its boundary by {off} (h = {h})"
+    );
 
     let noisy = shapes::noisy_circle(DVec2::new(0.3, -0.2), 1.0, 120, 0.3, 9);
     assert!(!is_convex(&noisy.polygons[0]));
@@ -264,7 +268,10 @@ fn polygon_model_is_scale_invariant_and_does_not_shrink_a_circle() {
     }
     // Not bit-identical: rounding differs between the two scales and the explicit flow's chatter
     // at flat vertices (see the polygon flow's doc) amplifies it, but far below one edge length.
-    assert!(worst < 2e-3, "scaled result differs by {worst} edge lengths");
+    assert!(
+        worst < 2e-3,
+        "scaled result differs by {worst} edge lengths"
+    );
     assert!((ra.final_energy() - rb.final_energy()).abs() < 1e-3 * ra.final_energy());
 
     let r = 2.0;
@@ -335,7 +342,10 @@ fn shape_with_a_hole_is_denoised_as_a_whole() {
     // Outer boundary counter-clockwise, hole clockwise, both convex now: E ≈ 2 · 2π.
     let (e_in, e_out) = (energy_eq11(&noisy), energy_eq11(&out));
     assert!(e_out >= 2.0 * TAU - 1e-9);
-    assert!(e_out - 2.0 * TAU < 0.02 * (e_in - 2.0 * TAU), "{e_in} -> {e_out}");
+    assert!(
+        e_out - 2.0 * TAU < 0.02 * (e_in - 2.0 * TAU),
+        "{e_in} -> {e_out}"
+    );
     let area = 16.0 - 4.0;
     assert!((out.area() - area).abs() < 0.01 * area);
     out.check_simple().unwrap();
@@ -441,7 +451,10 @@ fn csv_svg_png_round_trips_and_clear_errors() {
     // SVG output parses back: result then input, both drawn as paths.
     let out = io::svg::to_string(Some(&shape), &shape);
     let again = io::svg::parse(&out, &p);
-    assert!(again.is_err(), "input and result overlap, so the union is not simple");
+    assert!(
+        again.is_err(),
+        "input and result overlap, so the union is not simple"
+    );
     let single = io::svg::parse(&io::svg::to_string(None, &shape), &p).unwrap();
     assert!((single.area() - shape.area()).abs() < 1e-12);
 

@@ -102,7 +102,7 @@ impl InsideTest {
 
     pub(crate) fn contains(&self, q: DVec2) -> bool {
         let k = (q.y - self.y0) / self.band;
-        if !(k >= 0.0) || k >= self.bands.len() as f64 + 1e-9 {
+        if k.is_nan() || k < 0.0 || k >= self.bands.len() as f64 + 1e-9 {
             return false;
         }
         let k = (k.floor() as usize).min(self.bands.len() - 1);
@@ -146,7 +146,9 @@ pub fn fidelity_sign(sigma: &Shape, omega: &Shape) -> Vec<Vec<f64>> {
 pub(crate) fn polygon_fidelity_sign(t: &InsideTest, p: &[DVec2], out: &mut Vec<f64>) {
     let n = p.len();
     out.clear();
-    let mid: Vec<f64> = (0..n).map(|i| t.sign(0.5 * (p[i] + p[(i + 1) % n]))).collect();
+    let mid: Vec<f64> = (0..n)
+        .map(|i| t.sign(0.5 * (p[i] + p[(i + 1) % n])))
+        .collect();
     for i in 0..n {
         let ip = if i == 0 { n - 1 } else { i - 1 };
         out.push(0.5 * t.sign(p[i]) + 0.25 * (mid[i] + mid[ip]));

@@ -14,9 +14,10 @@
 //! The fidelity's L² gradient is `2λ(H(φ) − 1_Ω)δ(φ)`; as usual for level sets its `δ(φ)` is
 //! replaced by `|∇φ|` (every level set moves, not only the zero one), which gives the zero
 //! contour the normal speed `λ(2·1_Ω − 1) = ±λ`, the same as the polygon model's fidelity.
-//! (For a circle of radius R and φ = R − r the PDE gives `∂_t φ = −ε/(R Ψ)`: the circle shrinks,
-//! at a rate that vanishes with ε, as `2π√(1 + εR²)` decreases; linearised about a straight
-//! interface it is the fourth-order `∂_t φ ≈ −(1/√ε) ∂⁴_s φ − √ε ∂²…`: a descent.)
+//! Checks of the signs: for a circle of radius R and `φ = R − r` the PDE gives
+//! `∂_t φ = −ε/(R Ψ)`, so the circle shrinks at a rate that vanishes with ε, as its energy
+//! `2π√(1 + εR²)` requires; for a wavy interface `φ = y + a cos kx` it gives
+//! `ȧ = −a (k⁴/√ε + k²√ε)` to first order in a: a fourth-order descent.
 //!
 //! **Discretisation.** Normals on cell faces (`n = ∇φ/√(|∇φ|² + δ²)`, δ = 10⁻³, one-sided
 //! differences across the face, averaged central differences along it), κ at nodes as the
@@ -196,7 +197,10 @@ impl Solver {
         for j in 0..ny {
             for i in 0..nx {
                 let k = j * nx + i;
-                let (il, ir) = (if i > 0 { k - 1 } else { k }, if i + 1 < nx { k + 1 } else { k });
+                let (il, ir) = (
+                    if i > 0 { k - 1 } else { k },
+                    if i + 1 < nx { k + 1 } else { k },
+                );
                 let (jd, ju) = (
                     if j > 0 { k - nx } else { k },
                     if j + 1 < ny { k + nx } else { k },

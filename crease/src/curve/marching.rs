@@ -40,7 +40,11 @@ pub fn marching_squares(grid: &Grid, level: f64) -> Shape {
     let crossing = |id: u32| -> DVec2 {
         let k = (id / 2) as usize;
         let (pi, pj) = (k % w, k / w);
-        let (qi, qj) = if id % 2 == 0 { (pi + 1, pj) } else { (pi, pj + 1) };
+        let (qi, qj) = if id % 2 == 0 {
+            (pi + 1, pj)
+        } else {
+            (pi, pj + 1)
+        };
         let (a, b) = (pos(pi, pj), pos(qi, qj));
         match (val(pi, pj), val(qi, qj)) {
             (Some(va), Some(vb)) => {

@@ -38,11 +38,11 @@ pub use fidelity::{fidelity_sign, symmetric_difference_area};
 pub use gradient::{energy_gradient, energy_gradient_eq13, length_gradient};
 pub use grid::{Grid, Mask};
 pub use levelset::{
-    level_set_flow, level_set_from_mask, level_set_from_shape, smoothed_delta,
-    smoothed_heaviside, LevelSetOptions, LevelSetResult,
+    level_set_flow, level_set_from_mask, level_set_from_shape, smoothed_delta, smoothed_heaviside,
+    LevelSetOptions, LevelSetResult, DEFAULT_LEVEL_SET_TIME,
 };
 pub use marching::marching_squares;
-pub use polygon_flow::{polygon_flow, PolygonFlowOptions, Regulariser};
+pub use polygon_flow::{polygon_flow, PolygonFlowOptions, Regulariser, DEFAULT_TIME};
 pub use redistribute::{redistribute_tangentially, subdivide};
 pub use reinit::{reinitialise, signed_distance_to_shape};
 pub use report::{CurveReport, StepRecord, StopReason};

@@ -153,7 +153,7 @@ pub fn polygon_flow(
     let t_start = Instant::now();
     opts.validate()?;
     let h = shape.mean_edge_length();
-    if !(h > 0.0) {
+    if h.is_nan() || h <= 0.0 {
         return Err(CurveError::Empty);
     }
     let tac = opts.regulariser == Regulariser::TotalAbsoluteCurvature;

@@ -59,7 +59,7 @@ pub fn redistribute_tangentially(shape: &mut Shape, rate: f64) {
 /// Splits every edge longer than `max_edge` into `⌈|e|/max_edge⌉` equal parts, keeping every
 /// input vertex. Returns the shape unchanged when `max_edge` is not positive.
 pub fn subdivide(shape: &Shape, max_edge: f64) -> Shape {
-    if !(max_edge > 0.0) {
+    if max_edge.is_nan() || max_edge <= 0.0 {
         return shape.clone();
     }
     let polygons = shape
@@ -100,7 +100,12 @@ mod tests {
         for _ in 0..200 {
             redistribute_polygon(&mut p, 0.5, &mut s);
         }
-        for (k, q) in [(0, (0.0, 0.0)), (3, (1.0, 0.0)), (4, (1.0, 1.0)), (5, (0.0, 1.0))] {
+        for (k, q) in [
+            (0, (0.0, 0.0)),
+            (3, (1.0, 0.0)),
+            (4, (1.0, 1.0)),
+            (5, (0.0, 1.0)),
+        ] {
             assert_eq!(p[k], DVec2::new(q.0, q.1));
         }
         assert!((p[1].x - 1.0 / 3.0).abs() < 1e-6 && p[1].y == 0.0);

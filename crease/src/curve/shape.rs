@@ -201,7 +201,9 @@ impl Shape {
         let (lo, hi) = self.bounding_box();
         let ext = (hi - lo).max(DVec2::splat(1e-300));
         let target = (segs.len() as f64).sqrt().clamp(1.0, 2048.0);
-        let cell = (ext.x.max(ext.y) / target).max(self.mean_edge_length()).max(1e-300);
+        let cell = (ext.x.max(ext.y) / target)
+            .max(self.mean_edge_length())
+            .max(1e-300);
         let nx = ((ext.x / cell).floor() as usize + 1).min(4096);
         let ny = ((ext.y / cell).floor() as usize + 1).min(4096);
         let cell_of = |v: f64, lo: f64, n: usize| -> usize {
@@ -276,7 +278,12 @@ fn on_segment(a: DVec2, b: DVec2, c: DVec2) -> bool {
 
 /// Whether two closed segments share a point (exact).
 fn segments_meet(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
-    let (o1, o2, o3, o4) = (orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b));
+    let (o1, o2, o3, o4) = (
+        orient(a, b, c),
+        orient(a, b, d),
+        orient(c, d, a),
+        orient(c, d, b),
+    );
     if ((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0))
         && ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0))
     {

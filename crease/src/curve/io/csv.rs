@@ -38,14 +38,23 @@ pub fn parse(text: &str, path: &Path) -> Result<Shape, CurveError> {
         if fields.len() != 2 {
             return Err(parse_err(
                 path,
-                format!("line {}: expected two fields `x,y`, found {}", ln + 1, fields.len()),
+                format!(
+                    "line {}: expected two fields `x,y`, found {}",
+                    ln + 1,
+                    fields.len()
+                ),
             ));
         }
         let num = |s: &str| -> Result<f64, CurveError> {
             s.parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| parse_err(path, format!("line {}: `{s}` is not a finite number", ln + 1)))
+                .ok_or_else(|| {
+                    parse_err(
+                        path,
+                        format!("line {}: `{s}` is not a finite number", ln + 1),
+                    )
+                })
         };
         cur.push(DVec2::new(num(fields[0])?, num(fields[1])?));
     }
@@ -64,9 +73,8 @@ pub fn parse(text: &str, path: &Path) -> Result<Shape, CurveError> {
 /// As [`parse`], and [`CurveError::Io`].
 pub fn read(path: &Path) -> Result<Shape, CurveError> {
     let bytes = read_bytes(path)?;
-    let text = std::str::from_utf8(&bytes).map_err(|e| {
-        parse_err(path, format!("not UTF-8 text (byte {})", e.valid_up_to()))
-    })?;
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|e| parse_err(path, format!("not UTF-8 text (byte {})", e.valid_up_to())))?;
     parse(text, path)
 }
 

@@ -69,7 +69,10 @@ pub(crate) fn parse_err(path: &Path, message: impl Into<String>) -> CurveError {
     }
 }
 
-pub(crate) fn shape_from_file(path: &Path, polygons: Vec<Vec<glam::DVec2>>) -> Result<Shape, CurveError> {
+pub(crate) fn shape_from_file(
+    path: &Path,
+    polygons: Vec<Vec<glam::DVec2>>,
+) -> Result<Shape, CurveError> {
     Shape::new(polygons).map_err(|e| CurveError::InvalidFile {
         path: path.to_path_buf(),
         error: Box::new(e),
@@ -151,7 +154,10 @@ impl Raster {
         let ext = (hi - lo).max_element().max(1e-300);
         let dx = ext / size.max(1) as f64;
         let m = Mask::covering(shape, dx, 4);
-        Raster::of_mask(&Mask { inside: Vec::new(), ..m })
+        Raster::of_mask(&Mask {
+            inside: Vec::new(),
+            ..m
+        })
     }
 }
 

@@ -41,7 +41,10 @@ pub fn read(path: &Path) -> Result<Mask, CurveError> {
             let (lum, alpha) = match ch {
                 1 => (px[0] as f64, 255.0),
                 2 => (px[0] as f64, px[1] as f64),
-                3 => (0.299 * px[0] as f64 + 0.587 * px[1] as f64 + 0.114 * px[2] as f64, 255.0),
+                3 => (
+                    0.299 * px[0] as f64 + 0.587 * px[1] as f64 + 0.114 * px[2] as f64,
+                    255.0,
+                ),
                 _ => (
                     0.299 * px[0] as f64 + 0.587 * px[1] as f64 + 0.114 * px[2] as f64,
                     px[3] as f64,
@@ -95,7 +98,11 @@ pub fn encode(shape: &Shape, raster: &Raster) -> Result<Vec<u8>, ::png::Encoding
 /// # Errors
 /// The encoder's error.
 pub fn encode_mask(mask: &Mask) -> Result<Vec<u8>, ::png::EncodingError> {
-    let data: Vec<u8> = mask.inside.iter().map(|&b| if b { 255 } else { 0 }).collect();
+    let data: Vec<u8> = mask
+        .inside
+        .iter()
+        .map(|&b| if b { 255 } else { 0 })
+        .collect();
     let mut out = Vec::new();
     {
         let mut enc = ::png::Encoder::new(&mut out, mask.nx as u32, mask.ny as u32);

@@ -18,7 +18,10 @@ fn transform_of(node: roxmltree::Node) -> Result<svgtypes::Transform, String> {
     let mut chain = Vec::new();
     for n in node.ancestors() {
         if let Some(t) = n.attribute("transform") {
-            chain.push(svgtypes::Transform::from_str(t).map_err(|e| format!("bad transform `{t}`: {e}"))?);
+            chain.push(
+                svgtypes::Transform::from_str(t)
+                    .map_err(|e| format!("bad transform `{t}`: {e}"))?,
+            );
         }
     }
     let mut m = svgtypes::Transform::default();
@@ -57,7 +60,9 @@ pub fn parse(text: &str, path: &Path) -> Result<Shape, CurveError> {
         let at = |m: String| parse_err(path, format!("{}:{}: <{name}>: {m}", pos.row, pos.col));
         let t = transform_of(node).map_err(at)?;
         if name == "path" {
-            let Some(d) = node.attribute("d") else { continue };
+            let Some(d) = node.attribute("d") else {
+                continue;
+            };
             let mut cur: Vec<DVec2> = Vec::new();
             for seg in svgtypes::SimplifyingPathParser::from(d) {
                 let seg = seg.map_err(|e| at(format!("bad path data: {e}")))?;
@@ -95,7 +100,10 @@ pub fn parse(text: &str, path: &Path) -> Result<Shape, CurveError> {
         }
     }
     if polygons.is_empty() {
-        return Err(parse_err(path, "no polygon, polyline or path element found"));
+        return Err(parse_err(
+            path,
+            "no polygon, polyline or path element found",
+        ));
     }
     shape_from_file(path, polygons)
 }
@@ -132,7 +140,12 @@ pub fn to_string(input: Option<&Shape>, result: &Shape) -> String {
     }
     let ext = (hi - lo).max_element().max(1e-12);
     let m = 0.05 * ext;
-    let (x0, y0, w, h) = (lo.x - m, lo.y - m, hi.x - lo.x + 2.0 * m, hi.y - lo.y + 2.0 * m);
+    let (x0, y0, w, h) = (
+        lo.x - m,
+        lo.y - m,
+        hi.x - lo.x + 2.0 * m,
+        hi.y - lo.y + 2.0 * m,
+    );
     let sw = 0.004 * ext;
     let mut s = String::new();
     let _ = writeln!(
@@ -140,7 +153,10 @@ pub fn to_string(input: Option<&Shape>, result: &Shape) -> String {
         r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="{x0} {y0} {w} {h}" width="800" height="{}">"#,
         (800.0 * h / w).round().max(1.0)
     );
-    let _ = writeln!(s, r#"  <rect x="{x0}" y="{y0}" width="{w}" height="{h}" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"  <rect x="{x0}" y="{y0}" width="{w}" height="{h}" fill="white"/>"#
+    );
     if let Some(i) = input {
         let _ = writeln!(
             s,
