@@ -123,6 +123,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             (res.contour, rep)
         }
     };
+    if args.model == Model::Polygon {
+        if let Err(e) = result.check_simple() {
+            eprintln!(
+                "crease: warning: the result is not a simple shape ({e}); a shorter --time or a larger --lambda avoids this"
+            );
+        }
+    }
     io::write_output(&args.output, Some(&input_shape), &result, &raster)?;
     if let Some(path) = &args.report {
         let fr = FileReport {
