@@ -536,9 +536,11 @@ pub fn curvature_flow(
                 f0: &f0,
                 areas0: &areas0,
             };
-            let (moved_count, _) = sweep(
+            let (moved_count, tried) = sweep(
                 &mut trial, &disp, &mut trust, topo, faces, energy, &fid, coloring,
             );
+            // star energies + gradient + final energy, and ~7 stars per vertex that tried
+            let sweep_work = 3.0 + 7.0 * tried as f64 / n as f64;
             if moved_count > 0 {
                 let ec = energy_of(&trial, topo, faces, energy);
                 let et = ec + fidelity(&trial);
@@ -546,7 +548,7 @@ pub fn curvature_flow(
                     return Err(FlowError::NonFinite(step + 1));
                 }
                 // every local change is a decrease; the re-summed total must show it too
-                rate_sweep = Some(ema(rate_sweep, (e_total - et).max(0.0) / work));
+                rate_sweep = Some(ema(rate_sweep, (e_total - et).max(0.0) / sweep_work));
                 if et < e_total - round_off {
                     swept = moved_count;
                     dt = dt0; // a sweep counts as the time of the step it replaces
