@@ -1,1 +1,21 @@
-//! (module under construction)
+//! Measuring quality: seeded noise, metrics against a ground truth (mean normal angle, Ev, RMS,
+//! Hausdorff, volume change), and a benchmark runner over pairs of noisy and clean meshes with
+//! pluggable denoisers.
+//!
+//! - [`noise`]: Gaussian noise along normals or random directions, optionally impulsive.
+//! - [`metrics`]: [`metrics::compare`] and its [`metrics::Comparison`].
+//! - [`closest_point`], [`nearest`]: nearest points on triangles and the spatial indexes.
+//! - [`denoiser`]: the [`denoiser::Denoiser`] trait and the mean-curvature-flow baseline.
+//! - [`bench`]: the pairs CSV and the benchmark runner.
+
+pub mod bench;
+pub mod closest_point;
+pub mod denoiser;
+pub mod metrics;
+pub mod nearest;
+pub mod noise;
+
+pub use bench::{run_bench, BenchOptions, BenchReport, Pair};
+pub use denoiser::{Denoiser, McfDenoiser};
+pub use metrics::{compare, Comparison};
+pub use noise::{add_noise, NoiseDirection, NoiseOptions};

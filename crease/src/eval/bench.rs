@@ -1,0 +1,580 @@
+//! The denoising benchmark: pairs of noisy and clean meshes, every method run on every pair,
+//! scored by [`super::metrics::compare`].
+//!
+//! # The pairs file
+//! CSV with the header `name,noisy,clean,sigma` and one pair per line (blank lines and lines
+//! starting with `#` are skipped; fields are plain, unquoted). `noisy` and `clean` are paths
+//! relative to the CSV's folder (absolute paths are kept); `sigma` is the noise level relative to
+//! the clean mesh's mean edge length. The noisy mesh must have the clean one's vertex order and
+//! faces.
+//!
+//! # What is measured
+//! For each pair the input itself is scored (noisy against clean), then each method at its default
+//! strength; with [`BenchOptions::sweep`] also at every point of its strength grid, reporting the
+//! best point (least mean normal angle, or least Ev when angles are undefined) beside the default.
+//! `seconds` is the wall time of the method's run only. Runs are sequential (methods may use
+//! threads inside), so timings are not disturbed by each other. The summary averages each
+//! method's metrics over the pairs of each noise level, in order of first appearance.
+
+use super::denoiser::Denoiser;
+use super::metrics::{compare, Comparison};
+use crate::mesh::io::read_mesh;
+use crate::mesh::Mesh;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// One noisy/clean pair of the pairs file.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Pair {
+    /// Name of the pair.
+    pub name: String,
+    /// Path of the noisy mesh (resolved against the CSV's folder).
+    pub noisy: PathBuf,
+    /// Path of the clean (ground-truth) mesh.
+    pub clean: PathBuf,
+    /// Noise level relative to the mean edge length.
+    pub sigma: f64,
+}
+
+/// Errors of reading pairs and running the benchmark; each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    /// The pairs file could not be read.
+    #[error("{path}: {source}")]
+    Read {
+        /// The pairs file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The pairs file is malformed.
+    #[error("{path}: line {line}: {message}")]
+    Csv {
+        /// The pairs file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A mesh of a pair could not be read.
+    #[error("pair {pair}: {source}")]
+    Mesh {
+        /// The pair's name.
+        pair: String,
+        /// The reader's error (names the file).
+        source: crate::mesh::io::IoError,
+    },
+    /// The noisy and clean meshes of a pair do not correspond.
+    #[error("pair {pair}: {message}")]
+    Mismatch {
+        /// The pair's name.
+        pair: String,
+        /// What differs.
+        message: String,
+    },
+}
+
+/// Options of [`run_bench`].
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BenchOptions {
+    /// Also run every method over its strength grid. Default `false`.
+    pub sweep: bool,
+}
+
+/// Scores of one run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunScore {
+    /// Mean normal angle to the clean mesh, degrees (`None` when undefined).
+    pub mean_angle_deg: Option<f64>,
+    /// Ev (relative to the clean mesh's bounding-box diagonal).
+    pub ev: f64,
+    /// Wall time of the method, seconds.
+    pub seconds: f64,
+}
+
+/// One point of a strength sweep.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SweepPoint {
+    /// The strength, in the method's unit.
+    pub strength: f64,
+    /// The scores, or `None` when the run failed.
+    pub score: Option<RunScore>,
+    /// The failure message, if any.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub error: Option<String>,
+}
+
+/// The sweep of one method on one pair.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Sweep {
+    /// Every grid point, in grid order.
+    pub points: Vec<SweepPoint>,
+    /// The best strength (least mean angle, or least Ev when no angle is defined).
+    pub best_strength: Option<f64>,
+    /// The scores at the best strength.
+    pub best: Option<RunScore>,
+}
+
+/// One method on one pair.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BenchRow {
+    /// Pair name.
+    pub pair: String,
+    /// Noise level of the pair.
+    pub sigma: f64,
+    /// Method name.
+    pub method: String,
+    /// The default strength, with its unit.
+    pub strength: String,
+    /// Scores at the default strength (`None` when the run failed).
+    pub score: Option<RunScore>,
+    /// The failure message, if any.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub error: Option<String>,
+    /// The sweep, with [`BenchOptions::sweep`].
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub sweep: Option<Sweep>,
+}
+
+/// The input of one pair, scored as it is.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PairInput {
+    /// Pair name.
+    pub pair: String,
+    /// Noise level.
+    pub sigma: f64,
+    /// Vertices of the clean mesh.
+    pub vertices: usize,
+    /// Faces of the clean mesh.
+    pub faces: usize,
+    /// The noisy mesh against the clean one.
+    pub comparison: Comparison,
+}
+
+/// Averages of one method over the pairs of one noise level.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SummaryRow {
+    /// Method name (`input` for the noisy meshes themselves).
+    pub method: String,
+    /// Noise level.
+    pub sigma: f64,
+    /// Pairs averaged (runs that failed or had no angle are left out of the angle mean).
+    pub pairs: usize,
+    /// Mean of the mean normal angles at the default strength, degrees.
+    pub mean_angle_deg: Option<f64>,
+    /// Mean Ev at the default strength.
+    pub ev: Option<f64>,
+    /// Mean of the best sweep angles (with a sweep).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub best_mean_angle_deg: Option<f64>,
+}
+
+/// Everything the benchmark measured.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BenchReport {
+    /// Whether strength sweeps were run.
+    pub sweep: bool,
+    /// The inputs, one per pair.
+    pub inputs: Vec<PairInput>,
+    /// One row per pair and method, pairs in file order, methods in the given order.
+    pub rows: Vec<BenchRow>,
+    /// Per method and noise level averages.
+    pub summary: Vec<SummaryRow>,
+}
+
+/// Progress of [`run_bench`], passed to its callback after every run.
+#[derive(Debug, Clone)]
+pub struct BenchProgress<'a> {
+    /// Runs done so far.
+    pub done: usize,
+    /// Total runs.
+    pub total: usize,
+    /// The pair of the run just done.
+    pub pair: &'a str,
+    /// The method of the run just done.
+    pub method: &'a str,
+}
+
+/// Parses a pairs CSV (`source` names it in errors; relative paths resolve against `base`).
+///
+/// # Errors
+/// [`BenchError::Csv`] naming the line.
+pub fn parse_pairs(text: &str, base: &Path, source: &Path) -> Result<Vec<Pair>, BenchError> {
+    let err = |line: usize, message: String| BenchError::Csv {
+        path: source.to_path_buf(),
+        line,
+        message,
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    let (hl, header) = lines.next().ok_or_else(|| {
+        err(
+            1,
+            "empty file, expected the header `name,noisy,clean,sigma`".into(),
+        )
+    })?;
+    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+    if cols != ["name", "noisy", "clean", "sigma"] {
+        return Err(err(
+            hl,
+            format!("expected the header `name,noisy,clean,sigma`, found `{header}`"),
+        ));
+    }
+    let resolve = |p: &str| -> PathBuf {
+        let p = Path::new(p);
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            base.join(p)
+        }
+    };
+    let mut pairs = Vec::new();
+    for (line, l) in lines {
+        let f: Vec<&str> = l.split(',').map(str::trim).collect();
+        if f.len() != 4 {
+            return Err(err(line, format!("expected 4 fields, found {}", f.len())));
+        }
+        if let Some(q) = f.iter().find(|x| x.starts_with('"')) {
+            return Err(err(line, format!("quoted fields are not supported: {q}")));
+        }
+        if f[0].is_empty() || f[1].is_empty() || f[2].is_empty() {
+            return Err(err(line, "empty name or path".into()));
+        }
+        let sigma: f64 = f[3]
+            .parse()
+            .map_err(|_| err(line, format!("bad sigma `{}`", f[3])))?;
+        if !sigma.is_finite() || sigma < 0.0 {
+            return Err(err(
+                line,
+                format!("sigma must be finite and ≥ 0, got {sigma}"),
+            ));
+        }
+        pairs.push(Pair {
+            name: f[0].to_string(),
+            noisy: resolve(f[1]),
+            clean: resolve(f[2]),
+            sigma,
+        });
+    }
+    Ok(pairs)
+}
+
+/// Reads a pairs CSV; paths in it are relative to its folder.
+///
+/// # Errors
+/// [`BenchError::Read`] or [`BenchError::Csv`], naming the file.
+pub fn read_pairs(csv: &Path) -> Result<Vec<Pair>, BenchError> {
+    let text = std::fs::read_to_string(csv).map_err(|source| BenchError::Read {
+        path: csv.to_path_buf(),
+        source,
+    })?;
+    let base = csv.parent().unwrap_or(Path::new(""));
+    parse_pairs(&text, base, csv)
+}
+
+/// Reads both meshes of a pair and checks that they correspond (same vertex count and faces).
+///
+/// # Errors
+/// [`BenchError::Mesh`] or [`BenchError::Mismatch`].
+pub fn load_pair(pair: &Pair) -> Result<(Mesh, Mesh), BenchError> {
+    let read = |p: &Path| {
+        read_mesh(p)
+            .map(|l| l.mesh)
+            .map_err(|source| BenchError::Mesh {
+                pair: pair.name.clone(),
+                source,
+            })
+    };
+    let noisy = read(&pair.noisy)?;
+    let clean = read(&pair.clean)?;
+    check_pair(&pair.name, &noisy, &clean)?;
+    Ok((noisy, clean))
+}
+
+fn check_pair(name: &str, noisy: &Mesh, clean: &Mesh) -> Result<(), BenchError> {
+    let mismatch = |message: String| BenchError::Mismatch {
+        pair: name.to_string(),
+        message,
+    };
+    if noisy.num_vertices() != clean.num_vertices() {
+        return Err(mismatch(format!(
+            "the noisy mesh has {} vertices, the clean one {}",
+            noisy.num_vertices(),
+            clean.num_vertices()
+        )));
+    }
+    if noisy.faces() != clean.faces() {
+        return Err(mismatch(
+            "the noisy and clean meshes have different faces".into(),
+        ));
+    }
+    Ok(())
+}
+
+fn score(result: &Mesh, clean: &Mesh, seconds: f64) -> RunScore {
+    match compare(result, clean) {
+        Ok(c) => RunScore {
+            mean_angle_deg: c.mean_angle_deg,
+            ev: c.ev,
+            seconds,
+        },
+        // compare fails only for meshes without vertices, which check_pair has ruled out
+        Err(_) => RunScore {
+            mean_angle_deg: None,
+            ev: f64::INFINITY,
+            seconds,
+        },
+    }
+}
+
+fn run_once(
+    d: &dyn Denoiser,
+    noisy: &Mesh,
+    clean: &Mesh,
+    s: Option<f64>,
+) -> Result<RunScore, String> {
+    let t = Instant::now();
+    let result = d.run(noisy, s)?;
+    let seconds = t.elapsed().as_secs_f64();
+    if result.num_vertices() != clean.num_vertices() || result.faces() != clean.faces() {
+        return Err("the method changed the vertices or faces".into());
+    }
+    Ok(score(&result, clean, seconds))
+}
+
+/// Key for choosing the best sweep point: angle when defined, else Ev.
+fn better(a: &RunScore, b: &RunScore) -> bool {
+    match (a.mean_angle_deg, b.mean_angle_deg) {
+        (Some(x), Some(y)) => x < y,
+        (Some(_), None) => true,
+        (None, Some(_)) => false,
+        (None, None) => a.ev < b.ev,
+    }
+}
+
+/// Number of runs [`bench_pair`] makes for one pair.
+pub fn runs_per_pair(denoisers: &[&dyn Denoiser], opts: &BenchOptions) -> usize {
+    denoisers
+        .iter()
+        .map(|d| {
+            1 + if opts.sweep {
+                d.strength_grid().len()
+            } else {
+                0
+            }
+        })
+        .sum()
+}
+
+/// Runs every denoiser on one in-memory pair; returns the input's scores and one row per method.
+/// `progress` is called after each run with the count of runs done in this pair.
+///
+/// # Errors
+/// [`BenchError::Mismatch`] when the meshes do not correspond.
+pub fn bench_pair(
+    name: &str,
+    sigma: f64,
+    noisy: &Mesh,
+    clean: &Mesh,
+    denoisers: &[&dyn Denoiser],
+    opts: &BenchOptions,
+    progress: &mut dyn FnMut(usize, &str),
+) -> Result<(PairInput, Vec<BenchRow>), BenchError> {
+    check_pair(name, noisy, clean)?;
+    let comparison = compare(noisy, clean).map_err(|e| BenchError::Mismatch {
+        pair: name.to_string(),
+        message: e.to_string(),
+    })?;
+    let input = PairInput {
+        pair: name.to_string(),
+        sigma,
+        vertices: clean.num_vertices(),
+        faces: clean.num_faces(),
+        comparison,
+    };
+    let mut done = 0;
+    let mut rows = Vec::new();
+    for d in denoisers {
+        let method = d.name();
+        let default = run_once(*d, noisy, clean, None);
+        done += 1;
+        progress(done, &method);
+        let sweep = if opts.sweep {
+            let mut points = Vec::new();
+            let mut best: Option<(f64, RunScore)> = None;
+            for s in d.strength_grid() {
+                let r = run_once(*d, noisy, clean, Some(s));
+                done += 1;
+                progress(done, &method);
+                if let Ok(sc) = &r {
+                    if best.as_ref().is_none_or(|(_, b)| better(sc, b)) {
+                        best = Some((s, sc.clone()));
+                    }
+                }
+                let (score, error) = match r {
+                    Ok(sc) => (Some(sc), None),
+                    Err(e) => (None, Some(e)),
+                };
+                points.push(SweepPoint {
+                    strength: s,
+                    score,
+                    error,
+                });
+            }
+            Some(Sweep {
+                points,
+                best_strength: best.as_ref().map(|b| b.0),
+                best: best.map(|b| b.1),
+            })
+        } else {
+            None
+        };
+        let (score, error) = match default {
+            Ok(sc) => (Some(sc), None),
+            Err(e) => (None, Some(e)),
+        };
+        rows.push(BenchRow {
+            pair: name.to_string(),
+            sigma,
+            method,
+            strength: d.default_strength_label(),
+            score,
+            error,
+            sweep,
+        });
+    }
+    Ok((input, rows))
+}
+
+fn mean(xs: impl Iterator<Item = f64>) -> Option<f64> {
+    let (s, n) = xs.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    (n > 0).then(|| s / n as f64)
+}
+
+/// Averages per method and noise level (see the module docs).
+pub fn summarize(inputs: &[PairInput], rows: &[BenchRow]) -> Vec<SummaryRow> {
+    let mut keys: Vec<(String, f64)> = Vec::new();
+    for i in inputs {
+        if !keys.iter().any(|k| k.0 == "input" && k.1 == i.sigma) {
+            keys.push(("input".into(), i.sigma));
+        }
+    }
+    for r in rows {
+        if !keys.iter().any(|k| k.0 == r.method && k.1 == r.sigma) {
+            keys.push((r.method.clone(), r.sigma));
+        }
+    }
+    keys.into_iter()
+        .map(|(method, sigma)| {
+            if method == "input" {
+                let sel: Vec<&PairInput> = inputs.iter().filter(|i| i.sigma == sigma).collect();
+                SummaryRow {
+                    method,
+                    sigma,
+                    pairs: sel.len(),
+                    mean_angle_deg: mean(sel.iter().filter_map(|i| i.comparison.mean_angle_deg)),
+                    ev: mean(sel.iter().map(|i| i.comparison.ev)),
+                    best_mean_angle_deg: None,
+                }
+            } else {
+                let sel: Vec<&BenchRow> = rows
+                    .iter()
+                    .filter(|r| r.method == method && r.sigma == sigma)
+                    .collect();
+                let best = mean(sel.iter().filter_map(|r| {
+                    r.sweep
+                        .as_ref()
+                        .and_then(|s| s.best.as_ref())
+                        .and_then(|b| b.mean_angle_deg)
+                }));
+                SummaryRow {
+                    method,
+                    sigma,
+                    pairs: sel.len(),
+                    mean_angle_deg: mean(
+                        sel.iter()
+                            .filter_map(|r| r.score.as_ref().and_then(|s| s.mean_angle_deg)),
+                    ),
+                    ev: mean(sel.iter().filter_map(|r| r.score.as_ref().map(|s| s.ev))),
+                    best_mean_angle_deg: best,
+                }
+            }
+        })
+        .collect()
+}
+
+/// Runs every denoiser on every pair (see the module docs). `progress` is called after every run.
+///
+/// # Errors
+/// [`BenchError`] when a pair's meshes cannot be read or do not correspond; a method that fails
+/// on a pair does not stop the benchmark (its row carries the error).
+pub fn run_bench(
+    pairs: &[Pair],
+    denoisers: &[&dyn Denoiser],
+    opts: &BenchOptions,
+    progress: &mut dyn FnMut(&BenchProgress),
+) -> Result<BenchReport, BenchError> {
+    let per_pair = runs_per_pair(denoisers, opts);
+    let total = per_pair * pairs.len();
+    let mut inputs = Vec::new();
+    let mut rows = Vec::new();
+    for (k, pair) in pairs.iter().enumerate() {
+        let (noisy, clean) = load_pair(pair)?;
+        let (input, mut r) = bench_pair(
+            &pair.name,
+            pair.sigma,
+            &noisy,
+            &clean,
+            denoisers,
+            opts,
+            &mut |done, method| {
+                progress(&BenchProgress {
+                    done: k * per_pair + done,
+                    total,
+                    pair: &pair.name,
+                    method,
+                })
+            },
+        )?;
+        inputs.push(input);
+        rows.append(&mut r);
+    }
+    let summary = summarize(&inputs, &rows);
+    Ok(BenchReport {
+        sweep: opts.sweep,
+        inputs,
+        rows,
+        summary,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_paths_resolve_against_the_folder_and_errors_name_the_line() {
+        let text = "name,noisy,clean,sigma\n# comment\n\na,n/a.obj,c/a.obj,0.1\nb,/abs/b.off,c/b.obj,0.2\n";
+        let p = parse_pairs(text, Path::new("/data/meshes"), Path::new("pairs.csv")).unwrap();
+        assert_eq!(p.len(), 2);
+        assert_eq!(p[0].noisy, Path::new("/data/meshes/n/a.obj"));
+        assert_eq!(p[1].noisy, Path::new("/abs/b.off"));
+        assert_eq!(p[1].sigma, 0.2);
+        let bad = "name,noisy,clean,sigma\na,x.obj,y.obj,0.1\nb,x.obj,y.obj,zero\n";
+        let e = parse_pairs(bad, Path::new("."), Path::new("p.csv")).unwrap_err();
+        assert!(e.to_string().contains("p.csv: line 3"), "{e}");
+        let e = parse_pairs("a,b,c\n", Path::new("."), Path::new("p.csv")).unwrap_err();
+        assert!(e.to_string().contains("line 1"), "{e}");
+        let e = parse_pairs(
+            "name,noisy,clean,sigma\na,b,c\n",
+            Path::new("."),
+            Path::new("p.csv"),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("expected 4 fields"), "{e}");
+    }
+}
