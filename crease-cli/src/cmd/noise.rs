@@ -1,10 +1,64 @@
-//! `crease noise`.
+//! `crease noise`: add seeded noise to a mesh (vertex order and faces are kept).
+
+use anyhow::Context;
+use crease::eval::noise::{add_noise, NoiseDirection, NoiseOptions, DEFAULT_SEED};
+use std::path::PathBuf;
+
+/// Direction of the displacements.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// Along the area-weighted vertex normals.
+    Normal,
+    /// Along uniformly random unit vectors.
+    Random,
+}
 
 /// Arguments of `crease noise`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Input mesh (OBJ, OFF, PLY or STL).
+    pub input: PathBuf,
+    /// Output mesh; the format follows the extension.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Standard deviation of the displacements, relative to the mean edge length.
+    #[arg(long)]
+    pub sigma: f64,
+    /// Seed of the random stream (the same seed gives the same file on every platform).
+    #[arg(long, default_value_t = DEFAULT_SEED)]
+    pub seed: u64,
+    /// Direction of the displacements.
+    #[arg(long, value_enum, default_value_t = Direction::Normal)]
+    pub direction: Direction,
+    /// Displace only this fraction (in (0, 1]) of the vertices, chosen by the seed.
+    #[arg(long, value_name = "FRACTION")]
+    pub impulsive: Option<f64>,
+}
 
 /// Runs `crease noise`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`crease noise` is not available in this build yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let mesh = crate::load::load_mesh(&args.input)?;
+    let opts = NoiseOptions {
+        sigma: args.sigma,
+        seed: args.seed,
+        direction: match args.direction {
+            Direction::Normal => NoiseDirection::Normal,
+            Direction::Random => NoiseDirection::Random,
+        },
+        impulsive: args.impulsive,
+    };
+    let (noisy, report) = add_noise(&mesh, &opts).context("invalid noise options")?;
+    crease::mesh::io::write_mesh(&args.output, &noisy)?;
+    println!(
+        "{}: sigma {} x mean edge {:.6} = {:.6}, {} of {} vertices displaced (rms {:.6}), seed {}",
+        args.output.display(),
+        args.sigma,
+        report.mean_edge_length,
+        report.sigma_absolute,
+        report.displaced,
+        noisy.num_vertices(),
+        report.rms_displacement,
+        report.seed
+    );
+    Ok(())
 }

@@ -18,11 +18,11 @@
 //!
 //! # Conventions
 //! Distance metrics are relative (divided by `D`); `diagonal` reports `D` to convert back. They
-//! use R*-tree nearest queries ([`super::nearest`]), parallel over vertices, summed in vertex
+//! use exact nearest queries through bounding-volume hierarchies ([`super::nearest`]), parallel over vertices, summed in vertex
 //! order (deterministic). Faces whose normal is undefined (zero area) in either mesh are left
 //! out of the mean angle and counted in `degenerate_faces`.
 
-use super::nearest::{SurfaceIndex, VertexIndex};
+use super::nearest::{triangle_distance2, SurfaceIndex, VertexIndex};
 use crate::mesh::Mesh;
 
 /// The metrics of [`compare`]. Serialised keys are the field names.
@@ -127,17 +127,53 @@ pub fn compare(result: &Mesh, reference: &Mesh) -> Result<Comparison, CompareErr
             Err(reason) => (None, Some(reason), 0, false),
         };
 
-    let ref_vertices = VertexIndex::new(reference);
-    let ref_surface = SurfaceIndex::new(reference);
-    let res_surface = SurfaceIndex::new(result);
+    // Indexes built in parallel. When both meshes have as many vertices (a result and its
+    // ground truth usually correspond), vertex i of the other mesh and its faces give tight
+    // upper bounds that prune the exact searches.
+    let ((ref_vertices, ref_surface), res_surface) = rayon::join(
+        || {
+            rayon::join(
+                || VertexIndex::new(reference),
+                || SurfaceIndex::new(reference),
+            )
+        },
+        || SurfaceIndex::new(result),
+    );
+    let corresponding = result.num_vertices() == reference.num_vertices();
+    let face_bound = |mesh: &Mesh, v: usize, p: glam::DVec3| -> f64 {
+        mesh.topology()
+            .faces_of(v)
+            .iter()
+            .map(|&f| triangle_distance2(p, &mesh.triangle(f as usize)))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (rp, fp) = (result.positions(), reference.positions());
     let ev_d = ref_vertices
-        .distances(result.positions())
+        .distances_with_hint(rp, |i| {
+            if corresponding {
+                (rp[i] - fp[i]).length_squared()
+            } else {
+                f64::INFINITY
+            }
+        })
         .ok_or(CompareError::Empty("reference"))?;
     let to_ref = ref_surface
-        .distances(result.positions())
+        .distances_with_hint(rp, |i| {
+            if corresponding {
+                face_bound(reference, i, rp[i])
+            } else {
+                f64::INFINITY
+            }
+        })
         .ok_or(CompareError::Empty("reference"))?;
     let to_res = res_surface
-        .distances(reference.positions())
+        .distances_with_hint(fp, |j| {
+            if corresponding {
+                face_bound(result, j, fp[j])
+            } else {
+                f64::INFINITY
+            }
+        })
         .ok_or(CompareError::Empty("result"))?;
     let n = result.num_vertices() as f64;
     let ev = ev_d.iter().sum::<f64>() / n * scale;

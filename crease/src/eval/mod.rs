@@ -4,11 +4,13 @@
 //!
 //! - [`noise`]: Gaussian noise along normals or random directions, optionally impulsive.
 //! - [`metrics`]: [`metrics::compare`] and its [`metrics::Comparison`].
-//! - [`closest_point`], [`nearest`]: nearest points on triangles and the spatial indexes.
+//! - [`closest_point`], [`bvh`], [`nearest`]: nearest points on triangles, the bounding-volume
+//!   hierarchy and the vertex and surface indexes built on it.
 //! - [`denoiser`]: the [`denoiser::Denoiser`] trait and the mean-curvature-flow baseline.
 //! - [`bench`]: the pairs CSV and the benchmark runner.
 
 pub mod bench;
+pub mod bvh;
 pub mod closest_point;
 pub mod denoiser;
 pub mod metrics;

@@ -1,121 +1,154 @@
-//! Nearest-point queries against a mesh's vertices or its surface, through R*-trees (`rstar`).
+//! Nearest-point queries against a mesh's vertices or its surface, through bounding-volume
+//! hierarchies ([`super::bvh`]).
 //!
 //! # Method
-//! [`VertexIndex`] bulk-loads the vertices; [`SurfaceIndex`] bulk-loads the triangles (with
-//! their tight axis-aligned boxes), each answering a query by the closest point on the triangle
-//! ([`super::closest_point`]). The tree search is exact: a branch is pruned only when its box is
-//! farther than the best distance found. Batch queries run in parallel with rayon and return the
-//! distances in query order, so sums over them are deterministic for any thread count.
+//! [`VertexIndex`] holds the vertices; [`SurfaceIndex`] the triangles, each query answered by
+//! the closest point on a triangle ([`super::closest_point`]). Searches are exact. Batch
+//! queries run in parallel with rayon and return the distances in query order, so sums over
+//! them are deterministic for any thread count. A batch may carry a *hint* per query, an upper
+//! bound on its distance (such as the distance to a triangle known to be close); hints only
+//! prune the search, they never change the answer.
 //!
 //! # Conventions
 //! A vertex that no face uses counts as part of the surface (a point), so the surface of a mesh
 //! without faces is its point set. Distances are Euclidean, in the mesh's units.
 
+use super::bvh::Bvh;
 use super::closest_point::closest_point_on_triangle;
 use crate::mesh::{Mesh, VertexKind};
 use glam::DVec3;
 use rayon::prelude::*;
-use rstar::{PointDistance, RTree, RTreeObject, AABB};
-
-/// A triangle (or a point, when all corners coincide) stored in the tree.
-#[derive(Debug, Clone)]
-struct Tri {
-    a: DVec3,
-    b: DVec3,
-    c: DVec3,
-    envelope: AABB<[f64; 3]>,
-}
-
-impl Tri {
-    fn new(a: DVec3, b: DVec3, c: DVec3) -> Self {
-        let lo = a.min(b).min(c);
-        let hi = a.max(b).max(c);
-        Tri {
-            a,
-            b,
-            c,
-            envelope: AABB::from_corners(lo.to_array(), hi.to_array()),
-        }
-    }
-}
-
-impl RTreeObject for Tri {
-    type Envelope = AABB<[f64; 3]>;
-    fn envelope(&self) -> Self::Envelope {
-        self.envelope
-    }
-}
-
-impl PointDistance for Tri {
-    fn distance_2(&self, point: &[f64; 3]) -> f64 {
-        let p = DVec3::from_array(*point);
-        (closest_point_on_triangle(p, self.a, self.b, self.c) - p).length_squared()
-    }
-}
 
 /// Nearest vertex queries.
 #[derive(Debug)]
 pub struct VertexIndex {
-    tree: RTree<[f64; 3]>,
+    bvh: Bvh,
+    /// Vertex positions in the hierarchy's slot order.
+    points: Vec<DVec3>,
 }
 
 impl VertexIndex {
     /// Indexes the mesh's vertices.
     pub fn new(mesh: &Mesh) -> Self {
-        VertexIndex {
-            tree: RTree::bulk_load(mesh.positions().iter().map(|p| p.to_array()).collect()),
+        let boxes: Vec<(DVec3, DVec3)> = mesh.positions().iter().map(|&p| (p, p)).collect();
+        let bvh = Bvh::new(&boxes);
+        let points = bvh
+            .order()
+            .iter()
+            .map(|&i| mesh.positions()[i as usize])
+            .collect();
+        VertexIndex { bvh, points }
+    }
+
+    /// Distance from `p` to the nearest vertex, given a squared upper bound (`f64::INFINITY`
+    /// for none); `None` when there are no vertices.
+    pub fn distance_below(&self, p: DVec3, bound2: f64) -> Option<f64> {
+        if self.points.is_empty() {
+            return None;
         }
+        Some(
+            self.bvh
+                .nearest(p, bound2, |s, q| (self.points[s] - q).length_squared())
+                .sqrt(),
+        )
     }
 
     /// Distance from `p` to the nearest vertex (`None` when there are no vertices).
     pub fn distance(&self, p: DVec3) -> Option<f64> {
-        self.tree
-            .nearest_neighbor_with_distance_2(p.to_array())
-            .map(|(_, d2)| d2.sqrt())
+        self.distance_below(p, f64::INFINITY)
     }
 
     /// Distances from every point to its nearest vertex, in order (parallel).
     pub fn distances(&self, points: &[DVec3]) -> Option<Vec<f64>> {
-        points.par_iter().map(|&p| self.distance(p)).collect()
+        self.distances_with_hint(points, |_| f64::INFINITY)
+    }
+
+    /// As [`VertexIndex::distances`], with `hint(i)` a squared upper bound for point `i`.
+    pub fn distances_with_hint(
+        &self,
+        points: &[DVec3],
+        hint: impl Fn(usize) -> f64 + Sync,
+    ) -> Option<Vec<f64>> {
+        points
+            .par_iter()
+            .enumerate()
+            .map(|(i, &p)| self.distance_below(p, hint(i)))
+            .collect()
     }
 }
 
 /// Nearest point on the surface (triangles plus unused vertices).
 #[derive(Debug)]
 pub struct SurfaceIndex {
-    tree: RTree<Tri>,
+    bvh: Bvh,
+    /// Triangles (a point is a triangle with three equal corners) in slot order.
+    tris: Vec<[DVec3; 3]>,
+}
+
+/// Squared distance from `p` to a triangle (see [`closest_point_on_triangle`]).
+#[inline]
+pub fn triangle_distance2(p: DVec3, t: &[DVec3; 3]) -> f64 {
+    (closest_point_on_triangle(p, t[0], t[1], t[2]) - p).length_squared()
 }
 
 impl SurfaceIndex {
     /// Indexes the mesh's triangles (and its unused vertices as points).
     pub fn new(mesh: &Mesh) -> Self {
         let p = mesh.positions();
-        let mut items: Vec<Tri> = mesh
+        let mut tris: Vec<[DVec3; 3]> = mesh
             .faces()
             .par_iter()
-            .map(|&[a, b, c]| Tri::new(p[a as usize], p[b as usize], p[c as usize]))
+            .map(|&[a, b, c]| [p[a as usize], p[b as usize], p[c as usize]])
             .collect();
         let kind = &mesh.topology().kind;
-        items.extend(
+        tris.extend(
             (0..p.len())
                 .filter(|&v| kind[v] == VertexKind::Isolated)
-                .map(|v| Tri::new(p[v], p[v], p[v])),
+                .map(|v| [p[v]; 3]),
         );
-        SurfaceIndex {
-            tree: RTree::bulk_load(items),
+        let boxes: Vec<(DVec3, DVec3)> = tris
+            .par_iter()
+            .map(|t| (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2])))
+            .collect();
+        let bvh = Bvh::new(&boxes);
+        let tris = bvh.order().iter().map(|&i| tris[i as usize]).collect();
+        SurfaceIndex { bvh, tris }
+    }
+
+    /// Distance from `p` to the surface, given a squared upper bound (`f64::INFINITY` for
+    /// none); `None` when the mesh has no vertices.
+    pub fn distance_below(&self, p: DVec3, bound2: f64) -> Option<f64> {
+        if self.tris.is_empty() {
+            return None;
         }
+        Some(
+            self.bvh
+                .nearest(p, bound2, |s, q| triangle_distance2(q, &self.tris[s]))
+                .sqrt(),
+        )
     }
 
     /// Distance from `p` to the surface (`None` when the mesh has no vertices).
     pub fn distance(&self, p: DVec3) -> Option<f64> {
-        self.tree
-            .nearest_neighbor_with_distance_2(p.to_array())
-            .map(|(_, d2)| d2.sqrt())
+        self.distance_below(p, f64::INFINITY)
     }
 
     /// Distances from every point to the surface, in order (parallel).
     pub fn distances(&self, points: &[DVec3]) -> Option<Vec<f64>> {
-        points.par_iter().map(|&p| self.distance(p)).collect()
+        self.distances_with_hint(points, |_| f64::INFINITY)
+    }
+
+    /// As [`SurfaceIndex::distances`], with `hint(i)` a squared upper bound for point `i`.
+    pub fn distances_with_hint(
+        &self,
+        points: &[DVec3],
+        hint: impl Fn(usize) -> f64 + Sync,
+    ) -> Option<Vec<f64>> {
+        points
+            .par_iter()
+            .enumerate()
+            .map(|(i, &p)| self.distance_below(p, hint(i)))
+            .collect()
     }
 }
 
@@ -142,18 +175,30 @@ mod tests {
             .collect();
         let ds = surf.distances(&queries).unwrap();
         let dv = verts.distances(&queries).unwrap();
+        // hints that are true upper bounds (distance to vertex 0, or to face 0) change nothing
+        let hv = verts
+            .distances_with_hint(&queries, |i| {
+                (queries[i] - mesh.positions()[0]).length_squared()
+            })
+            .unwrap();
+        let hs = surf
+            .distances_with_hint(&queries, |i| {
+                triangle_distance2(queries[i], &mesh.triangle(0))
+            })
+            .unwrap();
+        assert_eq!(hv, dv);
+        assert_eq!(hs, ds);
         for (k, &q) in queries.iter().enumerate() {
             let bf_surf = (0..mesh.num_faces())
-                .map(|f| {
-                    let [a, b, c] = mesh.triangle(f);
-                    (closest_point_on_triangle(q, a, b, c) - q).length()
-                })
-                .fold(f64::INFINITY, f64::min);
+                .map(|f| triangle_distance2(q, &mesh.triangle(f)))
+                .fold(f64::INFINITY, f64::min)
+                .sqrt();
             let bf_vert = mesh
                 .positions()
                 .iter()
-                .map(|p| (*p - q).length())
-                .fold(f64::INFINITY, f64::min);
+                .map(|p| (*p - q).length_squared())
+                .fold(f64::INFINITY, f64::min)
+                .sqrt();
             assert_eq!(ds[k], bf_surf, "surface query {k}");
             assert_eq!(dv[k], bf_vert, "vertex query {k}");
             assert!(ds[k] <= dv[k]);
@@ -164,6 +209,7 @@ mod tests {
     fn empty_and_point_only_meshes() {
         let empty = Mesh::new(vec![], vec![]).unwrap();
         assert_eq!(SurfaceIndex::new(&empty).distance(DVec3::ZERO), None);
+        assert_eq!(VertexIndex::new(&empty).distance(DVec3::ZERO), None);
         let pts = Mesh::new(vec![DVec3::X, DVec3::Y * 3.0], vec![]).unwrap();
         assert_eq!(SurfaceIndex::new(&pts).distance(DVec3::ZERO), Some(1.0));
     }
