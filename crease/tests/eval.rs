@@ -550,7 +550,7 @@ fn bench_parses_the_shared_csv_and_runs_a_small_pair() {
     let mcf = McfDenoiser::default();
     let mut events = 0;
     let report = run_bench(
-        &[small.clone()],
+        std::slice::from_ref(&small),
         &[&mcf],
         &BenchOptions::default(),
         &mut |p| {

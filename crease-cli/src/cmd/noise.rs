@@ -22,7 +22,7 @@ pub struct Args {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Standard deviation of the displacements, relative to the mean edge length.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub sigma: f64,
     /// Seed of the random stream (the same seed gives the same file on every platform).
     #[arg(long, default_value_t = DEFAULT_SEED)]
@@ -31,7 +31,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Direction::Normal)]
     pub direction: Direction,
     /// Displace only this fraction (in (0, 1]) of the vertices, chosen by the seed.
-    #[arg(long, value_name = "FRACTION")]
+    #[arg(long, value_name = "FRACTION", allow_hyphen_values = true)]
     pub impulsive: Option<f64>,
 }
 

@@ -40,12 +40,12 @@ pub struct Pair {
 #[derive(Debug, thiserror::Error)]
 pub enum BenchError {
     /// The pairs file could not be read.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Read {
         /// The pairs file.
         path: PathBuf,
         /// The OS error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The pairs file is malformed.
     #[error("{path}: line {line}: {message}")]
@@ -58,12 +58,12 @@ pub enum BenchError {
         message: String,
     },
     /// A mesh of a pair could not be read.
-    #[error("pair {pair}: {source}")]
+    #[error("pair {pair}: {error}")]
     Mesh {
         /// The pair's name.
         pair: String,
         /// The reader's error (names the file).
-        source: crate::mesh::io::IoError,
+        error: crate::mesh::io::IoError,
     },
     /// The noisy and clean meshes of a pair do not correspond.
     #[error("pair {pair}: {message}")]
@@ -268,9 +268,9 @@ pub fn parse_pairs(text: &str, base: &Path, source: &Path) -> Result<Vec<Pair>, 
 /// # Errors
 /// [`BenchError::Read`] or [`BenchError::Csv`], naming the file.
 pub fn read_pairs(csv: &Path) -> Result<Vec<Pair>, BenchError> {
-    let text = std::fs::read_to_string(csv).map_err(|source| BenchError::Read {
+    let text = std::fs::read_to_string(csv).map_err(|error| BenchError::Read {
         path: csv.to_path_buf(),
-        source,
+        error,
     })?;
     let base = csv.parent().unwrap_or(Path::new(""));
     parse_pairs(&text, base, csv)
@@ -284,9 +284,9 @@ pub fn load_pair(pair: &Pair) -> Result<(Mesh, Mesh), BenchError> {
     let read = |p: &Path| {
         read_mesh(p)
             .map(|l| l.mesh)
-            .map_err(|source| BenchError::Mesh {
+            .map_err(|error| BenchError::Mesh {
                 pair: pair.name.clone(),
-                source,
+                error,
             })
     };
     let noisy = read(&pair.noisy)?;

@@ -19,7 +19,7 @@ pub trait Denoiser: Sync {
     fn run(&self, noisy: &Mesh, strength: Option<f64>) -> Result<Mesh, String>;
     /// The strengths a sweep tries, in increasing order.
     fn strength_grid(&self) -> Vec<f64>;
-    /// The default strength with its unit, for tables (e.g. `time 1 h̄²`).
+    /// The default strength with its unit, for tables (e.g. `time 1 edge^2`).
     fn default_strength_label(&self) -> String;
 }
 
@@ -47,10 +47,10 @@ impl Denoiser for McfDenoiser {
     }
 
     fn strength_grid(&self) -> Vec<f64> {
-        vec![0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0]
+        vec![0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 5.0]
     }
 
     fn default_strength_label(&self) -> String {
-        format!("time {} h̄²", self.options.time)
+        format!("time {} edge^2", self.options.time)
     }
 }

@@ -350,16 +350,16 @@ mod tests {
         let lx = l.apply_vec3(mesh.positions());
         let h = 1e-6;
         for v in [0usize, 5, 17, 33] {
-            for axis in 0..3 {
+            for (axis, lx_axis) in lx[v].to_array().into_iter().enumerate() {
                 let mut plus = mesh.clone();
                 plus.positions_mut()[v][axis] += h;
                 let mut minus = mesh.clone();
                 minus.positions_mut()[v][axis] -= h;
                 let grad = (plus.area() - minus.area()) / (2.0 * h);
                 assert!(
-                    (grad + lx[v][axis]).abs() < 1e-6,
+                    (grad + lx_axis).abs() < 1e-6,
                     "v {v} axis {axis}: dA {grad} vs -LX {}",
-                    -lx[v][axis]
+                    -lx_axis
                 );
             }
         }

@@ -42,7 +42,9 @@ use std::time::Instant;
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct McfOptions {
     /// Total flow time, relative to the squared mean edge length of the input (`t = time · h̄²`).
-    /// Default `1.0`.
+    /// Default `0.5`: on the shared benchmark's noise levels 0.1–0.3 it is within 0.4° of the
+    /// best grid point in mean normal angle (shorter times leave noise, longer ones round the
+    /// creases away).
     pub time: f64,
     /// Number of implicit steps the time is divided into (`dt = t / steps`). Default `4`.
     pub steps: usize,
@@ -56,7 +58,7 @@ pub struct McfOptions {
 impl Default for McfOptions {
     fn default() -> Self {
         McfOptions {
-            time: 1.0,
+            time: 0.5,
             steps: 4,
             restore_area: false,
             mass: MassKind::Voronoi,
@@ -180,9 +182,9 @@ pub fn mean_curvature_flow(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfR
     // free vertices and their indices in the system
     let mut free_index = vec![usize::MAX; n];
     let mut free: Vec<usize> = Vec::new();
-    for v in 0..n {
+    for (v, slot) in free_index.iter_mut().enumerate() {
         if topo.kind[v] == VertexKind::Interior {
-            free_index[v] = free.len();
+            *slot = free.len();
             free.push(v);
         }
     }

@@ -14,12 +14,12 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum IoError {
     /// The operating system refused a read or write.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Os {
         /// The file.
         path: PathBuf,
         /// The underlying error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The file's contents are malformed.
     #[error("{path}: line {line}: {message}")]
@@ -38,12 +38,12 @@ pub enum IoError {
         path: PathBuf,
     },
     /// The data do not form a valid mesh.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Mesh {
         /// The file.
         path: PathBuf,
         /// The mesh error.
-        source: crate::mesh::MeshError,
+        error: crate::mesh::MeshError,
     },
 }
 
@@ -75,9 +75,9 @@ fn extension(path: &Path) -> String {
 /// # Errors
 /// [`IoError`] naming the file and, for malformed contents, the line.
 pub fn read_mesh(path: &Path) -> Result<LoadedMesh, IoError> {
-    let os = |source| IoError::Os {
+    let os = |error| IoError::Os {
         path: path.to_path_buf(),
-        source,
+        error,
     };
     let file = std::fs::File::open(path).map_err(os)?;
     let lines: Vec<String> = BufReader::new(file)
@@ -93,9 +93,9 @@ pub fn read_mesh(path: &Path) -> Result<LoadedMesh, IoError> {
             })
         }
     };
-    let mesh = Mesh::new(positions, faces).map_err(|source| IoError::Mesh {
+    let mesh = Mesh::new(positions, faces).map_err(|error| IoError::Mesh {
         path: path.to_path_buf(),
-        source,
+        error,
     })?;
     Ok(LoadedMesh { mesh, report })
 }
@@ -253,9 +253,9 @@ pub fn write_atomically(
     path: &Path,
     f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<(), IoError> {
-    let os = |source| IoError::Os {
+    let os = |error| IoError::Os {
         path: path.to_path_buf(),
-        source,
+        error,
     };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
