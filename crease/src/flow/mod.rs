@@ -4,7 +4,9 @@
 pub mod areas;
 pub mod curvature_flow;
 pub mod gradient;
+pub mod laplacian;
 mod local_descent;
+pub mod mcf;
 pub mod noise_estimate;
 
 pub use areas::AreaKind;
