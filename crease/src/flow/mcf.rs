@@ -42,9 +42,9 @@ use std::time::Instant;
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct McfOptions {
     /// Total flow time, relative to the squared mean edge length of the input (`t = time · h̄²`).
-    /// Default `0.5`: on the shared benchmark's noise levels 0.1–0.3 it is within 0.4° of the
-    /// best grid point in mean normal angle (shorter times leave noise, longer ones round the
-    /// creases away).
+    /// Default `0.5`: on the shared benchmark pairs, averaged per noise level (0.1, 0.2, 0.3),
+    /// its mean normal angle is within 0.4° of the best single time of the sweep grid (shorter
+    /// times leave noise, longer ones round the creases away).
     pub time: f64,
     /// Number of implicit steps the time is divided into (`dt = t / steps`). Default `4`.
     pub steps: usize,
