@@ -4,10 +4,10 @@
 //!
 //! `cargo bench -p crease --bench flow`
 
-use criterion::{criterion_group, criterion_main, Criterion};
 use crease::flow::gradient::{energy_and_gradient, GradientWorkspace};
 use crease::flow::{curvature_flow, Descent, Energy, FlowOptions, Strength};
 use crease::shapes;
+use criterion::{criterion_group, criterion_main, Criterion};
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("flow");

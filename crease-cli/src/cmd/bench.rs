@@ -2,7 +2,7 @@
 
 use crate::progress;
 use crease::eval::bench::{read_pairs, run_bench, BenchOptions, BenchReport};
-use crease::eval::denoiser::{Denoiser, McfDenoiser};
+use crease::eval::denoiser::{CurvatureFlowDenoiser, Denoiser, McfDenoiser};
 use std::path::PathBuf;
 
 /// Arguments of `crease bench`.
@@ -29,7 +29,16 @@ pub struct Args {
 
 /// Every method the benchmark knows, by name.
 pub fn registry() -> Vec<Box<dyn Denoiser>> {
-    vec![Box::new(McfDenoiser::default())]
+    vec![
+        Box::new(CurvatureFlowDenoiser::default()),
+        Box::new(CurvatureFlowDenoiser {
+            options: crease::flow::FlowOptions {
+                energy: crease::flow::Energy::Naive,
+                ..Default::default()
+            },
+        }),
+        Box::new(McfDenoiser::default()),
+    ]
 }
 
 /// Picks the named methods from the registry (all of them when `names` is empty).

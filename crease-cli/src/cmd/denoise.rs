@@ -14,6 +14,8 @@ pub enum Method {
     Tagc,
     /// The naive energy Σ|2π − Θ| (eq. 19), which the paper shows to stall.
     Naive,
+    /// Mean curvature motion (implicit, cotangent Laplacian): the baseline; rounds creases.
+    Mcf,
 }
 
 /// Arguments of `crease denoise`.
@@ -31,9 +33,16 @@ pub struct Args {
     /// stationary state.
     #[arg(long, conflicts_with_all = ["time", "discrepancy"])]
     pub lambda: Option<f64>,
-    /// Stopping time (relative: t / h⁴), no fidelity.
+    /// Stopping time, relative to the mean edge length h: t / h⁴ for the curvature flows (no
+    /// fidelity), t / h² for mcf (default 0.5).
     #[arg(long, conflicts_with = "discrepancy")]
     pub time: Option<f64>,
+    /// mcf: number of implicit steps the time is divided into.
+    #[arg(long, default_value_t = 4)]
+    pub mcf_steps: usize,
+    /// mcf: rescale to the input's area after each step.
+    #[arg(long)]
+    pub restore_area: bool,
     /// Automatic rule (the default): stop when the RMS displacement reaches this multiple of the
     /// noise level estimated from the mesh.
     #[arg(long)]
@@ -138,8 +147,8 @@ impl Args {
         };
         Ok(FlowOptions {
             energy: match self.method {
-                Method::Tagc => Energy::Tagc,
                 Method::Naive => Energy::Naive,
+                _ => Energy::Tagc,
             },
             strength,
             max_displacement: self.step,
@@ -168,10 +177,50 @@ impl Args {
     }
 }
 
+/// Runs mean curvature motion for `crease denoise --method mcf`.
+fn run_mcf(args: &Args, mesh: &crease::Mesh) -> anyhow::Result<()> {
+    if args.lambda.is_some() || args.discrepancy.is_some() {
+        bail!("--lambda and --discrepancy apply to the curvature flows, not to mcf (use --time)");
+    }
+    let d = crease::flow::mcf::McfOptions::default();
+    let opts = crease::flow::mcf::McfOptions {
+        time: args.time.unwrap_or(d.time),
+        steps: args.mcf_steps,
+        restore_area: args.restore_area,
+        ..d
+    };
+    let (out, report) = crease::flow::mcf::mean_curvature_flow(mesh, &opts)
+        .with_context(|| format!("{}: mean curvature motion failed", args.input.display()))?;
+    if out.positions().iter().any(|p| !p.is_finite()) {
+        bail!(
+            "{}: mean curvature motion produced a non-finite coordinate; nothing written",
+            args.input.display()
+        );
+    }
+    crease::mesh::io::write_mesh(&args.output, &out)?;
+    if let Some(path) = &args.report {
+        let json = serde_json::to_string_pretty(&report)?;
+        crease::mesh::io::write_atomically(path, |w| w.write_all(json.as_bytes()))?;
+    }
+    if !args.quiet {
+        println!(
+            "{} -> {}: mean curvature motion, time {} h², {} steps",
+            args.input.display(),
+            args.output.display(),
+            opts.time,
+            opts.steps
+        );
+    }
+    Ok(())
+}
+
 /// Runs `crease denoise`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let opts = args.flow_options()?;
     let mesh = load_mesh(&args.input)?;
+    if args.method == Method::Mcf {
+        return run_mcf(&args, &mesh);
+    }
     let mode = progress::mode(args.quiet, args.verbose);
     let bar = progress::bar(
         mode,

@@ -54,3 +54,46 @@ impl Denoiser for McfDenoiser {
         format!("time {} edge^2", self.options.time)
     }
 }
+
+/// The curvature flows (E20 "tagc", the paper's model, or the naive E19) as a [`Denoiser`]. The
+/// strength is the factor of the discrepancy rule: the flow stops when the RMS displacement
+/// reaches `strength × σ̂`, σ̂ the noise level estimated from the mesh itself
+/// ([`crate::flow::estimate_noise`]); `None` uses the options as given (by default the same rule
+/// with factor [`crate::flow::curvature_flow::DEFAULT_DISCREPANCY`]).
+#[derive(Debug, Clone, Default)]
+pub struct CurvatureFlowDenoiser {
+    /// Flow options (the strength is overridden when a strength is given).
+    pub options: crate::flow::FlowOptions,
+}
+
+impl Denoiser for CurvatureFlowDenoiser {
+    fn name(&self) -> String {
+        match self.options.energy {
+            crate::flow::Energy::Tagc => "tagc".into(),
+            crate::flow::Energy::Naive => "naive".into(),
+        }
+    }
+
+    fn run(&self, noisy: &Mesh, strength: Option<f64>) -> Result<Mesh, String> {
+        let mut opts = self.options.clone();
+        opts.record_steps = false;
+        if let Some(s) = strength {
+            opts.strength = crate::flow::Strength::Discrepancy(s);
+        }
+        crate::flow::curvature_flow(noisy, &opts, &mut |_| true)
+            .map(|(m, _)| m)
+            .map_err(|e| e.to_string())
+    }
+
+    fn strength_grid(&self) -> Vec<f64> {
+        vec![0.6, 0.8, 1.0, 1.25, 1.6]
+    }
+
+    fn default_strength_label(&self) -> String {
+        match self.options.strength {
+            crate::flow::Strength::Discrepancy(f) => format!("discrepancy {f} x noise estimate"),
+            crate::flow::Strength::Time(t) => format!("time {t} edge^4"),
+            crate::flow::Strength::Lambda(l) => format!("lambda {l} / edge^4"),
+        }
+    }
+}

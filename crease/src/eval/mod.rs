@@ -18,6 +18,6 @@ pub mod nearest;
 pub mod noise;
 
 pub use bench::{run_bench, BenchOptions, BenchReport, Pair};
-pub use denoiser::{Denoiser, McfDenoiser};
+pub use denoiser::{CurvatureFlowDenoiser, Denoiser, McfDenoiser};
 pub use metrics::{compare, Comparison};
 pub use noise::{add_noise, NoiseDirection, NoiseOptions};
