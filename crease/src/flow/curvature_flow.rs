@@ -266,7 +266,7 @@ fn validate(o: &FlowOptions) -> Result<(), FlowError> {
         }
         _ => {}
     }
-    if !(o.tolerance >= 0.0) || o.window == 0 {
+    if o.tolerance.is_nan() || o.tolerance < 0.0 || o.window == 0 {
         return bad("tolerance must be >= 0 and window >= 1");
     }
     if !(o.step_quantile > 0.0 && o.step_quantile <= 1.0) {
@@ -295,21 +295,22 @@ pub fn curvature_flow(
     let faces = mesh.faces();
     let n = mesh.num_vertices();
     let h = mesh.mean_edge_length();
-    if !(h > 0.0) {
+    if h.is_nan() || h <= 0.0 {
         return Err(FlowError::NoEdges);
     }
     let h4 = h.powi(4);
     let f0: Vec<DVec3> = mesh.positions().to_vec();
 
     // Fixed vertices.
-    let mut fixed = vec![false; n];
-    for v in 0..n {
-        fixed[v] = match topo.kind[v] {
+    let mut fixed: Vec<bool> = topo
+        .kind
+        .iter()
+        .map(|k| match k {
             VertexKind::Interior => false,
             VertexKind::Isolated => true,
             _ => opts.fix_boundary,
-        };
-    }
+        })
+        .collect();
     for &pv in &opts.pins {
         if pv as usize >= n {
             return Err(FlowError::PinOutOfRange(pv, n));
@@ -493,7 +494,7 @@ pub fn curvature_flow(
                 }
             }
         };
-        while try_explicit {
+        while try_explicit && accepted.is_none() {
             trial.par_iter_mut().enumerate().for_each(|(i, p)| {
                 *p = x[i] + clipped(i, dt);
             });

@@ -105,6 +105,9 @@ fn faces_ok_local(x: &[DVec3], topo: &Topology, faces: &[[u32; 3]], v: usize, to
     })
 }
 
+/// An accepted move: new position, local energy change, new energies of the stars it touches.
+type Accepted = (DVec3, f64, Vec<f64>);
+
 /// Smallest trust factor before a vertex rests.
 const REST: f64 = 1e-4;
 
@@ -143,7 +146,7 @@ pub(crate) fn sweep(
         let xs: &[DVec3] = x;
         let se: &[f64] = &star_e;
         let tr: &[f64] = trust;
-        let results: Vec<(u32, Option<(DVec3, f64, Vec<f64>)>)> = class
+        let results: Vec<(u32, Option<Accepted>)> = class
             .par_iter()
             .filter(|&&v| disp[v as usize] != DVec3::ZERO && tr[v as usize] >= REST)
             .map_init(StarBuffers::default, |buf, &v| {
@@ -194,9 +197,9 @@ pub(crate) fn sweep(
         }
     }
     // wake resting vertices next to a moved one
-    for v in 0..n {
-        if trust[v] < REST && topo.ring(v).iter().any(|&u| moved_flag[u as usize]) {
-            trust[v] = 1.0 / 16.0;
+    for (v, t) in trust.iter_mut().enumerate() {
+        if *t < REST && topo.ring(v).iter().any(|&u| moved_flag[u as usize]) {
+            *t = 1.0 / 16.0;
         }
     }
     (moved, tried)
