@@ -340,3 +340,34 @@ fn fidelity_holds_the_result_near_the_input_and_every_option_runs() {
     assert_eq!(rep.stop_reason, StopReason::TimeReached);
     assert_eq!(rep.steps_taken, 0);
 }
+
+#[test]
+fn several_components_are_denoised_together() {
+    // two noisy cubes side by side in one mesh
+    let a = shapes::cube(5);
+    let mut b = a.clone();
+    b.transform(1.0, DVec3::new(5.0, 0.0, 0.0));
+    let n = a.num_vertices() as u32;
+    let mut p = a.positions().to_vec();
+    p.extend_from_slice(b.positions());
+    let mut f = a.faces().to_vec();
+    f.extend(b.faces().iter().map(|t| [t[0] + n, t[1] + n, t[2] + n]));
+    let clean = Mesh::new(p, f).unwrap();
+    assert_eq!(clean.topology().num_components, 2);
+    let noisy = shapes::add_normal_noise(&clean, 0.3, 12);
+    let (out, rep) = run(&noisy, &FlowOptions::default());
+    assert!(rep.steps_taken > 0);
+    // each half improves
+    let half = |m: &Mesh, k: usize| {
+        let faces = m.faces().len() / 2;
+        let nm = m.face_normals();
+        let nc = clean.face_normals();
+        (k * faces..(k + 1) * faces)
+            .map(|i| nm[i].dot(nc[i]).clamp(-1.0, 1.0).acos().to_degrees())
+            .sum::<f64>()
+            / faces as f64
+    };
+    for k in 0..2 {
+        assert!(half(&out, k) < 0.5 * half(&noisy, k), "component {k}");
+    }
+}
