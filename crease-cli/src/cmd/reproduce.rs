@@ -1,10 +1,88 @@
-//! `crease reproduce`.
+//! `crease reproduce DIR [--mesh FILE] [--quick]`: regenerates the paper's figures (Fig. 1, 3, 4,
+//! 6, 7, 8, 9, 10) as PNG files in DIR, with `report.html` showing them with captions and their
+//! numbers, and `report.json` holding the same report.
+
+use anyhow::Context;
+use crease::render::figures::{reproduce, ReproduceOptions, FIGURES};
+use std::path::PathBuf;
 
 /// Arguments of `crease reproduce`.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// Output folder (created if missing).
+    pub dir: PathBuf,
+    /// Clean mesh for Fig. 9 (e.g. fandisk.obj); default: a generated CAD part.
+    #[arg(long)]
+    pub mesh: Option<PathBuf>,
+    /// Coarse meshes and few steps (seconds instead of minutes).
+    #[arg(long)]
+    pub quick: bool,
+    /// Surface noise level for Fig. 9 and 10 (standard deviation relative to the mean edge
+    /// length).
+    #[arg(long, default_value_t = 0.3)]
+    pub sigma: f64,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
 
 /// Runs `crease reproduce`.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`crease reproduce` is not available in this build yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if !(args.sigma >= 0.0 && args.sigma.is_finite()) {
+        anyhow::bail!("--sigma must be a finite number >= 0");
+    }
+    let mut opts = ReproduceOptions {
+        quick: args.quick,
+        sigma: args.sigma,
+        seed: args.seed,
+        ..Default::default()
+    };
+    if let Some(path) = &args.mesh {
+        let loaded = crease::mesh::io::read_mesh(path)?;
+        for w in loaded.report.warnings() {
+            eprintln!("crease: warning: {}: {w}", path.display());
+        }
+        opts.fig9_mesh = Some(loaded.mesh);
+        opts.fig9_name = path.file_stem().map_or_else(
+            || path.display().to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+    }
+    std::fs::create_dir_all(&args.dir)
+        .with_context(|| format!("{}: cannot create the folder", args.dir.display()))?;
+    let mode = crate::progress::mode(args.quiet, false);
+    let bar = crate::progress::bar(
+        mode,
+        FIGURES.len() as u64,
+        "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} {msg}",
+    );
+    let mut cb = |done: usize, _total: usize, next: &str| {
+        if let Some(b) = &bar {
+            b.set_position(done as u64);
+            b.set_message(next.to_string());
+        }
+    };
+    let report = reproduce(&args.dir, &opts, &mut cb)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    for f in &report.figures {
+        println!("{} ({:.1} s): {}", f.title, f.seconds, f.file);
+        for n in &f.numbers {
+            println!("    {}: {} {}", n.name, n.value, n.unit);
+        }
+    }
+    println!(
+        "wrote {} files into {} in {:.1} s:",
+        report.files.len(),
+        args.dir.display(),
+        report.seconds
+    );
+    for f in &report.files {
+        println!("  {}", args.dir.join(f).display());
+    }
+    Ok(())
 }

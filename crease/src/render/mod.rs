@@ -33,6 +33,7 @@
 pub mod camera;
 pub mod colormap;
 pub mod compose;
+pub mod figures;
 pub mod image;
 pub mod plot;
 pub mod raster;
