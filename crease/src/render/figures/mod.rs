@@ -12,7 +12,8 @@
 //! Conventions of the numbers: energies are integrated curvatures in radians (E19 = Σ|2π − Θ_i|,
 //! eq. 19; E20 = Σ|κ|_i, eq. 20; the curve energy eq. 12 for the polygon and the level set's
 //! `∫Ψ_ε(κ)|∇H(φ)|`); mean normal angles are the mean over faces of the angle between
-//! corresponding face normals, in degrees ([`mean_normal_angle_deg`]); times are wall-clock
+//! corresponding face normals, in degrees
+//! ([`crate::eval::metrics::mean_normal_angle`]); times are wall-clock
 //! seconds. Noise on surfaces is Gaussian along vertex normals,
 //! σ = [`ReproduceOptions::sigma`] × the mean edge length, seeded.
 //!
@@ -25,7 +26,6 @@ mod plots;
 mod surfaces;
 
 pub use html::report_html;
-pub use surfaces::mean_normal_angle_deg;
 
 use crate::mesh::Mesh;
 use std::path::{Path, PathBuf};

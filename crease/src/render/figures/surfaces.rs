@@ -5,17 +5,19 @@
 //!   is not convex; the Banchoff–Kühnel energy E20 = Σ|κ|_i (eq. 20) is larger than 4π.
 //! - Fig. 9: a CAD part (the given mesh, or [`crate::shapes::cad_part`]), the same with Gaussian
 //!   noise along the vertex normals (σ × mean edge length), the noisy part after mean curvature
-//!   motion, and after the proposed flow ([`crate::flow::curvature_flow`], default options: E20,
+//!   motion ([`crate::flow::mcf`], default options), and after the proposed flow
+//!   ([`crate::flow::curvature_flow`], default options: E20,
 //!   discrepancy rule). Numbers: E20 and the mean normal angle to the original of each, and the
 //!   times.
 //! - Fig. 10: a box with unequal sides ([`crate::shapes::box_mesh`]), noisy and after the proposed
 //!   flow.
 //!
-//! Mean normal angle ([`mean_normal_angle_deg`]): the mean over faces of the angle, in degrees,
+//! Mean normal angle ([`crate::eval::metrics::mean_normal_angle`]): the mean over faces of the angle, in degrees,
 //! between the unit normals of the same face in two meshes with the same faces; faces whose normal
 //! is undefined (zero area) in either mesh are left out.
 
 use super::{failed, number, save, FigureError, FigureReport, ReproduceOptions};
+use crate::flow::mcf::{mean_curvature_flow, McfOptions};
 use crate::flow::{curvature_flow, mesh_energy, Energy, FlowOptions, FlowReport};
 use crate::mesh::Mesh;
 use crate::render::{render_panels, ColorMapSpec, Panel, RenderOptions, Shading, UpAxis};
@@ -24,32 +26,21 @@ use glam::DVec3;
 use std::path::Path;
 use std::time::Instant;
 
-/// Mean angle in degrees between corresponding face normals of `a` and `b` (same faces; see the
-/// module docs). NaN when the face counts differ or no face has a normal in both.
-pub fn mean_normal_angle_deg(a: &Mesh, b: &Mesh) -> f64 {
-    if a.num_faces() != b.num_faces() {
-        return f64::NAN;
-    }
-    let (na, nb) = (a.face_normals(), b.face_normals());
-    let (mut sum, mut count) = (0.0, 0usize);
-    for (x, y) in na.iter().zip(&nb) {
-        if *x != DVec3::ZERO && *y != DVec3::ZERO {
-            sum += x.dot(*y).clamp(-1.0, 1.0).acos().to_degrees();
-            count += 1;
-        }
-    }
-    if count == 0 {
-        f64::NAN
-    } else {
-        sum / count as f64
+/// Mean normal angle in degrees of `a` to the reference `b` (see the module docs); NaN when the
+/// faces differ.
+fn mean_normal_angle_deg(a: &Mesh, b: &Mesh) -> f64 {
+    match crate::eval::metrics::mean_normal_angle(a, b) {
+        Ok((Some(angle), _)) => angle,
+        _ => f64::NAN,
     }
 }
 
-/// Mean curvature motion of `mesh` with the baseline's default options, or `None` when the
-/// baseline is not available in this build. Returns the result and its wall-clock seconds.
-fn mean_curvature_motion(mesh: &Mesh) -> Result<Option<(Mesh, f64)>, String> {
-    let _ = mesh;
-    Ok(None)
+/// Mean curvature motion of `mesh` with the baseline's default options (implicit steps with the
+/// cotangent Laplacian, [`crate::flow::mcf`]). Returns the result and its wall-clock seconds.
+fn mean_curvature_motion(mesh: &Mesh) -> Result<(Mesh, f64), String> {
+    let start = Instant::now();
+    let (out, _) = mean_curvature_flow(mesh, &McfOptions::default()).map_err(|e| e.to_string())?;
+    Ok((out, start.elapsed().as_secs_f64()))
 }
 
 fn proposed_flow(id: &str, noisy: &Mesh, quick: bool) -> Result<(Mesh, FlowReport), FigureError> {
@@ -136,18 +127,14 @@ pub(super) fn fig9(dir: &Path, opts: &ReproduceOptions) -> Result<FigureReport, 
     let e20 = |m: &Mesh| mesh_energy(m, Energy::Tagc);
     let cap_clean = format!("original ({})", opts.fig9_name);
     let cap_noisy = format!("noisy, σ = {}: {:.2}°", opts.sigma, angle(&noisy));
-    let cap_mcf = match &mcf {
-        Some((m, _)) => format!("mean curvature motion: {:.2}°", angle(m)),
-        None => "mean curvature motion: not available".to_string(),
-    };
+    let cap_mcf = format!("mean curvature motion: {:.2}°", angle(&mcf.0));
     let cap_flow = format!("proposed flow: {:.2}°", angle(&denoised));
-    let mcf_mesh = mcf.as_ref().map_or(&noisy, |(m, _)| m);
     let mut ro = picture_options(opts.quick, 1400, 1100, 2);
     ro.up = up;
     let panels = [
         Panel::new(&clean).with_caption(&cap_clean),
         Panel::new(&noisy).with_caption(&cap_noisy),
-        Panel::new(mcf_mesh).with_caption(&cap_mcf),
+        Panel::new(&mcf.0).with_caption(&cap_mcf),
         Panel::new(&denoised).with_caption(&cap_flow),
     ];
     let img =
@@ -168,7 +155,7 @@ pub(super) fn fig9(dir: &Path, opts: &ReproduceOptions) -> Result<FigureReport, 
             opts.sigma
         ),
     )?;
-    let mut numbers = vec![
+    rep.numbers = vec![
         number("vertices", clean.num_vertices() as f64, ""),
         number("E20, original", e20(&clean), "rad"),
         number("E20, noisy", report.energy_initial, "rad"),
@@ -177,17 +164,14 @@ pub(super) fn fig9(dir: &Path, opts: &ReproduceOptions) -> Result<FigureReport, 
         number("mean normal angle, proposed flow", angle(&denoised), "°"),
         number("proposed flow, steps", report.steps_taken as f64, ""),
         number("proposed flow, time", report.seconds, "s"),
-    ];
-    if let Some((m, secs)) = &mcf {
-        numbers.push(number("E20, mean curvature motion", e20(m), "rad"));
-        numbers.push(number(
+        number("E20, mean curvature motion", e20(&mcf.0), "rad"),
+        number(
             "mean normal angle, mean curvature motion",
-            angle(m),
+            angle(&mcf.0),
             "°",
-        ));
-        numbers.push(number("mean curvature motion, time", *secs, "s"));
-    }
-    rep.numbers = numbers;
+        ),
+        number("mean curvature motion, time", mcf.1, "s"),
+    ];
     Ok(rep)
 }
 
