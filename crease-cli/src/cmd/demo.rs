@@ -1,7 +1,8 @@
 //! `crease demo [DIR]`: the README's main command. Generates a CAD-like part with creases,
 //! corners and a curved face, adds seeded noise, denoises it with the total absolute Gaussian
-//! curvature flow (default options), and writes the clean, noisy and denoised meshes and a JSON
-//! summary into DIR.
+//! curvature flow (default options), and writes the clean, noisy and denoised meshes, a
+//! before/after picture (`before_after.png`: clean, noisy and denoised side by side with captions)
+//! and a JSON summary into DIR.
 
 use anyhow::Context;
 use crease::flow::{curvature_flow, mesh_energy, Energy, FlowOptions};
@@ -53,6 +54,37 @@ fn mean_angle_deg(a: &crease::Mesh, b: &crease::Mesh) -> f64 {
         / na.len().max(1) as f64
 }
 
+/// Renders clean, noisy and denoised side by side (flat shading, one camera, CAD part z up) with
+/// their mean normal angles to the clean part in the captions, and writes the PNG atomically.
+fn write_picture(
+    path: &std::path::Path,
+    clean: &crease::Mesh,
+    noisy: &crease::Mesh,
+    denoised: &crease::Mesh,
+) -> anyhow::Result<()> {
+    use crease::render::{render_panels, ColorMapSpec, Panel, RenderOptions, Shading, UpAxis};
+    let caps = [
+        "clean".to_string(),
+        format!("noisy: {:.2}°", mean_angle_deg(noisy, clean)),
+        format!("denoised: {:.2}°", mean_angle_deg(denoised, clean)),
+    ];
+    let panels = [
+        Panel::new(clean).with_caption(&caps[0]),
+        Panel::new(noisy).with_caption(&caps[1]),
+        Panel::new(denoised).with_caption(&caps[2]),
+    ];
+    let opts = RenderOptions {
+        width: 1500,
+        height: 520,
+        up: UpAxis::Z,
+        shading: Shading::Flat,
+        ..Default::default()
+    };
+    render_panels(&panels, &ColorMapSpec::default(), &opts)
+        .and_then(|img| img.save_png(path))
+        .with_context(|| format!("{}: cannot write the picture", path.display()))
+}
+
 /// Runs `crease demo`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if !(args.edge > 0.005 && args.edge <= 0.5) {
@@ -95,6 +127,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         write_mesh(&path, mesh)?;
         files.push(path.display().to_string());
     }
+    let path = args.dir.join("before_after.png");
+    write_picture(&path, &clean, &noisy, &denoised)?;
+    files.push(path.display().to_string());
     let summary = Summary {
         vertices: clean.num_vertices(),
         faces: clean.num_faces(),
