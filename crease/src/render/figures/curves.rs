@@ -38,8 +38,22 @@ fn closed(shape: &Shape) -> Vec<Vec<(f64, f64)>> {
         .collect()
 }
 
+/// Absolute area of a closed polyline (shoelace).
+fn loop_area(pts: &[(f64, f64)]) -> f64 {
+    0.5 * pts
+        .windows(2)
+        .map(|w| w[0].0 * w[1].1 - w[1].0 * w[0].1)
+        .sum::<f64>()
+        .abs()
+}
+
+/// Adds the polygons of `shape` as line series; loops smaller than 1% of the largest (single
+/// grid cells cut off by marching squares) are left out of the picture.
 fn add_shape(mut plot: LinePlot, name: &str, shape: &Shape) -> LinePlot {
-    for (k, pts) in closed(shape).into_iter().enumerate() {
+    let loops = closed(shape);
+    let largest = loops.iter().map(|l| loop_area(l)).fold(0.0, f64::max);
+    let kept = loops.into_iter().filter(|l| loop_area(l) >= 0.01 * largest);
+    for (k, pts) in kept.enumerate() {
         let label = if k == 0 {
             name.to_string()
         } else {
@@ -61,7 +75,7 @@ fn square(opts: &ReproduceOptions) -> u32 {
 pub(super) fn fig1(dir: &Path, opts: &ReproduceOptions) -> Result<FigureReport, FigureError> {
     let cells = if opts.quick { 40.0 } else { 100.0 };
     let dx = 2.0 / cells;
-    let spacing = 3.0 * dx;
+    let spacing = 5.0 * dx;
     let clean = l_shape(spacing);
     let noisy = add_normal_noise(&clean, 0.45 * clean.mean_edge_length(), opts.seed);
     let mask = Mask::covering(&noisy, dx, 6);

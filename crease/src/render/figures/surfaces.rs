@@ -113,11 +113,14 @@ pub(super) fn fig6(dir: &Path, opts: &ReproduceOptions) -> Result<FigureReport, 
 }
 
 pub(super) fn fig9(dir: &Path, opts: &ReproduceOptions) -> Result<FigureReport, FigureError> {
-    let (clean, up) = match &opts.fig9_mesh {
-        Some(m) => (m.clone(), UpAxis::Y),
+    // A given mesh is shown +Y up from behind and above (the fandisk's creases face that way);
+    // the generated part is +Z up.
+    let (clean, up, azimuth) = match &opts.fig9_mesh {
+        Some(m) => (m.clone(), UpAxis::Y, 150.0),
         None => (
             shapes::cad_part(if opts.quick { 0.25 } else { 0.05 }),
             UpAxis::Z,
+            30.0,
         ),
     };
     let noisy = shapes::add_normal_noise(&clean, opts.sigma, opts.seed);
@@ -131,6 +134,8 @@ pub(super) fn fig9(dir: &Path, opts: &ReproduceOptions) -> Result<FigureReport, 
     let cap_flow = format!("proposed flow: {:.2}°", angle(&denoised));
     let mut ro = picture_options(opts.quick, 1400, 1100, 2);
     ro.up = up;
+    ro.azimuth_deg = azimuth;
+    ro.elevation_deg = 25.0;
     let panels = [
         Panel::new(&clean).with_caption(&cap_clean),
         Panel::new(&noisy).with_caption(&cap_noisy),
