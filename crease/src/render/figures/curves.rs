@@ -19,7 +19,7 @@ use crate::curve::{
     level_set_from_mask, marching_squares, polygon_flow, LevelSetOptions, Mask, PolygonFlowOptions,
     Shape,
 };
-use crate::render::LinePlot;
+use crate::render::{LinePlot, SeriesStyle};
 use glam::DVec2;
 use std::path::Path;
 
@@ -151,7 +151,7 @@ pub(super) fn fig3_and_4(
             .size(s, s)
             .line("clean L", window(&clean))
             .line("noisy input", window(&noisy))
-            .line("result", window(&result));
+            .series("result", window(&result), SeriesStyle::LineMarkers);
         (
             "Fig. 4: zoom on a corner",
             "Zoom on the reflex corner (1, 1) of the denoised curve of Fig. 3: the corner stays sharp."

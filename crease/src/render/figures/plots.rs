@@ -64,9 +64,15 @@ pub(super) fn fig8(dir: &Path, opts: &ReproduceOptions) -> Result<FigureReport, 
     let kp: Vec<(f64, f64)> = series.iter().map(|s| (s.0, s.1)).collect();
     let km: Vec<(f64, f64)> = series.iter().map(|s| (s.0, s.2)).collect();
     let ka: Vec<(f64, f64)> = series.iter().map(|s| (s.0, s.3)).collect();
-    let first = |f: &dyn Fn(&(f64, f64, f64, f64)) -> bool| {
-        series.iter().find(|s| f(s)).map_or(f64::NAN, |s| s.0)
-    };
+    // First sampled amplitude where k⁻ > 0, and where k⁺ = 0.
+    let first_km = series
+        .iter()
+        .find(|s| s.2 > 1e-12)
+        .map_or(f64::NAN, |s| s.0);
+    let first_kp0 = series
+        .iter()
+        .find(|s| s.1 <= 1e-12)
+        .map_or(f64::NAN, |s| s.0);
     let (w, h) = plot_size(opts);
     let img = fig8_plot(&kp, &km, &ka)
         .size(w, h)
@@ -83,8 +89,8 @@ pub(super) fn fig8(dir: &Path, opts: &ReproduceOptions) -> Result<FigureReport, 
             .to_string(),
     )?;
     rep.numbers = vec![
-        number("first amplitude with k⁻ > 0", first(&|s| s.2 > 1e-12), ""),
-        number("first amplitude with k⁺ = 0", first(&|s| s.1 <= 1e-12), ""),
+        number("first amplitude with k⁻ > 0", first_km, ""),
+        number("first amplitude with k⁺ = 0", first_kp0, ""),
     ];
     Ok(rep)
 }

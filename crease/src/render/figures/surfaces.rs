@@ -69,13 +69,15 @@ pub(super) fn fig6(dir: &Path, opts: &ReproduceOptions) -> Result<FigureReport, 
     let e20 = mesh_energy(&mesh, Energy::Tagc);
     let four_pi = 4.0 * std::f64::consts::PI;
     let cap1 = format!("E19 = {e19:.4} = 4π");
-    let cap2 = format!("E20 = {e20:.4} > 4π = {four_pi:.4}");
+    let cap2 = format!("E20 = {e20:.4} > 4π");
     let mut ro = picture_options(opts.quick, 1000, 500, 2);
     ro.up = UpAxis::Z;
     ro.wireframe = true;
-    ro.elevation_deg = 35.0;
+    // Two views across the fold (the valley along the lowered diagonal shows as a V).
+    ro.elevation_deg = 40.0;
+    ro.azimuth_deg = 135.0;
     let mut ro_b = ro.clone();
-    ro_b.azimuth_deg = 210.0;
+    ro_b.azimuth_deg = -45.0;
     // Two views of the same surface: render each and put them side by side.
     ro.width /= 2;
     ro_b.width /= 2;
