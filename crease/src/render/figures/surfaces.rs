@@ -73,11 +73,12 @@ pub(super) fn fig6(dir: &Path, opts: &ReproduceOptions) -> Result<FigureReport, 
     let mut ro = picture_options(opts.quick, 1000, 500, 2);
     ro.up = UpAxis::Z;
     ro.wireframe = true;
-    // Two views across the fold (the valley along the lowered diagonal shows as a V).
+    // Two views: across the fold (the valley along the lowered diagonal shows as a V) and along
+    // it (the surface is symmetric under a half turn about z, so these two cover it).
     ro.elevation_deg = 40.0;
     ro.azimuth_deg = 135.0;
     let mut ro_b = ro.clone();
-    ro_b.azimuth_deg = -45.0;
+    ro_b.azimuth_deg = 45.0;
     // Two views of the same surface: render each and put them side by side.
     ro.width /= 2;
     ro_b.width /= 2;
