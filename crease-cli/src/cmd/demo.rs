@@ -23,7 +23,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Target edge length of the generated part (smaller: finer mesh, slower).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.06)]
     pub edge: f64,
 }
 
@@ -45,13 +45,12 @@ struct Summary {
     files: Vec<String>,
 }
 
+/// Mean face-normal angle to the clean part (same faces by construction).
 fn mean_angle_deg(a: &crease::Mesh, b: &crease::Mesh) -> f64 {
-    let (na, nb) = (a.face_normals(), b.face_normals());
-    na.iter()
-        .zip(&nb)
-        .map(|(x, y)| x.dot(*y).clamp(-1.0, 1.0).acos().to_degrees())
-        .sum::<f64>()
-        / na.len().max(1) as f64
+    crease::eval::metrics::mean_normal_angle(a, b)
+        .ok()
+        .and_then(|(angle, _)| angle)
+        .unwrap_or(f64::NAN)
 }
 
 /// Renders clean, noisy and denoised side by side (flat shading, one camera, CAD part z up) with
