@@ -449,12 +449,14 @@ pub fn curvature_flow(
             report.stop_reason = StopReason::Stationary;
             break;
         }
+        // sweeps scale each vertex by its own trust factor, not by the explicit steps' memory
+        let mut dt_sweep = dt;
         dt *= dt_scale;
         if let Some(te) = t_end {
             dt = dt.min(te - t);
+            dt_sweep = dt_sweep.min(te - t);
         }
         // trial steps with halving
-        let dt0 = dt;
         let cap = opts.max_displacement;
         let clipped = |i: usize, dt: f64| -> DVec3 {
             let d = vel[i] * dt;
@@ -530,7 +532,7 @@ pub fn curvature_flow(
                 let movable: Vec<bool> = fixed.iter().map(|f| !f).collect();
                 Coloring::new(topo, &movable)
             });
-            let disp: Vec<DVec3> = (0..n).map(|i| clipped(i, dt0)).collect();
+            let disp: Vec<DVec3> = (0..n).map(|i| clipped(i, dt_sweep)).collect();
             trial.copy_from_slice(&x);
             let fid = Fidelity {
                 lambda,
@@ -552,7 +554,7 @@ pub fn curvature_flow(
                 rate_sweep = Some(ema(rate_sweep, (e_total - et).max(0.0) / sweep_work));
                 if et < e_total - round_off {
                     swept = moved_count;
-                    dt = dt0; // a sweep counts as the time of the step it replaces
+                    dt = dt_sweep; // a sweep counts as the time of the step it proposes
                     accepted = Some((ec, et));
                 }
             }
