@@ -13,8 +13,7 @@ pub mod svg;
 use super::error::CurveError;
 use super::grid::Mask;
 use super::shape::Shape;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// What a curve input file holds.
 #[derive(Debug, Clone, PartialEq)]
@@ -98,30 +97,10 @@ pub fn read_input(path: &Path) -> Result<CurveInput, CurveError> {
 /// # Errors
 /// [`CurveError::Io`] naming `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CurveError> {
-    let io_err = |error| CurveError::Io {
+    crate::mesh::io::write_atomically(path, |w| w.write_all(bytes)).map_err(|e| CurveError::Io {
         path: path.to_path_buf(),
-        error,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".to_string());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io_err(e));
-    }
-    Ok(())
+        error: e.into(),
+    })
 }
 
 /// The raster a PNG output is drawn on: `nx × ny` pixels, pixel `(i, j)` centred at

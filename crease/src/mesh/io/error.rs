@@ -269,3 +269,13 @@ impl Ctx {
         }
     }
 }
+
+impl From<IoError> for std::io::Error {
+    /// The operating system's error where there is one, else the message as an `io::Error`.
+    fn from(e: IoError) -> Self {
+        match e {
+            IoError::Io { source, .. } => source,
+            other => std::io::Error::other(other.to_string()),
+        }
+    }
+}
