@@ -15,13 +15,17 @@
 //! `t = τ h⁴`; a fidelity weight `λ_user` means `λ = λ_user / h⁴`; the step bound is a fraction of
 //! the local edge length. Scaling the input therefore scales the output, whatever the options.
 //!
-//! **Steps.** Each step takes the largest `dt` for which no vertex moves by more than
-//! `max_displacement × ℓ_i` (its local mean edge length) and, when a stopping time is set, no
-//! further than that time. A step is rejected and `dt` halved while it would increase the
-//! energy (so the monitored energy never increases), flip or collapse a triangle, or produce a
-//! non-finite coordinate. Optional tangential relaxation moves each vertex, within its tangent
-//! plane, towards the centroid of its ring, which keeps triangles regular without changing the
-//! shape to first order; it is part of the step and so also subject to the descent check.
+//! **Steps.** Each explicit step takes the `dt` for which the vertex at the `step_quantile` of
+//! `|velocity| / ℓ_i` moves `max_displacement × ℓ_i` (ℓ_i its local mean edge length); faster
+//! vertices are clipped to that displacement (a positive per-vertex rescaling, so still a descent
+//! direction), and with a stopping time no step goes past it. A step is rejected and `dt` halved
+//! while it would increase the energy (so the monitored energy never increases), flip or collapse
+//! a triangle, or produce a non-finite coordinate. Where explicit steps stall at the energy's
+//! kinks, [`Descent::Hybrid`] (the default) uses exact-descent sweeps by independent vertex sets
+//! ([`super::local_descent`]), choosing between the two by their recent energy decrease per unit
+//! of work. Optional tangential relaxation moves each vertex, within its tangent plane, towards
+//! the centroid of its ring, which keeps triangles regular without changing the shape to first
+//! order; it is part of the explicit step and so also subject to the descent check.
 //!
 //! **Stopping.** At the stopping time; after `max_steps`; when the relative energy decrease over
 //! the last `window` steps falls below `tolerance`; at the wall-clock limit; when no step can be
