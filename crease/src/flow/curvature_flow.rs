@@ -22,7 +22,7 @@
 //! while it would increase the energy (so the monitored energy never increases), flip or collapse
 //! a triangle, or produce a non-finite coordinate. Where explicit steps stall at the energy's
 //! kinks, [`Descent::Hybrid`] (the default) uses exact-descent sweeps by independent vertex sets
-//! ([`super::local_descent`]), choosing between the two by their recent energy decrease per unit
+//! (`flow/local_descent.rs`), choosing between the two by their recent energy decrease per unit
 //! of work. Optional tangential relaxation moves each vertex, within its tangent plane, towards
 //! the centroid of its ring, which keeps triangles regular without changing the shape to first
 //! order; it is part of the explicit step and so also subject to the descent check.
@@ -63,7 +63,7 @@ pub enum Descent {
     /// Explicit steps of the whole mesh only (the paper's scheme); the run stops as stationary
     /// when no step decreases the energy.
     Explicit,
-    /// Explicit steps and sweeps by independent vertex sets ([`super::local_descent`]), each step
+    /// Explicit steps and sweeps by independent vertex sets (`flow/local_descent.rs`), each step
     /// taking whichever has lately lowered the energy more per unit of work (a sweep also stands
     /// in for an explicit step that fails to decrease the energy). Work is counted in star
     /// evaluations, not seconds, so the choice is the same on every machine (default).
