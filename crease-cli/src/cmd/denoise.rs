@@ -177,6 +177,27 @@ impl Args {
     }
 }
 
+/// Writes the result mesh and, if asked, the JSON report; a non-finite result is refused and
+/// nothing is written.
+fn write_outputs(
+    args: &Args,
+    out: &crease::Mesh,
+    report: &impl serde::Serialize,
+) -> anyhow::Result<()> {
+    if out.positions().iter().any(|p| !p.is_finite()) {
+        bail!(
+            "{}: the result has a non-finite coordinate; nothing written",
+            args.input.display()
+        );
+    }
+    crease::mesh::io::write_mesh(&args.output, out)?;
+    if let Some(path) = &args.report {
+        let json = serde_json::to_string_pretty(report)?;
+        crease::mesh::io::write_atomically(path, |w| w.write_all(json.as_bytes()))?;
+    }
+    Ok(())
+}
+
 /// Runs mean curvature motion for `crease denoise --method mcf`.
 fn run_mcf(args: &Args, mesh: &crease::Mesh) -> anyhow::Result<()> {
     if args.lambda.is_some() || args.discrepancy.is_some() {
@@ -191,17 +212,7 @@ fn run_mcf(args: &Args, mesh: &crease::Mesh) -> anyhow::Result<()> {
     };
     let (out, report) = crease::flow::mcf::mean_curvature_flow(mesh, &opts)
         .with_context(|| format!("{}: mean curvature motion failed", args.input.display()))?;
-    if out.positions().iter().any(|p| !p.is_finite()) {
-        bail!(
-            "{}: mean curvature motion produced a non-finite coordinate; nothing written",
-            args.input.display()
-        );
-    }
-    crease::mesh::io::write_mesh(&args.output, &out)?;
-    if let Some(path) = &args.report {
-        let json = serde_json::to_string_pretty(&report)?;
-        crease::mesh::io::write_atomically(path, |w| w.write_all(json.as_bytes()))?;
-    }
+    write_outputs(args, &out, &report)?;
     if !args.quiet {
         println!(
             "{} -> {}: mean curvature motion, time {} h², {} steps",
@@ -252,17 +263,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    if out.positions().iter().any(|p| !p.is_finite()) {
-        bail!(
-            "{}: the flow produced a non-finite coordinate; nothing written",
-            args.input.display()
-        );
-    }
-    crease::mesh::io::write_mesh(&args.output, &out)?;
-    if let Some(path) = &args.report {
-        let json = serde_json::to_string_pretty(&report)?;
-        crease::mesh::io::write_atomically(path, |w| w.write_all(json.as_bytes()))?;
-    }
+    write_outputs(&args, &out, &report)?;
     if !args.quiet {
         println!(
             "{} -> {}: {} steps ({:?}), E {:.4} -> {:.4}, noise estimate {:.3} h, {:.2} s",
