@@ -22,7 +22,7 @@
 //! order (deterministic). Faces whose normal is undefined (zero area) in either mesh are left
 //! out of the mean angle and counted in `degenerate_faces`.
 
-use super::nearest::{triangle_distance2, SurfaceIndex, VertexIndex};
+use super::nearest::{triangle_distance2, NearestDistance, SurfaceIndex, VertexIndex};
 use crate::mesh::Mesh;
 
 /// The metrics of [`compare`]. Serialised keys are the field names.

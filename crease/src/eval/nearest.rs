@@ -52,29 +52,6 @@ impl VertexIndex {
                 .sqrt(),
         )
     }
-
-    /// Distance from `p` to the nearest vertex (`None` when there are no vertices).
-    pub fn distance(&self, p: DVec3) -> Option<f64> {
-        self.distance_below(p, f64::INFINITY)
-    }
-
-    /// Distances from every point to its nearest vertex, in order (parallel).
-    pub fn distances(&self, points: &[DVec3]) -> Option<Vec<f64>> {
-        self.distances_with_hint(points, |_| f64::INFINITY)
-    }
-
-    /// As [`VertexIndex::distances`], with `hint(i)` a squared upper bound for point `i`.
-    pub fn distances_with_hint(
-        &self,
-        points: &[DVec3],
-        hint: impl Fn(usize) -> f64 + Sync,
-    ) -> Option<Vec<f64>> {
-        points
-            .par_iter()
-            .enumerate()
-            .map(|(i, &p)| self.distance_below(p, hint(i)))
-            .collect()
-    }
 }
 
 /// Nearest point on the surface (triangles plus unused vertices).
@@ -127,19 +104,27 @@ impl SurfaceIndex {
                 .sqrt(),
         )
     }
+}
 
-    /// Distance from `p` to the surface (`None` when the mesh has no vertices).
-    pub fn distance(&self, p: DVec3) -> Option<f64> {
-        self.distance_below(p, f64::INFINITY)
+/// Distance queries shared by the vertex and the surface index: each provides
+/// `nearest_below` (its own `distance_below`), the rest follows.
+pub trait NearestDistance: Sync {
+    /// Distance from `p` to the nearest element, given a squared upper bound (`f64::INFINITY`
+    /// for none); `None` when the index is empty.
+    fn nearest_below(&self, p: DVec3, bound2: f64) -> Option<f64>;
+
+    /// Distance from `p` to the nearest element (`None` when the index is empty).
+    fn distance(&self, p: DVec3) -> Option<f64> {
+        self.nearest_below(p, f64::INFINITY)
     }
 
-    /// Distances from every point to the surface, in order (parallel).
-    pub fn distances(&self, points: &[DVec3]) -> Option<Vec<f64>> {
+    /// Distances from every point to its nearest element, in order (parallel).
+    fn distances(&self, points: &[DVec3]) -> Option<Vec<f64>> {
         self.distances_with_hint(points, |_| f64::INFINITY)
     }
 
-    /// As [`SurfaceIndex::distances`], with `hint(i)` a squared upper bound for point `i`.
-    pub fn distances_with_hint(
+    /// As [`NearestDistance::distances`], with `hint(i)` a squared upper bound for point `i`.
+    fn distances_with_hint(
         &self,
         points: &[DVec3],
         hint: impl Fn(usize) -> f64 + Sync,
@@ -147,8 +132,20 @@ impl SurfaceIndex {
         points
             .par_iter()
             .enumerate()
-            .map(|(i, &p)| self.distance_below(p, hint(i)))
+            .map(|(i, &p)| self.nearest_below(p, hint(i)))
             .collect()
+    }
+}
+
+impl NearestDistance for VertexIndex {
+    fn nearest_below(&self, p: DVec3, bound2: f64) -> Option<f64> {
+        self.distance_below(p, bound2)
+    }
+}
+
+impl NearestDistance for SurfaceIndex {
+    fn nearest_below(&self, p: DVec3, bound2: f64) -> Option<f64> {
+        self.distance_below(p, bound2)
     }
 }
 
