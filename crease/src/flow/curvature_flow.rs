@@ -228,9 +228,15 @@ pub struct FlowReport {
 
 /// Progress information passed to the callback after every accepted step.
 #[derive(Debug, Clone, Copy)]
-pub struct Progress {
+pub struct Progress<'a> {
     /// Accepted steps so far.
     pub step: usize,
+    /// The current iterate (positions after this step, in the input's units and vertex order).
+    pub positions: &'a [DVec3],
+    /// RMS displacement of the free vertices from the input, relative to the mean edge length.
+    pub rms_displacement: f64,
+    /// Flow time reached, relative (`t / h⁴`).
+    pub time: f64,
     /// Maximum number of steps.
     pub max_steps: usize,
     /// Current total energy.
@@ -615,6 +621,9 @@ pub fn curvature_flow(
         };
         if !progress(&Progress {
             step,
+            positions: &x,
+            rms_displacement: rms,
+            time: t / h4,
             max_steps: opts.max_steps,
             energy: e_total,
             fraction,
