@@ -1,17 +1,57 @@
-//! Loading meshes for the commands: reads the file and prints the reader's warnings on stderr.
+//! Loading meshes for the commands: reads the file and prints the reader's warnings on stderr
+//! (not with `--quiet`), worded for what the command does with the mesh.
 
 use std::path::Path;
+use std::sync::atomic::{AtomicU8, Ordering};
+
+/// What the command does with boundary and non-manifold vertices, for the warnings' wording.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Boundary {
+    /// The command does not move vertices (the denoiser's rule is not mentioned).
+    NotMoved = 0,
+    /// The denoiser holds them fixed.
+    Fixed = 1,
+    /// The denoiser moves them (`--move-boundary`).
+    Moved = 2,
+    /// Print no warnings (`--quiet`).
+    Quiet = 3,
+}
+
+static BOUNDARY: AtomicU8 = AtomicU8::new(0);
+
+/// Sets how the warnings of later loads are worded (or that none is printed).
+pub fn set_wording(b: Boundary) {
+    BOUNDARY.store(b as u8, Ordering::Relaxed);
+}
+
+/// A reader's warning reworded for the command: the reader's sentences end with what the
+/// denoiser does with such vertices by default (`; the denoiser holds ... fixed`).
+fn reword(warning: &str, b: u8) -> String {
+    let Some(i) = warning.find("; the denoiser holds") else {
+        return warning.to_string();
+    };
+    let head = &warning[..i];
+    if b == Boundary::Moved as u8 {
+        format!("{head}; --move-boundary lets the denoiser move their vertices")
+    } else if b == Boundary::Fixed as u8 {
+        warning.to_string()
+    } else {
+        head.to_string()
+    }
+}
 
 /// Reads a mesh file, printing each warning of the load report on stderr as
 /// `crease: warning: <file>: <sentence>` (the sentence says what is done with those elements).
 ///
 /// # Errors
 /// The reader's error, whose message names the file, the line or byte offset, and the problem.
-#[allow(dead_code)]
 pub fn load_mesh(path: &Path) -> anyhow::Result<crease::Mesh> {
     let loaded = crease::mesh::io::read_mesh(path)?;
-    for warning in loaded.report.warnings() {
-        eprintln!("crease: warning: {}: {warning}", path.display());
+    let b = BOUNDARY.load(Ordering::Relaxed);
+    if b != Boundary::Quiet as u8 {
+        for warning in loaded.report.warnings() {
+            eprintln!("crease: warning: {}: {}", path.display(), reword(&warning, b));
+        }
     }
     Ok(loaded.mesh)
 }
@@ -19,6 +59,15 @@ pub fn load_mesh(path: &Path) -> anyhow::Result<crease::Mesh> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn warnings_say_what_this_command_does() {
+        let w = "2 boundary edges (the surface is open); the denoiser holds boundary vertices fixed";
+        assert_eq!(reword(w, 0), "2 boundary edges (the surface is open)");
+        assert_eq!(reword(w, 1), w);
+        assert!(reword(w, 2).ends_with("--move-boundary lets the denoiser move their vertices"));
+        assert_eq!(reword("3 polygons", 0), "3 polygons");
+    }
 
     #[test]
     fn loads_open_mesh_and_names_file_in_errors() {

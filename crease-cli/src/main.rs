@@ -1,10 +1,15 @@
 //! The `crease` command: denoise triangle meshes and planar curves by total absolute curvature.
 
+mod cancel;
 mod cmd;
 mod load;
+mod opts;
+mod outputs;
 mod progress;
+mod report;
+mod stop;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// Feature-preserving denoising of meshes and curves by total absolute curvature
 /// (Elsey & Esedoglu 2009).
@@ -37,21 +42,68 @@ enum Command {
     Reproduce(cmd::reproduce::Args),
 }
 
+/// The command line definition: the derived one, with negative numbers taken as option values in
+/// every subcommand (so that `--lambda -1` reaches the range check).
+fn command() -> clap::Command {
+    Cli::command().mut_subcommands(|s| s.allow_negative_numbers(true))
+}
+
+/// Checks bench's output file before any work.
+fn check_bench(a: &cmd::bench::Args) -> anyhow::Result<()> {
+    if let Some(json) = &a.json {
+        outputs::check(
+            &outputs::Output::new("--json", json, outputs::JSON),
+            &[a.pairs.as_path()],
+            false,
+        )?;
+    }
+    Ok(())
+}
+
 fn main() {
-    let cli = Cli::parse();
+    let cmd = command();
+    let matches = match cmd.clone().try_get_matches() {
+        Ok(m) => m,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                e.exit();
+            }
+            eprintln!("crease: error: {}", opts::clap_one_line(&e));
+            std::process::exit(2);
+        }
+    };
+    report::record_given(&cmd, &matches);
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("crease: error: {}", opts::clap_one_line(&e));
+            std::process::exit(2);
+        }
+    };
     let result = match cli.command {
         Command::Denoise(a) => cmd::denoise::run(a),
         Command::Demo(a) => cmd::demo::run(a),
         Command::Curvature(a) => cmd::curvature::run(a),
         Command::Noise(a) => cmd::noise::run(a),
         Command::Compare(a) => cmd::compare::run(a),
-        Command::Bench(a) => cmd::bench::run(a),
+        Command::Bench(a) => check_bench(&a).and_then(|()| cmd::bench::run(a)),
         Command::Curve(a) => cmd::curve::run(a),
         Command::Render(a) => cmd::render::run(a),
         Command::Reproduce(a) => cmd::reproduce::run(a),
     };
-    if let Err(e) = result {
-        eprintln!("crease: error: {e:#}");
-        std::process::exit(1);
+    match result {
+        Ok(()) if cancel::requested() => std::process::exit(cancel::EXIT_STATUS),
+        Ok(()) => {}
+        Err(e) => {
+            eprintln!("crease: error: {}", opts::one_line(&e));
+            let usage = e.downcast_ref::<opts::Usage>().is_some();
+            std::process::exit(if usage { 2 } else { 1 });
+        }
     }
 }

@@ -211,3 +211,459 @@ fn demo_writes_what_it_says() {
     let after = json["mean_angle_denoised_deg"].as_f64().unwrap();
     assert!(after < 0.5 * before, "{before} -> {after}");
 }
+
+/// The run's stderr as text.
+fn err(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Asserts a failure with this exit status, this exact one-line message, nothing on stdout.
+fn fails_with(o: &Output, status: i32, message: &str) {
+    assert_eq!(o.status.code(), Some(status), "stderr: {}", err(o));
+    assert_eq!(err(o), format!("crease: error: {message}\n"));
+    assert!(o.stdout.is_empty(), "{}", String::from_utf8_lossy(&o.stdout));
+}
+
+/// Files in a folder, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn outputs_are_checked_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // An input that does not parse: an output error rather than the parse error proves that the
+    // outputs are checked before the input is even read.
+    let bad = d.join("bad.obj");
+    std::fs::write(&bad, "v 0 0 0\nf 1 2 3\n").unwrap();
+    let nodir = d.join("nodir/x.obj");
+    fails_with(
+        &crease(&["denoise", s(&bad), "-o", s(&nodir)], None),
+        1,
+        &format!("{}: the folder {} does not exist", s(&nodir), s(&d.join("nodir"))),
+    );
+    let xyz = d.join("x.xyz");
+    fails_with(
+        &crease(&["denoise", s(&bad), "-o", s(&xyz)], None),
+        1,
+        &format!(
+            "{}: has the extension .xyz; -o writes .obj, .off, .ply or .stl",
+            s(&xyz)
+        ),
+    );
+    let folder = d.join("d.obj");
+    std::fs::create_dir(&folder).unwrap();
+    fails_with(
+        &crease(&["denoise", s(&bad), "-o", s(&folder)], None),
+        1,
+        &format!("{}: is a folder; -o needs a file name", s(&folder)),
+    );
+    let report = d.join("nodir/r.json");
+    fails_with(
+        &crease(
+            &["denoise", s(&bad), "-o", s(&d.join("ok.obj")), "--report", s(&report)],
+            None,
+        ),
+        1,
+        &format!("{}: the folder {} does not exist", s(&report), s(&d.join("nodir"))),
+    );
+    // The input is not overwritten unless asked.
+    fails_with(
+        &crease(&["denoise", s(&bad), "-o", s(&bad)], None),
+        1,
+        &format!(
+            "{}: is the input {}; give --overwrite to replace it",
+            s(&bad),
+            s(&bad)
+        ),
+    );
+    let good = d.join("a.obj");
+    write_mesh(&good, &shapes::add_normal_noise(&shapes::cube(3), 0.2, 1)).unwrap();
+    let before = std::fs::read(&good).unwrap();
+    fails_with(
+        &crease(&["noise", s(&good), "-o", s(&good), "--sigma", "0.1"], None),
+        1,
+        &format!("{}: is the input {}; give --overwrite to replace it", s(&good), s(&good)),
+    );
+    assert_eq!(std::fs::read(&good).unwrap(), before);
+    let r = crease(
+        &["noise", s(&good), "-o", s(&good), "--sigma", "0.1", "--overwrite", "-q"],
+        None,
+    );
+    assert!(r.status.success(), "{}", err(&r));
+    assert!(r.stdout.is_empty() && r.stderr.is_empty());
+    assert_ne!(std::fs::read(&good).unwrap(), before);
+    let sq = d.join("sq.csv");
+    std::fs::write(&sq, "0,0\n1,0\n1,1\n0,1\n").unwrap();
+    fails_with(
+        &crease(&["curve", s(&sq), "-o", s(&sq)], None),
+        1,
+        &format!("{}: is the input {}; give --overwrite to replace it", s(&sq), s(&sq)),
+    );
+    let csv = d.join("nodir/k.csv");
+    fails_with(
+        &crease(&["curvature", s(&bad), "--csv", s(&csv)], None),
+        1,
+        &format!("{}: the folder {} does not exist", s(&csv), s(&d.join("nodir"))),
+    );
+    let jpg = d.join("p.jpg");
+    fails_with(
+        &crease(&["render", s(&bad), "-o", s(&jpg)], None),
+        1,
+        &format!("{}: has the extension .jpg; -o writes .png", s(&jpg)),
+    );
+    // bench checks its --json before reading the pairs file (missing here).
+    let json = d.join("nodir/b.json");
+    fails_with(
+        &crease(&["bench", s(&d.join("pairs.csv")), "--json", s(&json)], None),
+        1,
+        &format!("{}: the folder {} does not exist", s(&json), s(&d.join("nodir"))),
+    );
+    // Nothing was written by the failed runs.
+    assert_eq!(listing(d), vec!["a.obj", "bad.obj", "d.obj", "sq.csv"]);
+}
+
+#[test]
+fn option_values_are_checked_with_the_flag_and_its_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("in.obj");
+    write_mesh(&input, &shapes::cube(2)).unwrap();
+    let out = dir.path().join("out.obj");
+    let (i, o) = (s(&input), s(&out));
+    for (args, message) in [
+        (
+            vec!["denoise", i, "-o", o, "--step", "5"],
+            "invalid value '5' for '--step <STEP>': must be in (0, 0.5]",
+        ),
+        (
+            vec!["denoise", i, "-o", o, "--lambda", "-1"],
+            "invalid value '-1' for '--lambda <LAMBDA>': must be > 0",
+        ),
+        (
+            vec!["denoise", i, "-o", o, "--time", "-1"],
+            "invalid value '-1' for '--time <TIME>': must be >= 0",
+        ),
+        (
+            vec!["denoise", i, "-o", o, "--wall-clock", "-1"],
+            "invalid value '-1' for '--wall-clock <WALL_CLOCK>': must be > 0",
+        ),
+        (
+            vec!["denoise", i, "-o", o, "--mcf-steps", "0"],
+            "invalid value '0' for '--mcf-steps <MCF_STEPS>': must be an integer >= 1",
+        ),
+        (
+            vec!["noise", i, "-o", o, "--sigma", "-0.2"],
+            "invalid value '-0.2' for '--sigma <SIGMA>': must be >= 0",
+        ),
+        (
+            vec!["demo", s(dir.path()), "--sigma=-1"],
+            "invalid value '-1' for '--sigma <SIGMA>': must be >= 0",
+        ),
+        (
+            vec!["curve", i, "-o", "x.svg", "--cell", "0"],
+            "invalid value '0' for '--cell <CELL>': must be > 0",
+        ),
+        (
+            vec!["curve", i, "-o", "x.svg", "--spacing", "0"],
+            "invalid value '0' for '--spacing <SPACING>': must be > 0",
+        ),
+        (
+            vec!["render", i, "-o", "x.png", "--columns", "0"],
+            "invalid value '0' for '--columns <COLUMNS>': must be an integer >= 1",
+        ),
+        (
+            vec!["denoise", i, "-o", o, "-q", "-v"],
+            "the argument '--quiet' cannot be used with '--verbose'",
+        ),
+    ] {
+        let r = crease(&args, None);
+        fails_with(&r, 2, message);
+    }
+    assert_eq!(listing(dir.path()), vec!["in.obj"]);
+}
+
+#[test]
+fn curve_model_follows_the_input_and_refuses_options_of_the_other_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let sq = dir.path().join("sq.csv");
+    std::fs::write(&sq, "0,0\n4,0\n4,4\n0,4\n").unwrap();
+    let out = dir.path().join("out.svg");
+    fails_with(
+        &crease(&["curve", s(&sq), "-o", s(&out), "--cell", "0.5"], None),
+        2,
+        "--cell applies to the level-set model, not to --model polygon",
+    );
+    fails_with(
+        &crease(
+            &["curve", s(&sq), "-o", s(&out), "--model", "levelset", "--spacing", "0.5"],
+            None,
+        ),
+        2,
+        "--spacing applies to the polygon model, not to --model levelset",
+    );
+    // A PNG mask means the level-set model.
+    let mut img = crease::render::Image::new(40, 40, crease::render::Rgb::BLACK);
+    img.fill_rect(10, 10, 20, 20, crease::render::Rgb::WHITE);
+    let mask = dir.path().join("mask.png");
+    img.save_png(&mask).unwrap();
+    let report = dir.path().join("r.json");
+    let r = crease(
+        &[
+            "curve",
+            s(&mask),
+            "-o",
+            s(&dir.path().join("out.png")),
+            "--max-steps",
+            "5",
+            "--report",
+            s(&report),
+        ],
+        None,
+    );
+    assert!(r.status.success(), "{}", err(&r));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(json["model"], "levelset");
+    assert_eq!(json["stop_reason_text"], "step limit (5) reached");
+    assert_eq!(json["options_given"]["--max-steps"], "5");
+    assert_eq!(json["options_resolved"]["max_steps"], 5);
+    assert!(json["crease_version"].is_string() && json["lengths"]["h"].is_number());
+    assert!(err(&r).contains("crease: warning: "), "{}", err(&r));
+}
+
+#[test]
+fn denoise_says_why_it_stopped_and_its_report_stands_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("noisy.obj");
+    write_mesh(&input, &shapes::add_normal_noise(&shapes::cube(5), 0.3, 4)).unwrap();
+    let out = dir.path().join("out.obj");
+    let report = dir.path().join("r.json");
+    let r = crease(
+        &[
+            "denoise",
+            s(&input),
+            "-o",
+            s(&out),
+            "--max-steps",
+            "3",
+            "--report",
+            s(&report),
+        ],
+        None,
+    );
+    assert!(r.status.success(), "{}", err(&r));
+    let stdout = String::from_utf8_lossy(&r.stdout);
+    assert!(stdout.contains("3 steps (step limit (3) reached)"), "{stdout}");
+    let e = err(&r);
+    assert!(
+        e.starts_with("crease: warning: the flow stopped at ")
+            && e.contains("% of the noise-level target")
+            && e.contains("a larger --max-steps lets it go on"),
+        "{e}"
+    );
+    assert_eq!(e.lines().count(), 1, "{e}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(json["crease_version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(json["command"], "denoise");
+    assert_eq!(json["inputs"][0], s(&input));
+    assert_eq!(json["outputs"], serde_json::json!([s(&out), s(&report)]));
+    assert_eq!(json["options_given"]["--max-steps"], "3");
+    assert!(json["options_given"].get("--step").is_none());
+    assert_eq!(json["options"]["max_steps"], 3);
+    assert_eq!(json["options"]["max_displacement"], 0.02);
+    assert_eq!(json["stop_reason"], "max_steps");
+    assert_eq!(json["stop_reason_text"], "step limit (3) reached");
+    let h = json["mean_edge_length"].as_f64().unwrap();
+    let ne = &json["lengths"]["noise_estimate"];
+    assert_eq!(json["lengths"]["h"].as_f64(), Some(h));
+    assert!(
+        (ne["absolute"].as_f64().unwrap() - ne["h"].as_f64().unwrap() * h).abs() < 1e-15,
+        "{ne}"
+    );
+    // Quiet: nothing at all.
+    let q = crease(
+        &["denoise", s(&input), "-o", s(&out), "--max-steps", "3", "-q"],
+        None,
+    );
+    assert!(q.status.success());
+    assert!(q.stdout.is_empty() && q.stderr.is_empty(), "{}", err(&q));
+}
+
+#[test]
+fn load_warnings_say_what_the_command_does_with_boundaries() {
+    let dir = tempfile::tempdir().unwrap();
+    let open = dir.path().join("open.obj");
+    write_mesh(&open, &shapes::cone_patch(6, 0.3)).unwrap();
+    let r = crease(&["curvature", s(&open), "--json"], None);
+    assert!(r.status.success());
+    assert!(!err(&r).contains("denoiser"), "{}", err(&r));
+    let json: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+    assert!(json.get("e20_lower_bound").is_none());
+    assert_eq!(json["inputs"][0], s(&open));
+    let out = dir.path().join("o.obj");
+    let r = crease(
+        &["denoise", s(&open), "-o", s(&out), "--move-boundary", "--max-steps", "2"],
+        None,
+    );
+    assert!(r.status.success(), "{}", err(&r));
+    assert!(!err(&r).contains("holds boundary vertices fixed"), "{}", err(&r));
+    assert!(err(&r).contains("--move-boundary lets the denoiser move"));
+}
+
+#[test]
+fn quiet_means_silent() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = crease(&["demo", s(dir.path()), "--edge", "0.25", "-q"], None);
+    assert!(r.status.success(), "{}", err(&r));
+    assert!(r.stdout.is_empty() && r.stderr.is_empty(), "{}", err(&r));
+    assert!(dir.path().join("summary.json").exists());
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert!(json["crease_version"].is_string() && json["stop_reason_text"].is_string());
+    let mesh = dir.path().join("clean.obj");
+    let csv = dir.path().join("k.csv");
+    let r = crease(&["curvature", s(&mesh), "--csv", s(&csv), "-q"], None);
+    assert!(r.status.success() && r.stdout.is_empty() && r.stderr.is_empty());
+    assert!(csv.exists());
+    let png = dir.path().join("p.png");
+    let r = crease(
+        &["render", s(&mesh), "-o", s(&png), "--size", "60x40", "-q"],
+        None,
+    );
+    assert!(r.status.success() && r.stdout.is_empty() && r.stderr.is_empty());
+    assert!(png.exists());
+}
+
+#[test]
+fn every_option_shows_its_default_in_help() {
+    // Options without a default: required ones, flags, and bench's (its own file).
+    for sub in [
+        "denoise",
+        "demo",
+        "curvature",
+        "noise",
+        "compare",
+        "curve",
+        "render",
+        "reproduce",
+    ] {
+        let r = crease(&[sub, "--help"], None);
+        assert!(r.status.success());
+        let help = String::from_utf8_lossy(&r.stdout).into_owned();
+        let options = help.split("Options:").nth(1).expect("an Options section");
+        // One block per option: its header line, then its indented description.
+        let mut blocks: Vec<String> = Vec::new();
+        for line in options.lines() {
+            let t = line.trim_start();
+            if t.starts_with('-') && line.len() - t.len() <= 6 {
+                blocks.push(line.to_string());
+            } else if let Some(b) = blocks.last_mut() {
+                b.push('\n');
+                b.push_str(line);
+            }
+        }
+        for b in blocks {
+            let header = b.lines().next().unwrap();
+            let takes_value = header.contains('<');
+            let required = header.contains("--output") || (sub == "noise" && header.contains("--sigma"));
+            if takes_value && !required {
+                assert!(b.contains("[default:"), "{sub}: no default shown for\n{b}");
+            }
+        }
+    }
+}
+
+/// Starts a long `crease denoise -v` run on a fine noisy sphere and waits for its first
+/// progress line, so that the flow is running when the test signals it.
+#[cfg(unix)]
+fn start_long_run(dir: &Path) -> (std::process::Child, std::path::PathBuf, std::path::PathBuf) {
+    use std::io::BufRead;
+    let input = dir.join("sphere.obj");
+    write_mesh(&input, &shapes::add_normal_noise(&shapes::icosphere(5), 0.3, 9)).unwrap();
+    let out = dir.join("out.ply");
+    let report = dir.join("report.json");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_crease"))
+        .args([
+            "denoise",
+            s(&input),
+            "-o",
+            s(&out),
+            "--report",
+            s(&report),
+            "--time",
+            "1e9",
+            "--max-steps",
+            "1000000",
+            "--tolerance",
+            "0",
+            "-v",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stderr = child.stderr.take().unwrap();
+    let mut lines = std::io::BufReader::new(stderr).lines();
+    let first = lines.next().expect("a progress line").unwrap();
+    assert!(first.contains("% of the stopping time"), "{first}");
+    // Keep draining stderr so the child never blocks on a full pipe.
+    std::thread::spawn(move || for _ in lines {});
+    (child, out, report)
+}
+
+#[cfg(unix)]
+fn sigint(child: &std::process::Child) {
+    let ok = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok);
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_writes_the_current_iterate_with_reason_cancelled() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut child, out, report) = start_long_run(dir.path());
+    sigint(&child);
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    let mesh = read_mesh(&out).unwrap().mesh;
+    assert_eq!(mesh.num_vertices(), shapes::icosphere(5).num_vertices());
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(json["stop_reason"], "cancelled");
+    assert_eq!(json["stop_reason_text"], "cancelled");
+    assert!(json["steps_taken"].as_u64().unwrap() >= 1);
+    assert_eq!(
+        listing(dir.path()),
+        vec!["out.ply", "report.json", "sphere.obj"]
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn a_second_ctrl_c_aborts_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut child, _, _) = start_long_run(dir.path());
+    // Two presses 5 ms apart: the second arrives while the flow finishes its current step.
+    let pid = child.id().to_string();
+    let ok = Command::new("sh")
+        .args(["-c", &format!("kill -INT {pid}; sleep 0.005; kill -INT {pid}")])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok);
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    assert_eq!(listing(dir.path()), vec!["sphere.obj"]);
+}

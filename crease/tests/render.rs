@@ -569,3 +569,95 @@ fn embedded_font_covers_the_labels() {
     let w3 = crease::render::text::text_width("kkk", 20.0);
     assert!(w1 > 5.0 && (w3 - 3.0 * w1).abs() < 1e-3);
 }
+
+/// Columns and rows of `img` within `[x0, x1)` that hold a pixel other than white.
+fn extent(img: &Image, x0: u32, x1: u32) -> (u32, u32) {
+    let cols = (x0..x1)
+        .filter(|&x| (0..img.height()).any(|y| img.get(x, y) != Rgb::WHITE))
+        .count() as u32;
+    let rows = (0..img.height())
+        .filter(|&y| (x0..x1).any(|x| img.get(x, y) != Rgb::WHITE))
+        .count() as u32;
+    (cols, rows)
+}
+
+#[test]
+fn meshes_of_very_different_sizes_are_framed_each_on_its_own() {
+    use crease::render::Framing;
+    let small = crease::shapes::cube(2);
+    let mut large = small.clone();
+    large.transform(10.0, DVec3::ZERO);
+    let panels = [Panel::new(&small), Panel::new(&large)];
+    let base = RenderOptions {
+        shading: Shading::Flat,
+        ..opts(400, 200, 30.0, 20.0, 1)
+    };
+    let auto = render_panels(&panels, &ColorMapSpec::default(), &base).unwrap();
+    // Each framed on its own: the same picture in both panels.
+    assert_eq!(extent(&auto, 0, 200), extent(&auto, 200, 400));
+    let (w, h) = extent(&auto, 0, 200);
+    assert!(w > 100 && h > 100, "{w}x{h}");
+    // A shared camera on request: the small cube is a tenth of the large one.
+    let shared = render_panels(
+        &panels,
+        &ColorMapSpec::default(),
+        &RenderOptions {
+            framing: Framing::Shared,
+            ..base.clone()
+        },
+    )
+    .unwrap();
+    let (ws, _) = extent(&shared, 0, 200);
+    let (wl, _) = extent(&shared, 200, 400);
+    assert!(ws * 5 < wl, "{ws} vs {wl}");
+    // Sizes within 2× keep the shared camera.
+    let mut near = small.clone();
+    near.transform(1.5, DVec3::ZERO);
+    let pair = [Panel::new(&small), Panel::new(&near)];
+    let a = render_panels(&pair, &ColorMapSpec::default(), &base).unwrap();
+    assert!(extent(&a, 0, 200).0 < extent(&a, 200, 400).0);
+}
+
+#[test]
+fn colour_bar_fits_any_picture_size() {
+    let mesh = crease::shapes::icosphere(2);
+    let scalars: Vec<f64> = (0..mesh.num_vertices()).map(|i| i as f64).collect();
+    for (w, h) in [(900, 400), (300, 120), (200, 60), (800, 600)] {
+        let spec = ColorMapSpec {
+            label: Some("normal angle to the reference (°)".into()),
+            ..Default::default()
+        };
+        let img = render_panels(
+            &[Panel::new(&mesh).with_scalars(&scalars)],
+            &spec,
+            &opts(w, h, 30.0, 20.0, 1),
+        )
+        .unwrap();
+        // Nothing is drawn into the last two columns or the top and bottom rows: the title and
+        // the labels fit inside the picture.
+        for y in 0..h {
+            for x in [w - 1, w - 2] {
+                assert_eq!(img.get(x, y), Rgb::WHITE, "{w}x{h}: ink at ({x}, {y})");
+            }
+        }
+        for x in 0..w {
+            assert_eq!(img.get(x, h - 1), Rgb::WHITE, "{w}x{h}: ink at ({x}, {})", h - 1);
+        }
+        // The title is drawn: ink in the bar's top rows.
+        let lay = layout(1, true, false, &opts(w, h, 30.0, 20.0, 1));
+        let bar = lay.bar.unwrap();
+        let inked = (bar[0] as u32..w).any(|x| (0..(bar[1] as u32 + 6)).any(|y| img.get(x, y) != Rgb::WHITE));
+        assert!(inked, "{w}x{h}: no title");
+    }
+}
+
+#[test]
+fn round_off_below_zero_keeps_the_sequential_map() {
+    let spec = ColorMapSpec::default();
+    let r = spec.resolve(&[-1e-17, 0.5, 2.0]);
+    assert_eq!(r.map, ColorMap::Viridis);
+    assert_eq!(r.hi, 2.0);
+    let r = spec.resolve(&[-0.1, 0.5, 2.0]);
+    assert_eq!(r.map, ColorMap::Diverging);
+    assert_eq!((r.lo, r.hi), (-2.0, 2.0));
+}

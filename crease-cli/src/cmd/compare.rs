@@ -62,7 +62,33 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         )
     })?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&c)?);
+        #[derive(serde::Serialize)]
+        struct Absolute {
+            unit: &'static str,
+            ev: f64,
+            rms: f64,
+            hausdorff: f64,
+        }
+        #[derive(serde::Serialize)]
+        struct Body<'a> {
+            length_unit: &'static str,
+            absolute: Absolute,
+            #[serde(flatten)]
+            comparison: &'a Comparison,
+        }
+        let body = Body {
+            length_unit: "ev, rms and hausdorff are relative to the reference's bounding-box \
+                          diagonal (`diagonal`, mesh units); `absolute` gives them in mesh units",
+            absolute: Absolute {
+                unit: "mesh units",
+                ev: c.ev * c.diagonal,
+                rms: c.rms * c.diagonal,
+                hausdorff: c.hausdorff * c.diagonal,
+            },
+            comparison: &c,
+        };
+        let head = crate::report::Head::new(&[&args.result, &args.reference], &[]);
+        print!("{}", crate::report::to_json(head, &body)?);
     } else {
         print!("{}", table(&c));
     }

@@ -21,24 +21,48 @@ pub struct Args {
     /// Print one JSON object on stdout instead of the summary.
     #[arg(long)]
     pub json: bool,
-    /// Also write per-vertex curvatures to this CSV file.
+    /// Also write per-vertex curvatures to this CSV file [default: none].
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// Allow the CSV file to be the mesh file.
+    #[arg(long)]
+    pub overwrite: bool,
+    /// Print nothing (with --csv: only write the file).
+    #[arg(short, long, conflicts_with = "json")]
+    pub quiet: bool,
 }
 
 /// Runs `crease curvature`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(csv) = &args.csv {
+        crate::outputs::check(
+            &crate::outputs::Output::new("--csv", csv, crate::outputs::CSV),
+            &[args.mesh.as_path()],
+            args.overwrite,
+        )?;
+    }
+    crate::load::set_wording(if args.quiet {
+        crate::load::Boundary::Quiet
+    } else {
+        crate::load::Boundary::NotMoved
+    });
     let mesh = crate::load::load_mesh(&args.mesh)?;
     let curvatures = vertex_curvatures(&mesh);
     let report = curvature_report(&mesh, &curvatures);
     if let Some(path) = &args.csv {
         write_csv(path, &curvatures)?;
     }
+    if args.quiet {
+        return Ok(());
+    }
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if args.json {
-        serde_json::to_writer_pretty(&mut out, &report).context("writing JSON to stdout")?;
-        writeln!(out)?;
+        let outputs: Vec<&Path> = args.csv.iter().map(|p| p.as_path()).collect();
+        let head = crate::report::Head::new(&[args.mesh.as_path()], &outputs);
+        let json = crate::report::to_json(head, &json_body(&report)?)?;
+        out.write_all(json.as_bytes())
+            .context("writing JSON to stdout")?;
     } else {
         write_summary(&mut out, &args.mesh, &report)?;
         if let Some(path) = &args.csv {
@@ -46,6 +70,28 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// The report as JSON: the library's fields, without the closed-surface bound `e20_lower_bound`
+/// for a surface that is not closed (it holds only for closed ones), and with the unit.
+fn json_body(r: &CurvatureReport) -> anyhow::Result<serde_json::Value> {
+    let mut v = serde_json::to_value(r)?;
+    if let Some(map) = v.as_object_mut() {
+        if !r.closed {
+            map.remove("e20_lower_bound");
+        }
+        map.insert("unit".into(), "radians (curvatures integrated over vertex stars)".into());
+    }
+    Ok(v)
+}
+
+/// `v` with `digits` decimals, without the sign of a value that rounds to zero.
+fn fixed(v: f64, digits: usize) -> String {
+    let s = format!("{v:.digits$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
 }
 
 /// The human summary.
@@ -68,17 +114,18 @@ fn write_summary(out: &mut impl Write, path: &Path, r: &CurvatureReport) -> std:
     ] {
         writeln!(
             out,
-            "  {name} = {what} = {value:.12} rad = {:.9} π",
-            value / PI
+            "  {name} = {what} = {} rad = {} π",
+            fixed(value, 12),
+            fixed(value / PI, 9)
         )?;
     }
     if r.closed {
         writeln!(
             out,
-            "  closed surface: E18 = 2πχ = {:.12}; E20 ≥ 2π(4 − χ) = {:.12} ({:.9} π), equal for tight surfaces",
-            2.0 * PI * r.euler_characteristic as f64,
-            r.e20_lower_bound,
-            r.e20_lower_bound / PI
+            "  closed surface: E18 = 2πχ = {}; E20 ≥ 2π(4 − χ) = {} ({} π), equal for tight surfaces",
+            fixed(2.0 * PI * r.euler_characteristic as f64, 12),
+            fixed(r.e20_lower_bound, 12),
+            fixed(r.e20_lower_bound / PI, 9)
         )?;
     }
     writeln!(
@@ -90,32 +137,12 @@ fn write_summary(out: &mut impl Write, path: &Path, r: &CurvatureReport) -> std:
 
 /// Writes the per-vertex CSV atomically (temporary file in the same folder, then rename).
 fn write_csv(path: &Path, c: &VertexCurvatures) -> anyhow::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let tmp = tempfile::NamedTempFile::new_in(dir)
-        .with_context(|| format!("{}: cannot create a temporary file", dir.display()))?;
-    {
-        let mut w = std::io::BufWriter::new(tmp.as_file());
-        write_rows(&mut w, c).with_context(|| format!("{}: write failed", path.display()))?;
-        w.flush()
-            .with_context(|| format!("{}: write failed", path.display()))?;
-    }
-    tmp.as_file()
-        .sync_all()
-        .with_context(|| format!("{}: write failed", path.display()))?;
-    tmp.persist(path).map_err(|e| e.error).with_context(|| {
-        format!(
-            "{}: cannot move the written file into place",
-            path.display()
-        )
-    })?;
+    crease::mesh::io::write_atomically(path, |w| write_rows(w, c))?;
     Ok(())
 }
 
 /// The CSV rows (header first); `{}` prints the shortest decimal that reads back bit-identical.
-fn write_rows(w: &mut impl Write, c: &VertexCurvatures) -> std::io::Result<()> {
+fn write_rows(w: &mut dyn Write, c: &VertexCurvatures) -> std::io::Result<()> {
     writeln!(w, "vertex,theta,phi,k_gauss,k_plus,k_minus,k_abs")?;
     for v in 0..c.theta.len() {
         if c.interior[v] {
@@ -211,6 +238,12 @@ mod tests {
         assert!(s.contains("E20") && s.contains("4.000000000 π"), "{s}");
         assert!(s.contains("boundary vertices 0"));
         assert!(s.contains("excluded"));
+        assert_eq!(fixed(-1e-12, 9), "0.000000000");
+        assert_eq!(fixed(-0.5, 1), "-0.5");
+        let open = shapes::cone_patch(6, 0.3);
+        let ro = curvature_report(&open, &vertex_curvatures(&open));
+        assert!(json_body(&ro).unwrap().get("e20_lower_bound").is_none());
+        assert!(json_body(&r).unwrap().get("e20_lower_bound").is_some());
         let json = serde_json::to_value(&r).unwrap();
         for key in [
             "vertices",

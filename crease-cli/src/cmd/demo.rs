@@ -17,14 +17,27 @@ pub struct Args {
     #[arg(default_value = "crease-demo")]
     pub dir: PathBuf,
     /// Noise level (standard deviation relative to the mean edge length).
-    #[arg(long, default_value_t = 0.3)]
+    #[arg(long, default_value_t = 0.3, value_parser = crate::opts::non_negative)]
     pub sigma: f64,
     /// Seed of the noise.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Target edge length of the generated part (smaller: finer mesh, slower).
-    #[arg(long, default_value_t = 0.06)]
+    #[arg(long, default_value_t = 0.06, value_parser = edge)]
     pub edge: f64,
+    /// Print nothing (the files are still written).
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// The edge length range of the generated part.
+fn edge(s: &str) -> Result<f64, String> {
+    let v = crate::opts::positive(s)?;
+    if v > 0.005 && v <= 0.5 {
+        Ok(v)
+    } else {
+        Err("must be in (0.005, 0.5]".into())
+    }
 }
 
 /// Summary written to `summary.json`.
@@ -41,7 +54,12 @@ struct Summary {
     mean_angle_denoised_deg: f64,
     steps: usize,
     stop_reason: crease::flow::StopReason,
+    stop_reason_text: String,
     seconds: f64,
+    /// Mean edge length of the noisy part (the unit `h` of `sigma`).
+    mean_edge_length: f64,
+    /// The flow's options as resolved (the defaults).
+    options_resolved: FlowOptions,
     files: Vec<String>,
 }
 
@@ -86,36 +104,29 @@ fn write_picture(
 
 /// Runs `crease demo`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    if !(args.edge > 0.005 && args.edge <= 0.5) {
-        anyhow::bail!("--edge must be in (0.005, 0.5]");
-    }
+    crate::outputs::check_folder("DIR", &args.dir)?;
     std::fs::create_dir_all(&args.dir)
         .with_context(|| format!("{}: cannot create the folder", args.dir.display()))?;
     let clean = shapes::cad_part(args.edge);
     let noisy = shapes::add_normal_noise(&clean, args.sigma, args.seed);
-    eprintln!(
+    let quiet = args.quiet;
+    if !quiet {
+        eprintln!(
         "demo: CAD-like part, {} vertices, noise {} x mean edge length (seed {}); denoising…",
         clean.num_vertices(),
         args.sigma,
         args.seed
     );
-    let mode = crate::progress::mode(false, false);
-    let bar = crate::progress::bar(mode, 1000, "{spinner} [{elapsed_precise}] {wide_bar} {msg}");
+    }
+    let flow_options = FlowOptions::default();
+    let mut prog =
+        crate::progress::FlowProgress::new(crate::progress::mode(quiet, false), &flow_options);
     let mut cb = |p: &crease::flow::Progress| {
-        if let Some(b) = &bar {
-            let f = p
-                .fraction
-                .unwrap_or(0.0)
-                .max(p.step as f64 / p.max_steps as f64);
-            b.set_position((f * 1000.0) as u64);
-            b.set_message(format!("step {} E={:.3}", p.step, p.energy));
-        }
+        prog.update(p);
         true
     };
-    let (denoised, report) = curvature_flow(&noisy, &FlowOptions::default(), &mut cb)?;
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    let (denoised, report) = curvature_flow(&noisy, &flow_options, &mut cb)?;
+    prog.finish();
     let mut files = Vec::new();
     for (name, mesh) in [
         ("clean.obj", &clean),
@@ -141,13 +152,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         mean_angle_denoised_deg: mean_angle_deg(&denoised, &clean),
         steps: report.steps_taken,
         stop_reason: report.stop_reason,
+        stop_reason_text: crate::stop::flow_reason(&report),
         seconds: report.seconds,
+        mean_edge_length: report.mean_edge_length,
+        options_resolved: report.options.clone(),
         files: files.clone(),
     };
     let path = args.dir.join("summary.json");
-    let json = serde_json::to_string_pretty(&summary)?;
+    let outs: Vec<std::path::PathBuf> = files.iter().map(std::path::PathBuf::from).collect();
+    let mut out_refs: Vec<&std::path::Path> = outs.iter().map(|p| p.as_path()).collect();
+    out_refs.push(&path);
+    let json = crate::report::to_json(crate::report::Head::new(&[], &out_refs), &summary)?;
     write_atomically(&path, |w| w.write_all(json.as_bytes()))?;
     files.push(path.display().to_string());
+    if quiet {
+        return Ok(());
+    }
     println!(
         "E20 (total absolute Gaussian curvature): clean {:.3}, noisy {:.3}, denoised {:.3} (minimum 4π = {:.3})",
         summary.e20_clean,
@@ -156,11 +176,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         4.0 * std::f64::consts::PI
     );
     println!(
-        "mean face-normal angle to the clean part: noisy {:.2}°, denoised {:.2}° ({} steps, {:?}, {:.1} s)",
+        "mean face-normal angle to the clean part: noisy {:.2}°, denoised {:.2}° ({} steps, {}, {:.1} s)",
         summary.mean_angle_noisy_deg,
         summary.mean_angle_denoised_deg,
         summary.steps,
-        summary.stop_reason,
+        summary.stop_reason_text,
         summary.seconds
     );
     println!("wrote:");

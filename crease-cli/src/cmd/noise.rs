@@ -22,7 +22,7 @@ pub struct Args {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Standard deviation of the displacements, relative to the mean edge length.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_parser = crate::opts::non_negative)]
     pub sigma: f64,
     /// Seed of the random stream (the same seed gives the same file on every platform).
     #[arg(long, default_value_t = DEFAULT_SEED)]
@@ -31,12 +31,30 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Direction::Normal)]
     pub direction: Direction,
     /// Displace only this fraction (in (0, 1]) of the vertices, chosen by the seed.
-    #[arg(long, value_name = "FRACTION", allow_hyphen_values = true)]
+    /// [default: all vertices]
+    #[arg(long, value_name = "FRACTION", value_parser = crate::opts::fraction)]
     pub impulsive: Option<f64>,
+    /// Allow the output to be the input file (it is replaced only once the result is complete).
+    #[arg(long)]
+    pub overwrite: bool,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// Runs `crease noise`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    use crate::outputs::{check, Output, MESH};
+    check(
+        &Output::new("-o", &args.output, MESH),
+        &[args.input.as_path()],
+        args.overwrite,
+    )?;
+    crate::load::set_wording(if args.quiet {
+        crate::load::Boundary::Quiet
+    } else {
+        crate::load::Boundary::NotMoved
+    });
     let mesh = crate::load::load_mesh(&args.input)?;
     let opts = NoiseOptions {
         sigma: args.sigma,
@@ -49,6 +67,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let (noisy, report) = add_noise(&mesh, &opts).context("invalid noise options")?;
     crease::mesh::io::write_mesh(&args.output, &noisy)?;
+    if args.quiet {
+        return Ok(());
+    }
     println!(
         "{}: sigma {} x mean edge {:.6} = {:.6}, {} of {} vertices displaced (rms {:.6}), seed {}",
         args.output.display(),

@@ -3,15 +3,24 @@
 //!
 //! Colourings (`--color`):
 //! - `k_abs`: the Banchoff–Kühnel `|κ|` per vertex (radians, integrated over the star);
+//! - `k_plus`: its positive part `k⁺` (radians);
 //! - `k_gauss`: the angle defect `2π − Θ` (radians; diverging map, red positive, blue negative);
 //! - `error:REFERENCE`: the distance from each vertex to the reference's vertex with the same index
 //!   (mesh units; the meshes must have as many vertices as the reference);
 //! - `angle:REFERENCE`: the angle in degrees between each vertex normal and the reference's.
 //!
-//! Vertices without a value (curvature at boundary vertices) are grey.
+//! Non-negative quantities (`k_abs`, `k_plus`, `error`, `angle`) use the sequential viridis map
+//! from the smallest to the largest value; the signed `k_gauss` uses the diverging map, symmetric
+//! about 0. Vertices without a value (curvature at boundary vertices) are grey.
+//!
+//! Framing (`--camera`): one camera for all panels, unless the meshes' sizes differ by more than
+//! 2×, when each panel is framed on its own mesh (`auto`, the default); `shared` or `own` force
+//! either.
 
 use anyhow::bail;
-use crease::render::{render_panels, ColorMapSpec, Panel, RenderOptions, Shading, UpAxis};
+use crease::render::{
+    render_panels, ColorMapSpec, Framing, Panel, RenderOptions, Shading, UpAxis,
+};
 use crease::Mesh;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
@@ -21,6 +30,8 @@ use std::str::FromStr;
 pub enum ColorBy {
     /// Banchoff–Kühnel |κ| per vertex.
     KAbs,
+    /// Its positive part k⁺ per vertex.
+    KPlus,
     /// Angle defect per vertex.
     KGauss,
     /// Distance to the same-index vertex of a reference mesh.
@@ -34,6 +45,7 @@ impl FromStr for ColorBy {
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
             "k_abs" => Ok(ColorBy::KAbs),
+            "k_plus" => Ok(ColorBy::KPlus),
             "k_gauss" => Ok(ColorBy::KGauss),
             _ => {
                 if let Some(p) = s.strip_prefix("error:").filter(|p| !p.is_empty()) {
@@ -42,7 +54,7 @@ impl FromStr for ColorBy {
                     Ok(ColorBy::Angle(PathBuf::from(p)))
                 } else {
                     Err(format!(
-                        "`{s}`: expected k_abs, k_gauss, error:REFERENCE or angle:REFERENCE"
+                        "`{s}`: expected k_abs, k_plus, k_gauss, error:REFERENCE or angle:REFERENCE"
                     ))
                 }
             }
@@ -128,6 +140,17 @@ pub enum Up {
     Z,
 }
 
+/// How the panels are framed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CameraArg {
+    /// One camera, unless the meshes' sizes differ by more than 2×; then one per panel.
+    Auto,
+    /// One camera fitted to all meshes (same place, same scale in every panel).
+    Shared,
+    /// Each panel framed on its own mesh.
+    Own,
+}
+
 /// Arguments of `crease render`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -137,12 +160,12 @@ pub struct Args {
     /// The PNG file to write.
     #[arg(short, long, value_name = "OUT.png")]
     pub output: PathBuf,
-    /// Colour by k_abs, k_gauss, error:REFERENCE (distance to the same-index vertex) or
-    /// angle:REFERENCE (vertex-normal angle, degrees). Default: uniform grey.
+    /// Colour by k_abs, k_plus, k_gauss, error:REFERENCE (distance to the same-index vertex) or
+    /// angle:REFERENCE (vertex-normal angle, degrees) [default: none, uniform grey].
     #[arg(long, value_name = "WHAT")]
     pub color: Option<ColorBy>,
-    /// Colour range LO,HI (default: from the data, symmetric about 0 for signed values); values
-    /// outside are shown in the end colours.
+    /// Colour range LO,HI; values outside are shown in the end colours [default: from the data,
+    /// symmetric about 0 for k_gauss].
     #[arg(
         long,
         allow_hyphen_values = true,
@@ -173,9 +196,18 @@ pub struct Args {
     /// Supersampling factor per direction (anti-aliasing), 1 to 8.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=8))]
     pub supersample: u32,
-    /// Panels per row (default: all in one row).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-    pub columns: Option<u64>,
+    /// Panels per row [default: all in one row].
+    #[arg(long, value_parser = crate::opts::count)]
+    pub columns: Option<usize>,
+    /// Framing of the panels.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub camera: CameraArg,
+    /// Allow the picture to be written over one of the input files.
+    #[arg(long)]
+    pub overwrite: bool,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// Per-vertex values that may be missing, as `f64` with NaN for "missing".
@@ -226,6 +258,15 @@ fn compare(
     Ok((0..mesh.num_vertices()).map(f).collect())
 }
 
+/// The colour map for a quantity: diverging for the signed angle defect, sequential for the
+/// non-negative others.
+pub fn map_for(color: &ColorBy) -> crease::render::ColorMap {
+    match color {
+        ColorBy::KGauss => crease::render::ColorMap::Diverging,
+        _ => crease::render::ColorMap::Viridis,
+    }
+}
+
 /// The scalars of each mesh for the colouring, and the colour bar's title.
 fn colour_values(
     color: &ColorBy,
@@ -239,6 +280,13 @@ fn colour_values(
                 .map(|m| to_scalars(&crease::curvature::vertex_curvatures(m).k_abs))
                 .collect(),
             "|κ| (rad)".into(),
+        )),
+        ColorBy::KPlus => Ok((
+            meshes
+                .iter()
+                .map(|m| to_scalars(&crease::curvature::vertex_curvatures(m).k_plus))
+                .collect(),
+            "k⁺ (rad)".into(),
         )),
         ColorBy::KGauss => Ok((
             meshes
@@ -273,22 +321,34 @@ fn colour_values(
             let title = if angle {
                 "normal angle (°)"
             } else {
-                "distance"
+                "distance (mesh units)"
             };
             Ok((out, title.into()))
         }
     }
 }
 
+/// Checks the picture's path before any work: a .png file, not one of the meshes or references.
+fn check_outputs(args: &Args) -> anyhow::Result<()> {
+    let mut inputs: Vec<&Path> = args.meshes.iter().map(|p| p.as_path()).collect();
+    if let Some(ColorBy::Error(r) | ColorBy::Angle(r)) = &args.color {
+        inputs.push(r.as_path());
+    }
+    crate::outputs::check(
+        &crate::outputs::Output::new("-o", &args.output, crate::outputs::PNG),
+        &inputs,
+        args.overwrite,
+    )
+}
+
 /// Runs `crease render`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let png = args
-        .output
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    if !png {
-        bail!("{}: the output must be a .png file", args.output.display());
-    }
+    check_outputs(&args)?;
+    crate::load::set_wording(if args.quiet {
+        crate::load::Boundary::Quiet
+    } else {
+        crate::load::Boundary::NotMoved
+    });
     let meshes: Vec<Mesh> = args
         .meshes
         .iter()
@@ -327,16 +387,28 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         },
         wireframe: args.wireframe,
         supersample: args.supersample,
-        columns: args.columns.map(|c| c as usize),
+        columns: args.columns,
+        framing: match args.camera {
+            CameraArg::Auto => Framing::Auto,
+            CameraArg::Shared => Framing::Shared,
+            CameraArg::Own => Framing::PerPanel,
+        },
         ..Default::default()
     };
     let spec = ColorMapSpec {
+        map: args
+            .color
+            .as_ref()
+            .map_or(crease::render::ColorMap::Auto, map_for),
         label: title,
         range: args.range.map(|r| [r.lo, r.hi]),
         ..Default::default()
     };
     let img = render_panels(&panels, &spec, &options)?;
     img.save_png(&args.output)?;
+    if args.quiet {
+        return Ok(());
+    }
     let range = values.as_ref().map(|v| spec.resolve(v.iter().flatten()));
     match range {
         Some(r) => println!(

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 pub struct Args {
     /// Output folder (created if missing).
     pub dir: PathBuf,
-    /// Clean mesh for Fig. 9 (e.g. fandisk.obj); default: a generated CAD part.
+    /// Clean mesh for Fig. 9 (e.g. fandisk.obj) [default: a generated CAD part].
     #[arg(long)]
     pub mesh: Option<PathBuf>,
     /// Coarse meshes and few steps (seconds instead of minutes).
@@ -19,21 +19,19 @@ pub struct Args {
     pub quick: bool,
     /// Surface noise level for Fig. 9 and 10 (standard deviation relative to the mean edge
     /// length).
-    #[arg(long, default_value_t = 0.3)]
+    #[arg(long, default_value_t = 0.3, value_parser = crate::opts::non_negative)]
     pub sigma: f64,
     /// Seed of the noise.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// No progress bar.
+    /// Print nothing (the files are still written).
     #[arg(long, short)]
     pub quiet: bool,
 }
 
 /// Runs `crease reproduce`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    if !(args.sigma >= 0.0 && args.sigma.is_finite()) {
-        anyhow::bail!("--sigma must be a finite number >= 0");
-    }
+    crate::outputs::check_folder("DIR", &args.dir)?;
     let mut opts = ReproduceOptions {
         quick: args.quick,
         sigma: args.sigma,
@@ -41,11 +39,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ..Default::default()
     };
     if let Some(path) = &args.mesh {
-        let loaded = crease::mesh::io::read_mesh(path)?;
-        for w in loaded.report.warnings() {
-            eprintln!("crease: warning: {}: {w}", path.display());
-        }
-        opts.fig9_mesh = Some(loaded.mesh);
+        crate::load::set_wording(if args.quiet {
+            crate::load::Boundary::Quiet
+        } else {
+            crate::load::Boundary::Fixed
+        });
+        opts.fig9_mesh = Some(crate::load::load_mesh(path)?);
         opts.fig9_name = path.file_stem().map_or_else(
             || path.display().to_string(),
             |s| s.to_string_lossy().into_owned(),
@@ -69,10 +68,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    if args.quiet {
+        return Ok(());
+    }
     for f in &report.figures {
         println!("{} ({:.1} s): {}", f.title, f.seconds, f.file);
         for n in &f.numbers {
-            println!("    {}: {} {}", n.name, n.value, n.unit);
+            let value = crease::render::colormap::format_value(n.value);
+            println!("    {}: {}", n.name, format!("{value} {}", n.unit).trim_end());
         }
     }
     println!(

@@ -65,8 +65,11 @@ impl ColorMapSpec {
         if lo > hi {
             (lo, hi) = (0.0, 0.0);
         }
+        // Negative values that are round-off beside the positive ones (|lo| ≤ 1e-9 hi) do not
+        // make the data signed.
+        let signed = lo < 0.0 && -lo > 1e-9 * hi.max(0.0);
         let map = match self.map {
-            ColorMap::Auto if lo < 0.0 => ColorMap::Diverging,
+            ColorMap::Auto if signed => ColorMap::Diverging,
             ColorMap::Auto => ColorMap::Viridis,
             m => m,
         };
@@ -135,9 +138,21 @@ pub fn format_value(v: f64) -> String {
     }
 }
 
+/// The size at which `text` fits in `width` pixels: `size`, or smaller when it would not fit.
+fn fitting_size(text: &str, size: f32, width: f32) -> f32 {
+    let w = super::text::text_width(text, size);
+    if w > width && w > 0.0 {
+        (size * width / w).max(1.0)
+    } else {
+        size
+    }
+}
+
 /// Draws a vertical colour bar in the rectangle `(x, y, w, h)` of `img`: a gradient strip with a
 /// frame, the maximum at the top and the minimum at the bottom as labels, and the title above.
-/// `text_size` is the label size in pixels.
+/// `text_size` is the largest label size in pixels; the title and labels are drawn smaller when
+/// they would not fit the rectangle's width, and all text shrinks when the rectangle is too low
+/// for it, so the legend fits any picture size.
 pub fn draw_color_bar(
     img: &mut Image,
     cmap: &ResolvedColorMap,
@@ -146,6 +161,8 @@ pub fn draw_color_bar(
     text_size: f32,
     ink: Rgb,
 ) {
+    // Six text lines' worth of height at most go to text, the rest to the strip.
+    let text_size = text_size.min(((h - 8) as f32 / 6.0).max(1.0));
     let ts = text_size as i64;
     let strip_w = (w / 4).clamp(6, 24);
     let top = y + ts * 2 + ts / 2;
@@ -155,24 +172,30 @@ pub fn draw_color_bar(
         return;
     }
     let cx = (sx + strip_w / 2) as f32;
+    let room = (w - 2).max(1) as f32;
+    // Text is centred on the strip, which is centred in the rectangle.
     if let Some(t) = title {
-        draw_text(img, t, cx, y as f32, text_size, ink, Align::Centre);
+        let size = fitting_size(t, text_size, room);
+        draw_text(img, t, cx, y as f32, size, ink, Align::Centre);
     }
+    let hi = format_value(cmap.hi);
+    let lo = format_value(cmap.lo);
+    let label_size = fitting_size(&hi, text_size, room).min(fitting_size(&lo, text_size, room));
     draw_text(
         img,
-        &format_value(cmap.hi),
+        &hi,
         cx,
         (top - ts - ts / 4) as f32,
-        text_size,
+        label_size,
         ink,
         Align::Centre,
     );
     draw_text(
         img,
-        &format_value(cmap.lo),
+        &lo,
         cx,
         (bottom + ts / 4) as f32,
-        text_size,
+        label_size,
         ink,
         Align::Centre,
     );

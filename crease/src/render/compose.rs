@@ -7,9 +7,12 @@
 //! any panel has a caption, each cell keeps a strip of height `1.8·t` at its bottom for it. The
 //! remaining viewport of each cell shows its mesh.
 //!
-//! Camera: one orthographic [`Camera`] fitted to the union of the meshes' bounding boxes (see
-//! [`super::camera`]) and used for every panel, so that meshes in the same place appear in the same
-//! place, at the same scale. Scalars share one colour range (see
+//! Camera ([`Framing`]): by default one orthographic [`Camera`] fitted to the union of the meshes'
+//! bounding boxes (see [`super::camera`]) and used for every panel, so that meshes in the same place
+//! appear in the same place, at the same scale; when the meshes' sizes (bounding-box diagonals)
+//! differ by more than a factor 2, each panel is instead framed on its own mesh, so that a small
+//! mesh is not a speck beside a large one. [`Framing::Shared`] and [`Framing::PerPanel`] force
+//! either. Scalars share one colour range (see
 //! [`ColorMapSpec::resolve`]) over all panels, so equal colours mean equal values.
 //!
 //! Anti-aliasing: each viewport is rasterised and shaded at `supersample` times its size in each
@@ -62,6 +65,40 @@ pub struct RenderOptions {
     pub text_size: f32,
     /// Panels per row; `None` puts all panels in one row. Default `None`.
     pub columns: Option<usize>,
+    /// One camera for all panels or one per panel. Default [`Framing::Auto`].
+    #[serde(default)]
+    pub framing: Framing,
+}
+
+/// How the panels of one picture are framed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Framing {
+    /// [`Framing::Shared`] unless the largest bounding-box diagonal is more than
+    /// [`AUTO_FRAMING_RATIO`] times the smallest, then [`Framing::PerPanel`] (default).
+    #[default]
+    Auto,
+    /// One camera fitted to the union of the bounding boxes, for every panel.
+    Shared,
+    /// Each panel's camera fitted to its own mesh's bounding box.
+    PerPanel,
+}
+
+/// Size ratio above which [`Framing::Auto`] frames each panel on its own mesh.
+pub const AUTO_FRAMING_RATIO: f64 = 2.0;
+
+/// Whether panels showing meshes with these bounding boxes get one camera each.
+pub fn frames_per_panel(framing: Framing, boxes: &[(DVec3, DVec3)]) -> bool {
+    match framing {
+        Framing::Shared => false,
+        Framing::PerPanel => true,
+        Framing::Auto => {
+            let diag: Vec<f64> = boxes.iter().map(|(lo, hi)| (*hi - *lo).length()).collect();
+            let max = diag.iter().copied().fold(0.0, f64::max);
+            let min = diag.iter().copied().fold(f64::INFINITY, f64::min);
+            boxes.len() > 1 && max > AUTO_FRAMING_RATIO * min
+        }
+    }
 }
 
 impl Default for RenderOptions {
@@ -83,6 +120,7 @@ impl Default for RenderOptions {
             margin: 0.05,
             text_size: 0.0,
             columns: None,
+            framing: Framing::Auto,
         }
     }
 }
@@ -215,7 +253,8 @@ pub fn layout(
     }
 }
 
-/// Renders several meshes side by side, with captions, one shared camera and one colour bar.
+/// Renders several meshes side by side, with captions, one colour bar, and one shared camera or
+/// one per panel (see [`Framing`]).
 ///
 /// # Errors
 /// [`RenderError::ScalarCount`] when a panel's scalars do not have one value per vertex;
@@ -278,22 +317,34 @@ pub fn render_panels(
     let resolved = cmap.resolve(panels.iter().flat_map(|p| p.scalars.unwrap_or(&[]).iter()));
     let mut img = Image::new(options.width, options.height, options.background);
 
-    let bbox = panels
+    let boxes: Vec<(DVec3, DVec3)> = panels
         .iter()
         .filter_map(|p| p.mesh.bounding_box())
+        .collect();
+    let per_panel = frames_per_panel(options.framing, &boxes);
+    let union = boxes
+        .iter()
+        .copied()
         .reduce(|(lo, hi): (DVec3, DVec3), (l, u)| (lo.min(l), hi.max(u)));
-    if let (Some(bbox), true) = (bbox, vp_w > 0 && vp_h > 0) {
-        let camera = Camera::fit(
+    let fit = |bbox| {
+        Camera::fit(
             bbox,
             options.azimuth_deg,
             options.elevation_deg,
             options.up,
             (vp_w as f64, vp_h as f64),
             options.margin,
-        );
+        )
+        .scaled(options.supersample as f64)
+    };
+    if let (Some(union), true) = (union, vp_w > 0 && vp_h > 0) {
+        let shared = fit(union);
         let ss = options.supersample;
-        let cam = camera.scaled(ss as f64);
         for (i, p) in panels.iter().enumerate() {
+            let cam = match (per_panel, p.mesh.bounding_box()) {
+                (true, Some(own)) => fit(own),
+                _ => shared,
+            };
             let view = render_view(p, &cam, vp_w * ss, vp_h * ss, &resolved, options);
             let small = view.downsample(ss);
             let [cx, cy] = lay.origins[i];

@@ -2,7 +2,8 @@
 //! PNG and SVG.
 //!
 //! - [`render_mesh`] / [`render_panels`]: one mesh, or several side by side with captions, seen by
-//!   one orthographic camera fitted to their bounding boxes ([`camera`]), rasterised with a
+//!   an orthographic camera fitted to their bounding boxes, shared or one per panel ([`camera`],
+//!   [`Framing`]), rasterised with a
 //!   z-buffer ([`raster`]), shaded flat or smooth with a fixed light and an optional wireframe
 //!   ([`shading`]), optionally coloured by a per-vertex scalar with a colour bar ([`colormap`]),
 //!   supersampled and box-filtered for anti-aliasing ([`compose`]; [`compose::layout`] tells
@@ -42,7 +43,7 @@ pub mod text;
 
 pub use camera::{Camera, UpAxis};
 pub use colormap::{ColorMap, ColorMapSpec, ResolvedColorMap};
-pub use compose::{layout, render_mesh, render_panels, Layout, Panel, RenderOptions};
+pub use compose::{layout, render_mesh, render_panels, Framing, Layout, Panel, RenderOptions};
 pub use image::{Image, Rgb};
 pub use plot::{fig7_exact, fig7_plot, fig8_plot, steps_plot, LinePlot, Series, SeriesStyle};
 pub use shading::Shading;
