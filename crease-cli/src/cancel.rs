@@ -81,7 +81,10 @@ mod tests {
     fn temporary_names() {
         let pid = std::process::id();
         assert!(is_temporary_of(&format!(".out.obj.{pid}.3.tmp"), "out.obj"));
-        assert!(!is_temporary_of(&format!(".out.obj.{}.3.tmp", pid + 1), "out.obj"));
+        assert!(!is_temporary_of(
+            &format!(".out.obj.{}.3.tmp", pid + 1),
+            "out.obj"
+        ));
         assert!(!is_temporary_of("out.obj", "out.obj"));
     }
 }

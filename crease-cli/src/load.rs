@@ -50,7 +50,11 @@ pub fn load_mesh(path: &Path) -> anyhow::Result<crease::Mesh> {
     let b = BOUNDARY.load(Ordering::Relaxed);
     if b != Boundary::Quiet as u8 {
         for warning in loaded.report.warnings() {
-            eprintln!("crease: warning: {}: {}", path.display(), reword(&warning, b));
+            eprintln!(
+                "crease: warning: {}: {}",
+                path.display(),
+                reword(&warning, b)
+            );
         }
     }
     Ok(loaded.mesh)
@@ -62,7 +66,8 @@ mod tests {
 
     #[test]
     fn warnings_say_what_this_command_does() {
-        let w = "2 boundary edges (the surface is open); the denoiser holds boundary vertices fixed";
+        let w =
+            "2 boundary edges (the surface is open); the denoiser holds boundary vertices fixed";
         assert_eq!(reword(w, 0), "2 boundary edges (the surface is open)");
         assert_eq!(reword(w, 1), w);
         assert!(reword(w, 2).ends_with("--move-boundary lets the denoiser move their vertices"));

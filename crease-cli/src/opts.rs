@@ -98,15 +98,6 @@ pub fn count(s: &str) -> Result<usize, String> {
     }
 }
 
-/// An integer `>= 0`.
-pub fn count0(s: &str) -> Result<usize, String> {
-    match s.trim().parse::<i128>() {
-        Ok(v) if v >= 0 && v <= usize::MAX as i128 => Ok(v as usize),
-        Ok(_) => Err("must be an integer >= 0".into()),
-        Err(_) => Err(format!("`{s}` is not an integer (expected one >= 0)")),
-    }
-}
-
 /// An error chain as one line: each cause once (a cause whose text the message already holds is
 /// left out), joined by `: `, line breaks folded.
 pub fn one_line(e: &anyhow::Error) -> String {
@@ -160,7 +151,6 @@ mod tests {
         assert_eq!(step_bound("5"), Err("must be in (0, 0.5]".into()));
         assert_eq!(count("0"), Err("must be an integer >= 1".into()));
         assert_eq!(count("3"), Ok(3));
-        assert_eq!(count0("0"), Ok(0));
         assert!(fraction("0").is_err() && fraction("1").is_ok());
         assert!(unit_interval("1.5").is_err());
     }

@@ -138,10 +138,7 @@ pub fn check(out: &Output<'_>, inputs: &[&Path], overwrite: bool) -> Result<()> 
     }
     let dir = folder_of(out.path);
     match std::fs::metadata(&dir) {
-        Err(_) => bail!(
-            "{shown}: the folder {} does not exist",
-            dir.display()
-        ),
+        Err(_) => bail!("{shown}: the folder {} does not exist", dir.display()),
         Ok(m) if !m.is_dir() => bail!("{shown}: {} is not a folder", dir.display()),
         Ok(_) => {}
     }
@@ -249,7 +246,10 @@ mod tests {
         let m = msg(dir.path(), MESH, false).unwrap();
         assert!(m.contains("is a folder"), "{m}");
         let m = msg(&input, MESH, false).unwrap();
-        assert!(m.contains("is the input") && m.contains("--overwrite"), "{m}");
+        assert!(
+            m.contains("is the input") && m.contains("--overwrite"),
+            "{m}"
+        );
         assert!(msg(&input, MESH, true).is_none());
         // Another spelling of the input is the input.
         let other = dir.path().join(".").join("in.obj");
@@ -259,7 +259,10 @@ mod tests {
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
         let a = dir.path().join("r.json");
         let e = check_all(
-            &[Output::new("--report", &a, JSON), Output::new("--json", &a, JSON)],
+            &[
+                Output::new("--report", &a, JSON),
+                Output::new("--json", &a, JSON),
+            ],
             &[],
             false,
         )

@@ -5,7 +5,7 @@
 //! per cent of the noise-level target (the discrepancy rule's RMS displacement) or of the
 //! stopping time when there is one, else steps of the step limit. The ETA is the earliest of the
 //! times at which a stopping rule will be met at the rates measured so far: the target (from the
-//! rate of progress over the last few seconds), the step limit (from the mean time per step) and
+//! rate of progress over the later half of the run so far, at most its last 5 s), the step limit (from the mean time per step) and
 //! the wall-clock limit. It shows `?` until two measurements half a second apart exist.
 
 use std::io::IsTerminal;
@@ -121,7 +121,13 @@ impl FlowProgress {
 
     /// The ETA in seconds from the measurements so far (see the module documentation), `None`
     /// when it cannot be told yet.
-    pub fn eta(&self, now: f64, step: usize, max_steps: usize, fraction: Option<f64>) -> Option<f64> {
+    pub fn eta(
+        &self,
+        now: f64,
+        step: usize,
+        max_steps: usize,
+        fraction: Option<f64>,
+    ) -> Option<f64> {
         let mut best: Option<f64> = None;
         let mut take = |x: f64| {
             if x.is_finite() && x >= 0.0 {
@@ -132,11 +138,14 @@ impl FlowProgress {
             take(max_steps.saturating_sub(step) as f64 * now / step as f64);
         }
         if let (Some(f), Some(last)) = (fraction, self.samples.last()) {
-            // Rate over the last ~5 s (or since the start).
+            // Rate over the later half of the run so far (at most its last 5 s): progress
+            // towards the target slows down as the run goes on, and the first steps' fast
+            // progress would make the estimate too short.
+            let window = (0.5 * last.seconds).min(5.0);
             let first = self
                 .samples
                 .iter()
-                .find(|s| last.seconds - s.seconds <= 5.0)
+                .find(|s| last.seconds - s.seconds <= window)
                 .copied()
                 .unwrap_or(*last);
             let dt = last.seconds - first.seconds;

@@ -111,7 +111,10 @@ mod tests {
         assert_eq!(r.stop_reason, StopReason::MaxSteps);
         assert_eq!(flow_reason(&r), "step limit (2) reached");
         let w = flow_warning(&r).unwrap();
-        assert!(w.contains("noise-level target") && w.contains("--max-steps"), "{w}");
+        assert!(
+            w.contains("noise-level target") && w.contains("--max-steps"),
+            "{w}"
+        );
         let mut done = r.clone();
         done.stop_reason = StopReason::Discrepancy;
         assert_eq!(flow_reason(&done), "reached the noise level");

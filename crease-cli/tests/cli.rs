@@ -221,7 +221,11 @@ fn err(o: &Output) -> String {
 fn fails_with(o: &Output, status: i32, message: &str) {
     assert_eq!(o.status.code(), Some(status), "stderr: {}", err(o));
     assert_eq!(err(o), format!("crease: error: {message}\n"));
-    assert!(o.stdout.is_empty(), "{}", String::from_utf8_lossy(&o.stdout));
+    assert!(
+        o.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
 }
 
 /// Files in a folder, sorted.
@@ -246,7 +250,11 @@ fn outputs_are_checked_before_any_work() {
     fails_with(
         &crease(&["denoise", s(&bad), "-o", s(&nodir)], None),
         1,
-        &format!("{}: the folder {} does not exist", s(&nodir), s(&d.join("nodir"))),
+        &format!(
+            "{}: the folder {} does not exist",
+            s(&nodir),
+            s(&d.join("nodir"))
+        ),
     );
     let xyz = d.join("x.xyz");
     fails_with(
@@ -267,11 +275,22 @@ fn outputs_are_checked_before_any_work() {
     let report = d.join("nodir/r.json");
     fails_with(
         &crease(
-            &["denoise", s(&bad), "-o", s(&d.join("ok.obj")), "--report", s(&report)],
+            &[
+                "denoise",
+                s(&bad),
+                "-o",
+                s(&d.join("ok.obj")),
+                "--report",
+                s(&report),
+            ],
             None,
         ),
         1,
-        &format!("{}: the folder {} does not exist", s(&report), s(&d.join("nodir"))),
+        &format!(
+            "{}: the folder {} does not exist",
+            s(&report),
+            s(&d.join("nodir"))
+        ),
     );
     // The input is not overwritten unless asked.
     fails_with(
@@ -289,11 +308,24 @@ fn outputs_are_checked_before_any_work() {
     fails_with(
         &crease(&["noise", s(&good), "-o", s(&good), "--sigma", "0.1"], None),
         1,
-        &format!("{}: is the input {}; give --overwrite to replace it", s(&good), s(&good)),
+        &format!(
+            "{}: is the input {}; give --overwrite to replace it",
+            s(&good),
+            s(&good)
+        ),
     );
     assert_eq!(std::fs::read(&good).unwrap(), before);
     let r = crease(
-        &["noise", s(&good), "-o", s(&good), "--sigma", "0.1", "--overwrite", "-q"],
+        &[
+            "noise",
+            s(&good),
+            "-o",
+            s(&good),
+            "--sigma",
+            "0.1",
+            "--overwrite",
+            "-q",
+        ],
         None,
     );
     assert!(r.status.success(), "{}", err(&r));
@@ -304,13 +336,21 @@ fn outputs_are_checked_before_any_work() {
     fails_with(
         &crease(&["curve", s(&sq), "-o", s(&sq)], None),
         1,
-        &format!("{}: is the input {}; give --overwrite to replace it", s(&sq), s(&sq)),
+        &format!(
+            "{}: is the input {}; give --overwrite to replace it",
+            s(&sq),
+            s(&sq)
+        ),
     );
     let csv = d.join("nodir/k.csv");
     fails_with(
         &crease(&["curvature", s(&bad), "--csv", s(&csv)], None),
         1,
-        &format!("{}: the folder {} does not exist", s(&csv), s(&d.join("nodir"))),
+        &format!(
+            "{}: the folder {} does not exist",
+            s(&csv),
+            s(&d.join("nodir"))
+        ),
     );
     let jpg = d.join("p.jpg");
     fails_with(
@@ -321,9 +361,16 @@ fn outputs_are_checked_before_any_work() {
     // bench checks its --json before reading the pairs file (missing here).
     let json = d.join("nodir/b.json");
     fails_with(
-        &crease(&["bench", s(&d.join("pairs.csv")), "--json", s(&json)], None),
+        &crease(
+            &["bench", s(&d.join("pairs.csv")), "--json", s(&json)],
+            None,
+        ),
         1,
-        &format!("{}: the folder {} does not exist", s(&json), s(&d.join("nodir"))),
+        &format!(
+            "{}: the folder {} does not exist",
+            s(&json),
+            s(&d.join("nodir"))
+        ),
     );
     // Nothing was written by the failed runs.
     assert_eq!(listing(d), vec!["a.obj", "bad.obj", "d.obj", "sq.csv"]);
@@ -401,7 +448,16 @@ fn curve_model_follows_the_input_and_refuses_options_of_the_other_model() {
     );
     fails_with(
         &crease(
-            &["curve", s(&sq), "-o", s(&out), "--model", "levelset", "--spacing", "0.5"],
+            &[
+                "curve",
+                s(&sq),
+                "-o",
+                s(&out),
+                "--model",
+                "levelset",
+                "--spacing",
+                "0.5",
+            ],
             None,
         ),
         2,
@@ -459,7 +515,10 @@ fn denoise_says_why_it_stopped_and_its_report_stands_alone() {
     );
     assert!(r.status.success(), "{}", err(&r));
     let stdout = String::from_utf8_lossy(&r.stdout);
-    assert!(stdout.contains("3 steps (step limit (3) reached)"), "{stdout}");
+    assert!(
+        stdout.contains("3 steps (step limit (3) reached)"),
+        "{stdout}"
+    );
     let e = err(&r);
     assert!(
         e.starts_with("crease: warning: the flow stopped at ")
@@ -489,7 +548,15 @@ fn denoise_says_why_it_stopped_and_its_report_stands_alone() {
     );
     // Quiet: nothing at all.
     let q = crease(
-        &["denoise", s(&input), "-o", s(&out), "--max-steps", "3", "-q"],
+        &[
+            "denoise",
+            s(&input),
+            "-o",
+            s(&out),
+            "--max-steps",
+            "3",
+            "-q",
+        ],
         None,
     );
     assert!(q.status.success());
@@ -509,11 +576,23 @@ fn load_warnings_say_what_the_command_does_with_boundaries() {
     assert_eq!(json["inputs"][0], s(&open));
     let out = dir.path().join("o.obj");
     let r = crease(
-        &["denoise", s(&open), "-o", s(&out), "--move-boundary", "--max-steps", "2"],
+        &[
+            "denoise",
+            s(&open),
+            "-o",
+            s(&out),
+            "--move-boundary",
+            "--max-steps",
+            "2",
+        ],
         None,
     );
     assert!(r.status.success(), "{}", err(&r));
-    assert!(!err(&r).contains("holds boundary vertices fixed"), "{}", err(&r));
+    assert!(
+        !err(&r).contains("holds boundary vertices fixed"),
+        "{}",
+        err(&r)
+    );
     assert!(err(&r).contains("--move-boundary lets the denoiser move"));
 }
 
@@ -573,7 +652,8 @@ fn every_option_shows_its_default_in_help() {
         for b in blocks {
             let header = b.lines().next().unwrap();
             let takes_value = header.contains('<');
-            let required = header.contains("--output") || (sub == "noise" && header.contains("--sigma"));
+            let required =
+                header.contains("--output") || (sub == "noise" && header.contains("--sigma"));
             if takes_value && !required {
                 assert!(b.contains("[default:"), "{sub}: no default shown for\n{b}");
             }
@@ -587,7 +667,11 @@ fn every_option_shows_its_default_in_help() {
 fn start_long_run(dir: &Path) -> (std::process::Child, std::path::PathBuf, std::path::PathBuf) {
     use std::io::BufRead;
     let input = dir.join("sphere.obj");
-    write_mesh(&input, &shapes::add_normal_noise(&shapes::icosphere(5), 0.3, 9)).unwrap();
+    write_mesh(
+        &input,
+        &shapes::add_normal_noise(&shapes::icosphere(5), 0.3, 9),
+    )
+    .unwrap();
     let out = dir.join("out.ply");
     let report = dir.join("report.json");
     let mut child = Command::new(env!("CARGO_BIN_EXE_crease"))
@@ -658,7 +742,10 @@ fn a_second_ctrl_c_aborts_and_leaves_nothing() {
     // Two presses 5 ms apart: the second arrives while the flow finishes its current step.
     let pid = child.id().to_string();
     let ok = Command::new("sh")
-        .args(["-c", &format!("kill -INT {pid}; sleep 0.005; kill -INT {pid}")])
+        .args([
+            "-c",
+            &format!("kill -INT {pid}; sleep 0.005; kill -INT {pid}"),
+        ])
         .status()
         .unwrap()
         .success();

@@ -641,12 +641,18 @@ fn colour_bar_fits_any_picture_size() {
             }
         }
         for x in 0..w {
-            assert_eq!(img.get(x, h - 1), Rgb::WHITE, "{w}x{h}: ink at ({x}, {})", h - 1);
+            assert_eq!(
+                img.get(x, h - 1),
+                Rgb::WHITE,
+                "{w}x{h}: ink at ({x}, {})",
+                h - 1
+            );
         }
         // The title is drawn: ink in the bar's top rows.
         let lay = layout(1, true, false, &opts(w, h, 30.0, 20.0, 1));
         let bar = lay.bar.unwrap();
-        let inked = (bar[0] as u32..w).any(|x| (0..(bar[1] as u32 + 6)).any(|y| img.get(x, y) != Rgb::WHITE));
+        let inked = (bar[0] as u32..w)
+            .any(|x| (0..(bar[1] as u32 + 6)).any(|y| img.get(x, y) != Rgb::WHITE));
         assert!(inked, "{w}x{h}: no title");
     }
 }

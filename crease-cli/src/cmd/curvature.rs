@@ -80,7 +80,10 @@ fn json_body(r: &CurvatureReport) -> anyhow::Result<serde_json::Value> {
         if !r.closed {
             map.remove("e20_lower_bound");
         }
-        map.insert("unit".into(), "radians (curvatures integrated over vertex stars)".into());
+        map.insert(
+            "unit".into(),
+            "radians (curvatures integrated over vertex stars)".into(),
+        );
     }
     Ok(v)
 }

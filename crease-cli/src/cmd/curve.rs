@@ -1,14 +1,14 @@
 //! `crease curve`: denoise planar curves (SVG or CSV polygons, or a PNG mask) with the polygon
 //! or the level-set model of total absolute curvature, and write the result by extension.
 
+use crate::opts;
+use crate::outputs::{self, Output};
 use anyhow::Context;
 use crease::curve::io::{self, CurveInput, Raster};
 use crease::curve::{
     level_set_from_mask, level_set_from_shape, marching_squares, polygon_flow, subdivide,
     CurveReport, LevelSetOptions, PolygonFlowOptions, Shape,
 };
-use crate::opts;
-use crate::outputs::{self, Output};
 use std::path::PathBuf;
 
 /// Which curve model to run.
@@ -85,12 +85,11 @@ struct Lengths {
 
 /// The model a run uses: `--model`, else by the input's kind (a PNG mask means the level set).
 fn model_of(args: &Args) -> Model {
-    args.model.unwrap_or_else(|| {
-        match io::format_of(&args.input) {
+    args.model
+        .unwrap_or_else(|| match io::format_of(&args.input) {
             Ok(io::Format::Png) => Model::Levelset,
             _ => Model::Polygon,
-        }
-    })
+        })
 }
 
 /// Options given for the other model are errors naming both.
@@ -174,7 +173,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     level_set_from_shape(s, dx, 4, &opts)?
                 }
             };
-            (res.contour, rep, serde_json::to_value(&opts)?, opts.max_steps)
+            (
+                res.contour,
+                rep,
+                serde_json::to_value(&opts)?,
+                opts.max_steps,
+            )
         }
     };
     if model == Model::Polygon && !args.quiet {

@@ -112,11 +112,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let quiet = args.quiet;
     if !quiet {
         eprintln!(
-        "demo: CAD-like part, {} vertices, noise {} x mean edge length (seed {}); denoising…",
-        clean.num_vertices(),
-        args.sigma,
-        args.seed
-    );
+            "demo: CAD-like part, {} vertices, noise {} x mean edge length (seed {}); denoising…",
+            clean.num_vertices(),
+            args.sigma,
+            args.seed
+        );
     }
     let flow_options = FlowOptions::default();
     let mut prog =

@@ -31,7 +31,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Method::Tagc)]
     pub method: Method,
     /// Fidelity weight λ (relative: λ / h⁴ with h the mean edge length); descent to a
-    /// stationary state.
+    /// stationary state [default: none; the discrepancy rule applies].
     #[arg(long, conflicts_with_all = ["time", "discrepancy"], value_parser = opts::positive)]
     pub lambda: Option<f64>,
     /// Stopping time, relative to the mean edge length h: t / h⁴ for the curvature flows (no
@@ -325,7 +325,7 @@ fn run_mcf(args: &Args, mesh: &crease::Mesh) -> anyhow::Result<()> {
 /// The one-line summary of a curvature flow run.
 fn summary(args: &Args, r: &crease::flow::FlowReport) -> String {
     format!(
-        "{} -> {}: {} steps ({}), E {:.4} -> {:.4}, noise estimate {:.3} h ({:.3e}), {:.2} s",
+        "{} -> {}: {} steps ({}), E {:.4} -> {:.4}, noise estimate {:.3} h = {} mesh units, {:.2} s",
         args.input.display(),
         args.output.display(),
         r.steps_taken,
@@ -333,7 +333,7 @@ fn summary(args: &Args, r: &crease::flow::FlowReport) -> String {
         r.energy_initial,
         r.energy_final,
         r.noise_estimate,
-        r.noise_estimate * r.mean_edge_length,
+        crease::render::colormap::format_value(r.noise_estimate * r.mean_edge_length),
         r.seconds
     )
 }

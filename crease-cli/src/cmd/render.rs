@@ -18,9 +18,7 @@
 //! either.
 
 use anyhow::bail;
-use crease::render::{
-    render_panels, ColorMapSpec, Framing, Panel, RenderOptions, Shading, UpAxis,
-};
+use crease::render::{render_panels, ColorMapSpec, Framing, Panel, RenderOptions, Shading, UpAxis};
 use crease::Mesh;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;

@@ -75,7 +75,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{} ({:.1} s): {}", f.title, f.seconds, f.file);
         for n in &f.numbers {
             let value = crease::render::colormap::format_value(n.value);
-            println!("    {}: {}", n.name, format!("{value} {}", n.unit).trim_end());
+            println!(
+                "    {}: {}",
+                n.name,
+                format!("{value} {}", n.unit).trim_end()
+            );
         }
     }
     println!(
