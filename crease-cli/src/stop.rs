@@ -58,12 +58,14 @@ fn target_words(r: &FlowReport) -> String {
 /// The warning for a run that stopped on a limit (steps, wall clock) or stalled before its
 /// target; `None` when it reached the target or was cancelled.
 pub fn flow_warning(r: &FlowReport) -> Option<String> {
-    let limit = match (r.stop_reason, r.options.strength) {
-        (StopReason::MaxSteps | StopReason::WallClock, _) => true,
-        (StopReason::Stationary | StopReason::Converged, Strength::Time(_))
-        | (StopReason::Stationary | StopReason::Converged, Strength::Discrepancy(_)) => true,
-        _ => false,
-    };
+    let limit = matches!(
+        (r.stop_reason, r.options.strength),
+        (StopReason::MaxSteps | StopReason::WallClock, _)
+            | (
+                StopReason::Stationary | StopReason::Converged,
+                Strength::Time(_) | Strength::Discrepancy(_)
+            )
+    );
     if !limit {
         return None;
     }

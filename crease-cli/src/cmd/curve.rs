@@ -211,7 +211,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         crate::report::write(path, &json)?;
     }
     if report.stop_reason == crease::curve::StopReason::MaxSteps && !args.quiet {
-        eprintln!("crease: warning: the flow stopped before its stopping time: {reason}; a larger --max-steps lets it go on");
+        eprintln!("crease: warning: the flow stopped before its target (the stopping time, or a stationary state with --lambda): {reason}; a larger --max-steps lets it go on");
     }
     if !args.quiet {
         println!(

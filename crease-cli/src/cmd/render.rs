@@ -10,7 +10,7 @@
 //! - `angle:REFERENCE`: the angle in degrees between each vertex normal and the reference's.
 //!
 //! Non-negative quantities (`k_abs`, `k_plus`, `error`, `angle`) use the sequential viridis map
-//! from the smallest to the largest value; the signed `k_gauss` uses the diverging map, symmetric
+//! from 0 to the 98th percentile of the values (higher values in the end colour); the signed `k_gauss` uses the diverging map, symmetric
 //! about 0. Vertices without a value (curvature at boundary vertices) are grey.
 //!
 //! Framing (`--camera`): one camera for all panels, unless the meshes' sizes differ by more than
@@ -162,8 +162,8 @@ pub struct Args {
     /// angle:REFERENCE (vertex-normal angle, degrees) [default: none, uniform grey].
     #[arg(long, value_name = "WHAT")]
     pub color: Option<ColorBy>,
-    /// Colour range LO,HI; values outside are shown in the end colours [default: from the data,
-    /// symmetric about 0 for k_gauss].
+    /// Colour range LO,HI; values outside are shown in the end colours [default: 0 to the 98th
+    /// percentile of the values, or symmetric about 0 for k_gauss].
     #[arg(
         long,
         allow_hyphen_values = true,
@@ -263,6 +263,28 @@ pub fn map_for(color: &ColorBy) -> crease::render::ColorMap {
         ColorBy::KGauss => crease::render::ColorMap::Diverging,
         _ => crease::render::ColorMap::Viridis,
     }
+}
+
+/// The automatic range of a non-negative quantity: from 0 to the 98th percentile of the values,
+/// so that a few extreme vertices (corners) do not leave the rest of the surface in one colour;
+/// the values above it are shown in the end colour. `None` for the signed `k_gauss`.
+fn sequential_range(color: &ColorBy, values: &[Vec<f64>]) -> Option<[f64; 2]> {
+    if *color == ColorBy::KGauss {
+        return None;
+    }
+    let mut v: Vec<f64> = values
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|x| x.is_finite())
+        .collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let p98 = v[((v.len() - 1) as f64 * 0.98).round() as usize];
+    let hi = if p98 > 0.0 { p98 } else { v[v.len() - 1] };
+    (hi > 0.0).then_some([0.0, hi])
 }
 
 /// The scalars of each mesh for the colouring, and the colour bar's title.
@@ -399,8 +421,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .as_ref()
             .map_or(crease::render::ColorMap::Auto, map_for),
         label: title,
-        range: args.range.map(|r| [r.lo, r.hi]),
-        ..Default::default()
+        range: args
+            .range
+            .map(|r| [r.lo, r.hi])
+            .or_else(|| sequential_range(args.color.as_ref()?, values.as_ref()?)),
     };
     let img = render_panels(&panels, &spec, &options)?;
     img.save_png(&args.output)?;
@@ -416,8 +440,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             img.height(),
             meshes.len(),
             if meshes.len() == 1 { "" } else { "es" },
-            r.lo,
-            r.hi
+            crease::render::colormap::format_value(r.lo),
+            crease::render::colormap::format_value(r.hi)
         ),
         None => println!(
             "wrote {} ({}x{}, {} mesh{})",
@@ -480,6 +504,22 @@ mod tests {
         assert!(msg.contains("a.obj") && msg.contains("b.obj") && msg.contains("8 vertices"));
         let same = compare(&a, Path::new("a.obj"), &a, Path::new("a.obj"), |v| v as f64).unwrap();
         assert_eq!(same.len(), 8);
+    }
+
+    #[test]
+    fn non_negative_quantities_get_a_sequential_range_from_zero() {
+        let mut v: Vec<f64> = (0..100).map(|i| i as f64 / 100.0).collect();
+        v.push(50.0);
+        v.push(f64::NAN);
+        let r = sequential_range(&ColorBy::KAbs, &[v.clone()]).unwrap();
+        assert_eq!(r[0], 0.0);
+        assert!(r[1] < 1.0, "{r:?}");
+        assert!(sequential_range(&ColorBy::KGauss, &[v]).is_none());
+        assert_eq!(map_for(&ColorBy::KAbs), crease::render::ColorMap::Viridis);
+        assert_eq!(
+            map_for(&ColorBy::KGauss),
+            crease::render::ColorMap::Diverging
+        );
     }
 
     #[test]
