@@ -14,10 +14,16 @@
 //! - [`curvature`]: the paper's discrete curvatures (angle defect, Banchoff–Kühnel |κ|).
 //! - [`flow`]: the surface flows (total absolute Gaussian curvature, the naive energy, mean
 //!   curvature motion) and their step control.
-//! - [`curve`]: the planar models (polygon and level set).
+//! - [`curve`]: the planar models (polygon and level set); their file formats (`curve::io`)
+//!   with the `curve-io` feature.
 //! - [`eval`]: noise and quality metrics.
-//! - [`render`]: pictures and plots.
+//! - `render`: pictures and plots (the `render` feature).
 //! - [`shapes`]: procedural test shapes.
+
+//!
+//! Cargo features (both on by default): `render` (the renderer, colour maps, plots and the
+//! paper's figures) and `curve-io` (SVG, CSV and PNG curve files). A build that only denoises
+//! meshes can turn both off (`default-features = false`).
 
 #![warn(missing_docs)]
 
@@ -26,6 +32,7 @@ pub mod curve;
 pub mod eval;
 pub mod flow;
 pub mod mesh;
+#[cfg(feature = "render")]
 pub mod render;
 pub mod rng;
 pub mod shapes;

@@ -22,6 +22,7 @@ mod error;
 mod fidelity;
 mod gradient;
 mod grid;
+#[cfg(feature = "curve-io")]
 pub mod io;
 mod levelset;
 mod marching;

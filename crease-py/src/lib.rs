@@ -1,0 +1,399 @@
+//! The native part of the `crease` Python package (`crease._crease`): numpy arrays in and out,
+//! reports as JSON text that the Python layer (`py_src/crease/__init__.py`) turns into dicts.
+//!
+//! Conventions, shared by every function here:
+//! - Vertices arrive as `float64 (n, 3)` and faces as `int32`, `int64` or `uint32 (m, 3)` arrays,
+//!   in any memory order (C, Fortran or strided); they are read in place and copied once, into
+//!   the library's [`Mesh`]. The Python layer converts other dtypes first (with a copy).
+//! - Bad arrays raise `ValueError`, files `OSError` (`FileNotFoundError` for a missing file), with
+//!   the library's messages (the ones the command line prints); invalid options `ValueError`.
+//! - Long calls run with the GIL released. The flow's per-step callback re-acquires it to run the
+//!   Python `progress(step, energy)` callable and to check for signals: a `KeyboardInterrupt`
+//!   (or `progress` returning `False`) stops the flow, which returns its current iterate with
+//!   stop reason `cancelled`; the Python layer then returns it or re-raises, as asked.
+//! - A panic never crosses into Python: every call into the library is wrapped in
+//!   [`std::panic::catch_unwind`] and a panic becomes a `RuntimeError`.
+
+mod methods;
+
+use crease::mesh::{Mesh, VertexKind};
+use glam::{DVec2, DVec3};
+use numpy::ndarray::{Array2, ArrayView2};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::{
+    PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError,
+};
+use pyo3::prelude::*;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+
+/// Runs `f`, turning a panic into a `RuntimeError` (a panic is a bug in crease, never a user
+/// error).
+fn guarded<T>(f: impl FnOnce() -> T) -> PyResult<T> {
+    catch_unwind(AssertUnwindSafe(f)).map_err(|payload| {
+        let msg = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        PyRuntimeError::new_err(format!("internal error in crease (please report it): {msg}"))
+    })
+}
+
+/// Runs `f` with the GIL released, turning a panic into a `RuntimeError`.
+fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> T + Send) -> PyResult<T> {
+    py.detach(|| guarded(f))
+}
+
+fn value_error(msg: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(msg.to_string())
+}
+
+/// Positions from an `(n, 3)` view in any memory order.
+fn positions_from_array(a: ArrayView2<'_, f64>) -> Vec<DVec3> {
+    a.outer_iter()
+        .map(|r| DVec3::new(r[0], r[1], r[2]))
+        .collect()
+}
+
+/// Checks that `shape` is `(k, width)` for an array called `name`.
+fn check_shape(name: &str, shape: &[usize], width: usize) -> PyResult<()> {
+    if shape.len() != 2 || shape[1] != width {
+        return Err(value_error(format!(
+            "{name} must be an array of shape (n, {width}), got shape {shape:?}"
+        )));
+    }
+    Ok(())
+}
+
+/// Faces from an integer `(m, 3)` array (int32, int64 or uint32, any memory order); a negative
+/// index is reported here, an index past the last vertex by [`Mesh::new`].
+fn faces_from(faces: &Bound<'_, PyAny>) -> PyResult<Vec<[u32; 3]>> {
+    fn convert<T: Copy + numpy::Element + TryInto<u32> + std::fmt::Display>(
+        a: PyReadonlyArray2<'_, T>,
+    ) -> PyResult<Vec<[u32; 3]>> {
+        check_shape("faces", a.shape(), 3)?;
+        let view = a.as_array();
+        let mut out = Vec::with_capacity(view.nrows());
+        for (f, row) in view.outer_iter().enumerate() {
+            let mut tri = [0u32; 3];
+            for k in 0..3 {
+                tri[k] = row[k].try_into().map_err(|_| {
+                    value_error(format!(
+                        "face {f} refers to vertex {}, which is not a valid vertex index",
+                        row[k]
+                    ))
+                })?;
+            }
+            out.push(tri);
+        }
+        Ok(out)
+    }
+    if let Ok(a) = faces.extract::<PyReadonlyArray2<'_, i64>>() {
+        return convert(a);
+    }
+    if let Ok(a) = faces.extract::<PyReadonlyArray2<'_, i32>>() {
+        return convert(a);
+    }
+    if let Ok(a) = faces.extract::<PyReadonlyArray2<'_, u32>>() {
+        return convert(a);
+    }
+    Err(value_error(
+        "faces must be an int32, int64 or uint32 numpy array of shape (m, 3)",
+    ))
+}
+
+/// A mesh from numpy arrays, with the library's checks (index range, finite coordinates).
+fn mesh_from(vertices: &Bound<'_, PyAny>, faces: &Bound<'_, PyAny>) -> PyResult<Mesh> {
+    let v = vertices
+        .extract::<PyReadonlyArray2<'_, f64>>()
+        .map_err(|_| value_error("vertices must be a float64 numpy array of shape (n, 3)"))?;
+    check_shape("vertices", v.shape(), 3)?;
+    let positions = positions_from_array(v.as_array());
+    let faces = faces_from(faces)?;
+    Mesh::new(positions, faces).map_err(value_error)
+}
+
+/// An `(n, 3)` float64 array of positions (a new, C-ordered array).
+fn positions_to_py<'py>(py: Python<'py>, mesh: &Mesh) -> Bound<'py, PyArray2<f64>> {
+    let p = mesh.positions();
+    let flat: Vec<f64> = p.iter().flat_map(|v| v.to_array()).collect();
+    Array2::from_shape_vec((p.len(), 3), flat)
+        .expect("n × 3 values")
+        .into_pyarray(py)
+}
+
+/// An `(m, 3)` int64 array of faces.
+fn faces_to_py<'py>(py: Python<'py>, mesh: &Mesh) -> Bound<'py, PyArray2<i64>> {
+    let f = mesh.faces();
+    let flat: Vec<i64> = f.iter().flat_map(|t| t.map(i64::from)).collect();
+    Array2::from_shape_vec((f.len(), 3), flat)
+        .expect("m × 3 values")
+        .into_pyarray(py)
+}
+
+fn to_json(value: &impl serde::Serialize) -> PyResult<String> {
+    serde_json::to_string(value).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// What stopped a denoising run besides the flow's own criteria.
+#[derive(Default)]
+struct Interruption {
+    keyboard: bool,
+    error: Option<PyErr>,
+}
+
+/// Denoises a mesh; see `crease.denoise`. Returns `(vertices, report_json, interrupted)`.
+#[pyfunction]
+#[pyo3(signature = (vertices, faces, method, options_json, progress=None))]
+fn denoise<'py>(
+    py: Python<'py>,
+    vertices: &Bound<'py, PyAny>,
+    faces: &Bound<'py, PyAny>,
+    method: &str,
+    options_json: &str,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, String, bool)> {
+    let mesh = mesh_from(vertices, faces)?;
+    let options: methods::DenoiseOptions =
+        serde_json::from_str(options_json).map_err(|e| value_error(format!("options: {e}")))?;
+    let mut stop = Interruption::default();
+    let outcome = {
+        let stop = &mut stop;
+        let progress = &progress;
+        let mut callback = move |step: usize, energy: f64| -> bool {
+            Python::attach(|py| {
+                if let Err(e) = py.check_signals() {
+                    if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                        stop.keyboard = true;
+                    } else {
+                        stop.error = Some(e);
+                    }
+                    return false;
+                }
+                let Some(f) = progress else { return true };
+                match f.call1(py, (step, energy)) {
+                    Ok(r) => !r.bind(py).is(&*pyo3::types::PyBool::new(py, false)),
+                    Err(e) => {
+                        if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                            stop.keyboard = true;
+                        } else {
+                            stop.error = Some(e);
+                        }
+                        false
+                    }
+                }
+            })
+        };
+        detached(py, || {
+            methods::run(&mesh, method, &options, &mut callback)
+        })?
+    };
+    if let Some(e) = stop.error {
+        return Err(e);
+    }
+    let (out, report) = outcome.map_err(value_error)?;
+    Ok((positions_to_py(py, &out), report, stop.keyboard))
+}
+
+/// Per-vertex curvatures and the report of `crease curvature --json`; see `crease.curvature`.
+/// Returns `(arrays, kind_codes, report_json)` with `arrays` a `(6, n)` float64 array of theta,
+/// phi, k_gauss, k_plus, k_minus, k_abs and kind codes 0 interior, 1 boundary, 2 non-manifold,
+/// 3 isolated.
+#[pyfunction]
+fn curvature<'py>(
+    py: Python<'py>,
+    vertices: &Bound<'py, PyAny>,
+    faces: &Bound<'py, PyAny>,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<u8>>, String)> {
+    let mesh = mesh_from(vertices, faces)?;
+    let (c, report, kinds) = detached(py, || {
+        let c = crease::curvature::vertex_curvatures(&mesh);
+        let report = crease::curvature::curvature_report(&mesh, &c);
+        let kinds: Vec<u8> = mesh
+            .topology()
+            .kind
+            .iter()
+            .map(|k| match k {
+                VertexKind::Interior => 0,
+                VertexKind::Boundary => 1,
+                VertexKind::NonManifold => 2,
+                VertexKind::Isolated => 3,
+            })
+            .collect();
+        (c, report, kinds)
+    })?;
+    let n = c.theta.len();
+    let mut flat = Vec::with_capacity(6 * n);
+    for a in [&c.theta, &c.phi, &c.k_gauss, &c.k_plus, &c.k_minus, &c.k_abs] {
+        flat.extend_from_slice(a);
+    }
+    let arrays = Array2::from_shape_vec((6, n), flat)
+        .expect("6 × n values")
+        .into_pyarray(py);
+    Ok((arrays, kinds.into_pyarray(py), to_json(&report)?))
+}
+
+/// The curvature energy (E20 `tagc` or E19 `naive`) and its gradient with respect to the
+/// vertex positions; see `crease.energy_and_gradient`.
+#[pyfunction]
+fn energy_and_gradient<'py>(
+    py: Python<'py>,
+    vertices: &Bound<'py, PyAny>,
+    faces: &Bound<'py, PyAny>,
+    energy: &str,
+) -> PyResult<(f64, Bound<'py, PyArray2<f64>>)> {
+    let energy = methods::energy(energy).map_err(value_error)?;
+    let mesh = mesh_from(vertices, faces)?;
+    let (e, g) = detached(py, || crease::flow::mesh_energy_gradient(&mesh, energy))?;
+    let flat: Vec<f64> = g.iter().flat_map(|v| v.to_array()).collect();
+    let g = Array2::from_shape_vec((g.len(), 3), flat)
+        .expect("n × 3 values")
+        .into_pyarray(py);
+    Ok((e, g))
+}
+
+/// Seeded noise; see `crease.noise`. Returns `(vertices, report_json)`.
+#[pyfunction]
+#[pyo3(signature = (vertices, faces, sigma, seed, direction, impulsive=None))]
+fn noise<'py>(
+    py: Python<'py>,
+    vertices: &Bound<'py, PyAny>,
+    faces: &Bound<'py, PyAny>,
+    sigma: f64,
+    seed: u64,
+    direction: &str,
+    impulsive: Option<f64>,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, String)> {
+    use crease::eval::noise::{add_noise, NoiseDirection, NoiseOptions};
+    let direction = match direction {
+        "normal" => NoiseDirection::Normal,
+        "random" => NoiseDirection::Random,
+        other => {
+            return Err(value_error(format!(
+                "invalid direction '{other}' (expected 'normal' or 'random')"
+            )))
+        }
+    };
+    let mesh = mesh_from(vertices, faces)?;
+    let opts = NoiseOptions {
+        sigma,
+        seed,
+        direction,
+        impulsive,
+    };
+    let (noisy, report) = detached(py, || add_noise(&mesh, &opts))?
+        .map_err(|e| value_error(format!("invalid noise options: {e}")))?;
+    Ok((positions_to_py(py, &noisy), to_json(&report)?))
+}
+
+/// Quality metrics of a result against a reference; see `crease.compare`. Returns JSON.
+#[pyfunction]
+fn compare(
+    py: Python<'_>,
+    result_vertices: &Bound<'_, PyAny>,
+    result_faces: &Bound<'_, PyAny>,
+    reference_vertices: &Bound<'_, PyAny>,
+    reference_faces: &Bound<'_, PyAny>,
+) -> PyResult<String> {
+    let result = mesh_from(result_vertices, result_faces)?;
+    let reference = mesh_from(reference_vertices, reference_faces)?;
+    let c = detached(py, || crease::eval::metrics::compare(&result, &reference))?
+        .map_err(value_error)?;
+    to_json(&c)
+}
+
+fn io_error(e: crease::mesh::io::IoError) -> PyErr {
+    match e {
+        crease::mesh::io::IoError::NotFound { .. } => PyFileNotFoundError::new_err(e.to_string()),
+        _ => PyOSError::new_err(e.to_string()),
+    }
+}
+
+/// Reads a mesh file (OBJ, OFF, PLY, STL by extension). Returns `(vertices, faces, warnings)`.
+#[pyfunction]
+fn read<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+) -> PyResult<(
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<i64>>,
+    Vec<String>,
+)> {
+    let loaded = detached(py, || crease::mesh::io::read_mesh(&path))?.map_err(io_error)?;
+    let warnings = loaded
+        .report
+        .warnings()
+        .into_iter()
+        .map(|w| format!("{}: {w}", path.display()))
+        .collect();
+    Ok((
+        positions_to_py(py, &loaded.mesh),
+        faces_to_py(py, &loaded.mesh),
+        warnings,
+    ))
+}
+
+/// Writes a mesh file (format by extension), atomically.
+#[pyfunction]
+fn write(
+    py: Python<'_>,
+    path: PathBuf,
+    vertices: &Bound<'_, PyAny>,
+    faces: &Bound<'_, PyAny>,
+) -> PyResult<()> {
+    let mesh = mesh_from(vertices, faces)?;
+    detached(py, || crease::mesh::io::write_mesh(&path, &mesh))?.map_err(io_error)
+}
+
+/// Denoises planar polygons; see `crease.curve`. Returns `(polygons, report_json, warning)`.
+#[pyfunction]
+#[pyo3(signature = (polygons, model, options_json))]
+fn curve<'py>(
+    py: Python<'py>,
+    polygons: Vec<PyReadonlyArray2<'py, f64>>,
+    model: &str,
+    options_json: &str,
+) -> PyResult<(Vec<Bound<'py, PyArray2<f64>>>, String, Option<String>)> {
+    let mut polys = Vec::with_capacity(polygons.len());
+    for (i, p) in polygons.iter().enumerate() {
+        check_shape(&format!("polygon {i}"), p.shape(), 2)?;
+        polys.push(
+            p.as_array()
+                .outer_iter()
+                .map(|r| DVec2::new(r[0], r[1]))
+                .collect::<Vec<_>>(),
+        );
+    }
+    let options: methods::CurveOptions =
+        serde_json::from_str(options_json).map_err(|e| value_error(format!("options: {e}")))?;
+    let (shape, report, warning) =
+        detached(py, || methods::run_curve(polys, model, &options))?.map_err(value_error)?;
+    let out = shape
+        .polygons
+        .iter()
+        .map(|p| {
+            let flat: Vec<f64> = p.iter().flat_map(|v| v.to_array()).collect();
+            Array2::from_shape_vec((p.len(), 2), flat)
+                .expect("k × 2 values")
+                .into_pyarray(py)
+        })
+        .collect();
+    Ok((out, report, warning))
+}
+
+/// The native module `crease._crease`.
+#[pymodule]
+fn _crease(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(denoise, m)?)?;
+    m.add_function(wrap_pyfunction!(curvature, m)?)?;
+    m.add_function(wrap_pyfunction!(energy_and_gradient, m)?)?;
+    m.add_function(wrap_pyfunction!(noise, m)?)?;
+    m.add_function(wrap_pyfunction!(compare, m)?)?;
+    m.add_function(wrap_pyfunction!(read, m)?)?;
+    m.add_function(wrap_pyfunction!(write, m)?)?;
+    m.add_function(wrap_pyfunction!(curve, m)?)?;
+    m.add("DEFAULT_SEED", crease::eval::noise::DEFAULT_SEED)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,191 @@
+"""Long calls: progress, cancellation, KeyboardInterrupt, the GIL; trimesh; gradients; curves."""
+
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import crease
+from conftest import box, torus
+
+# A run that only the wall clock (or the caller) stops.
+ENDLESS = dict(time=1e9, tolerance=0.0, max_steps=10**6)
+
+
+def bits(a):
+    return np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)
+
+
+@pytest.fixture
+def noisy_torus():
+    v, f = torus(48, 24)
+    noisy, _ = crease.noise(v, f, 0.2, seed=11)
+    return noisy, f
+
+
+def test_progress_is_called_every_step_with_a_decreasing_energy(noisy_box):
+    v, f = noisy_box
+    calls = []
+    out, report = crease.denoise(v, f, max_steps=12, progress=lambda s, e: calls.append((s, e)))
+    assert [s for s, _ in calls] == list(range(1, 13))
+    energies = [e for _, e in calls]
+    assert all(b <= a for a, b in zip(energies, energies[1:]))
+    assert energies[-1] == report["steps"][-1]["energy"]
+
+
+def test_progress_returning_false_cancels_and_returns_the_iterate(noisy_box):
+    v, f = noisy_box
+    out, report = crease.denoise(v, f, progress=lambda s, e: s < 3)
+    assert report["stop_reason"] == "cancelled" and report["steps_taken"] == 3
+    ref, _ = crease.denoise(v, f, max_steps=3)
+    assert np.array_equal(bits(out), bits(ref))
+
+
+def test_an_exception_in_progress_propagates(noisy_box):
+    v, f = noisy_box
+
+    def progress(step, energy):
+        if step == 2:
+            raise ZeroDivisionError("from the callback")
+
+    with pytest.raises(ZeroDivisionError, match="from the callback"):
+        crease.denoise(v, f, progress=progress)
+
+
+def _interrupt_after_start():
+    """A progress callable and a thread that sends SIGINT once the run has started."""
+    started = threading.Event()
+
+    def progress(step, energy):
+        started.set()
+
+    def killer():
+        if started.wait(60):
+            time.sleep(0.2)
+            os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=killer, daemon=True).start()
+    return progress
+
+
+@pytest.mark.skipif(not hasattr(signal, "SIGINT") or os.name == "nt", reason="POSIX signals")
+def test_keyboard_interrupt_stops_the_run_and_returns_the_iterate(noisy_torus):
+    v, f = noisy_torus
+    t0 = time.perf_counter()
+    out, report = crease.denoise(v, f, wall_clock=60.0, progress=_interrupt_after_start(), **ENDLESS)
+    assert time.perf_counter() - t0 < 30
+    assert report["stop_reason"] == "cancelled"
+    assert 0 < report["steps_taken"] < 10**6
+    assert np.all(np.isfinite(out)) and not np.array_equal(out, v)
+
+
+@pytest.mark.skipif(not hasattr(signal, "SIGINT") or os.name == "nt", reason="POSIX signals")
+def test_keyboard_interrupt_is_re_raised_when_asked(noisy_torus):
+    v, f = noisy_torus
+    t0 = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt):
+        crease.denoise(
+            v, f, wall_clock=60.0, progress=_interrupt_after_start(), interrupt="raise", **ENDLESS
+        )
+    assert time.perf_counter() - t0 < 30
+
+
+def test_the_gil_is_released_during_denoise(noisy_torus):
+    v, f = noisy_torus
+    done = threading.Event()
+    result = {}
+
+    def work():
+        result["report"] = crease.denoise(v, f, wall_clock=1.5, **ENDLESS)[1]
+        done.set()
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    time.sleep(0.2)  # the worker is now inside the Rust call
+    spins = 0
+    while not done.is_set():
+        spins += 1  # pure Python work: runs only while the worker does not hold the GIL
+    worker.join()
+    assert result["report"]["stop_reason"] == "wall_clock"
+    assert spins > 10_000, f"the main thread ran only {spins} iterations during the run"
+
+
+def test_trimesh_goes_in_and_comes_out(tmp_path):
+    trimesh = pytest.importorskip("trimesh")
+    v, f = box(5)
+    noisy, _ = crease.noise(v, f, 0.2, seed=5)
+    mesh = trimesh.Trimesh(vertices=noisy, faces=f, process=False)
+    out, report = crease.denoise(mesh, max_steps=6)
+    ref, _ = crease.denoise(noisy, f, max_steps=6)
+    assert np.array_equal(bits(out), bits(ref))
+    clean = crease.with_vertices(mesh, out)
+    assert type(clean) is trimesh.Trimesh and clean is not mesh
+    assert np.array_equal(bits(clean.vertices), bits(out))
+    assert np.array_equal(clean.faces, f)
+    assert np.array_equal(bits(mesh.vertices), bits(noisy)), "the input mesh is unchanged"
+    c = crease.curvature(clean)
+    assert c.e20 == crease.curvature(out, f).e20
+    assert crease.compare(clean, mesh)["same_faces"]
+    path = tmp_path / "clean.ply"
+    crease.write(path, clean)
+    back = trimesh.load(path, process=False)
+    assert np.array_equal(back.vertices, out) and np.array_equal(back.faces, f)
+    sphere = trimesh.creation.icosphere(subdivisions=2)
+    assert np.isclose(crease.curvature(sphere).e20, 4 * np.pi, rtol=1e-9)  # convex: 4π
+    pair = crease.with_vertices((noisy, f), out)
+    assert pair[0] is not noisy and np.array_equal(pair[1], f)
+
+
+def test_energy_gradient_matches_finite_differences():
+    v, f = torus(16, 10)
+    v, _ = crease.noise(v, f, 0.05, seed=2)
+    e, g = crease.energy_and_gradient(v, f)
+    assert g.shape == v.shape and g.dtype == np.float64
+    assert np.isclose(e, crease.curvature(v, f).e20, rtol=1e-12)
+    h = 1e-6
+    for i in [0, 17, 60, 101]:
+        for k in range(3):
+            vp, vm = v.copy(), v.copy()
+            vp[i, k] += h
+            vm[i, k] -= h
+            fd = (crease.energy_and_gradient(vp, f)[0] - crease.energy_and_gradient(vm, f)[0]) / (2 * h)
+            assert abs(fd - g[i, k]) < 1e-4 * max(1.0, abs(fd)), (i, k, fd, g[i, k])
+    e19, g19 = crease.energy_and_gradient(v, f, energy="naive")
+    assert np.isclose(e19, crease.curvature(v, f).e19, rtol=1e-12)
+
+
+def _square(n=40, noise=0.0, seed=0):
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0, 4, 4 * n, endpoint=False)
+    pts = []
+    for s in t:
+        side, u = int(s), s - int(s)
+        pts.append([(u, 0), (1, u), (1 - u, 1), (0, 1 - u)][side])
+    pts = np.asarray(pts, dtype=np.float64)
+    return pts + noise * rng.standard_normal(pts.shape) / n
+
+
+def test_curve_polygon_model_removes_noise_and_keeps_orientation():
+    noisy = _square(noise=0.3, seed=1)
+    polys, report = crease.curve(noisy[::-1])  # clockwise input
+    assert len(polys) == 1 and polys[0].shape[1] == 2 and polys[0].dtype == np.float64
+    x, y = polys[0][:, 0], polys[0][:, 1]
+    area = 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)
+    assert area > 0.9, "counter-clockwise, about the unit square"
+    assert report["model"] == "polygon" and report["steps"]
+
+
+def test_curve_with_a_hole_and_the_level_set():
+    outer = _square() * 3.0
+    hole = _square()[::-1] + 1.0
+    polys, _ = crease.curve([outer, hole], time=0.5)
+    assert len(polys) == 2
+    polys, report = crease.curve(_square(noise=0.2, seed=3), model="levelset", max_steps=30)
+    assert report["model"] == "levelset" and len(polys) >= 1
+    with pytest.raises(ValueError, match="distinct point"):
+        crease.curve(np.array([[0.0, 0.0], [1.0, 0.0]]))
+    with pytest.raises(ValueError, match="shape"):
+        crease.curve(np.zeros((5, 3)))
