@@ -36,7 +36,9 @@ fn guarded<T>(f: impl FnOnce() -> T) -> PyResult<T> {
             .map(|s| s.to_string())
             .or_else(|| payload.downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "unknown panic".into());
-        PyRuntimeError::new_err(format!("internal error in crease (please report it): {msg}"))
+        PyRuntimeError::new_err(format!(
+            "internal error in crease (please report it): {msg}"
+        ))
     })
 }
 
@@ -185,9 +187,7 @@ fn denoise<'py>(
                 }
             })
         };
-        detached(py, || {
-            methods::run(&mesh, method, &options, &mut callback)
-        })?
+        detached(py, || methods::run(&mesh, method, &options, &mut callback))?
     };
     if let Some(e) = stop.error {
         return Err(e);
@@ -225,7 +225,9 @@ fn curvature<'py>(
     })?;
     let n = c.theta.len();
     let mut flat = Vec::with_capacity(6 * n);
-    for a in [&c.theta, &c.phi, &c.k_gauss, &c.k_plus, &c.k_minus, &c.k_abs] {
+    for a in [
+        &c.theta, &c.phi, &c.k_gauss, &c.k_plus, &c.k_minus, &c.k_abs,
+    ] {
         flat.extend_from_slice(a);
     }
     let arrays = Array2::from_shape_vec((6, n), flat)
