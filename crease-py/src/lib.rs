@@ -27,6 +27,9 @@ use pyo3::prelude::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
+/// A float64 array handed to Python.
+type F64Array<'py> = Bound<'py, PyArray2<f64>>;
+
 /// Runs `f`, turning a panic into a `RuntimeError` (a panic is a bug in crease, never a user
 /// error).
 fn guarded<T>(f: impl FnOnce() -> T) -> PyResult<T> {
@@ -79,11 +82,10 @@ fn faces_from(faces: &Bound<'_, PyAny>) -> PyResult<Vec<[u32; 3]>> {
         let mut out = Vec::with_capacity(view.nrows());
         for (f, row) in view.outer_iter().enumerate() {
             let mut tri = [0u32; 3];
-            for k in 0..3 {
-                tri[k] = row[k].try_into().map_err(|_| {
+            for (t, &index) in tri.iter_mut().zip(row.iter()) {
+                *t = index.try_into().map_err(|_| {
                     value_error(format!(
-                        "face {f} refers to vertex {}, which is not a valid vertex index",
-                        row[k]
+                        "face {f} refers to vertex {index}, which is not a valid vertex index"
                     ))
                 })?;
             }
@@ -117,7 +119,7 @@ fn mesh_from(vertices: &Bound<'_, PyAny>, faces: &Bound<'_, PyAny>) -> PyResult<
 }
 
 /// An `(n, 3)` float64 array of positions (a new, C-ordered array).
-fn positions_to_py<'py>(py: Python<'py>, mesh: &Mesh) -> Bound<'py, PyArray2<f64>> {
+fn positions_to_py<'py>(py: Python<'py>, mesh: &Mesh) -> F64Array<'py> {
     let p = mesh.positions();
     let flat: Vec<f64> = p.iter().flat_map(|v| v.to_array()).collect();
     Array2::from_shape_vec((p.len(), 3), flat)
@@ -155,7 +157,7 @@ fn denoise<'py>(
     method: &str,
     options_json: &str,
     progress: Option<Py<PyAny>>,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, String, bool)> {
+) -> PyResult<(F64Array<'py>, String, bool)> {
     let mesh = mesh_from(vertices, faces)?;
     let options: methods::DenoiseOptions =
         serde_json::from_str(options_json).map_err(|e| value_error(format!("options: {e}")))?;
@@ -205,7 +207,7 @@ fn curvature<'py>(
     py: Python<'py>,
     vertices: &Bound<'py, PyAny>,
     faces: &Bound<'py, PyAny>,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<u8>>, String)> {
+) -> PyResult<(F64Array<'py>, Bound<'py, PyArray1<u8>>, String)> {
     let mesh = mesh_from(vertices, faces)?;
     let (c, report, kinds) = detached(py, || {
         let c = crease::curvature::vertex_curvatures(&mesh);
@@ -244,7 +246,7 @@ fn energy_and_gradient<'py>(
     vertices: &Bound<'py, PyAny>,
     faces: &Bound<'py, PyAny>,
     energy: &str,
-) -> PyResult<(f64, Bound<'py, PyArray2<f64>>)> {
+) -> PyResult<(f64, F64Array<'py>)> {
     let energy = methods::energy(energy).map_err(value_error)?;
     let mesh = mesh_from(vertices, faces)?;
     let (e, g) = detached(py, || crease::flow::mesh_energy_gradient(&mesh, energy))?;
@@ -266,7 +268,7 @@ fn noise<'py>(
     seed: u64,
     direction: &str,
     impulsive: Option<f64>,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, String)> {
+) -> PyResult<(F64Array<'py>, String)> {
     use crease::eval::noise::{add_noise, NoiseDirection, NoiseOptions};
     let direction = match direction {
         "normal" => NoiseDirection::Normal,
@@ -317,11 +319,7 @@ fn io_error(e: crease::mesh::io::IoError) -> PyErr {
 fn read<'py>(
     py: Python<'py>,
     path: PathBuf,
-) -> PyResult<(
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<i64>>,
-    Vec<String>,
-)> {
+) -> PyResult<(F64Array<'py>, Bound<'py, PyArray2<i64>>, Vec<String>)> {
     let loaded = detached(py, || crease::mesh::io::read_mesh(&path))?.map_err(io_error)?;
     let warnings = loaded
         .report
@@ -356,7 +354,7 @@ fn curve<'py>(
     polygons: Vec<PyReadonlyArray2<'py, f64>>,
     model: &str,
     options_json: &str,
-) -> PyResult<(Vec<Bound<'py, PyArray2<f64>>>, String, Option<String>)> {
+) -> PyResult<(Vec<F64Array<'py>>, String, Option<String>)> {
     let mut polys = Vec::with_capacity(polygons.len());
     for (i, p) in polygons.iter().enumerate() {
         check_shape(&format!("polygon {i}"), p.shape(), 2)?;
