@@ -16,6 +16,15 @@ pub fn load_mesh(path: &Path) -> anyhow::Result<crease::Mesh> {
     Ok(loaded.mesh)
 }
 
+/// Prints the warnings a mesh writer returned (attributes recomputed, or dropped by the output
+/// format) on stderr as `crease: warning: <file>: <sentence>`.
+#[allow(dead_code)]
+pub fn print_write_warnings(path: &Path, warnings: Vec<String>) {
+    for warning in warnings {
+        eprintln!("crease: warning: {}: {warning}", path.display());
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

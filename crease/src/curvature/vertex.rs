@@ -7,6 +7,11 @@
 //! **interior vertices only** (closed manifold fans); boundary, non-manifold and isolated vertices
 //! are flagged in [`VertexCurvatures::interior`] and left out of every sum.
 //!
+//! [`vertex_curvatures`] runs on the mesh scaled by an exact power of two to a unit box
+//! ([`crate::mesh::pow2_exponent`]): the curvatures are angles, which scaling does not change, and
+//! the products of the angle and hull computations then neither overflow nor underflow for any
+//! finite coordinates (a tetrahedron at `1e300` or `1e-300` has `E20 = 4π`).
+//!
 //! The work per vertex uses the one-ring in fan order (no face lookups) and thread-local buffers;
 //! vertices are processed in parallel and the totals summed sequentially in vertex order, so the
 //! output is bit-identical for any number of threads.
@@ -74,8 +79,7 @@ pub struct CurvatureTotals {
 
 /// Θ of vertex `v` from its incident faces, in the topology's face order (used for non-manifold
 /// vertices, whose faces do not form one fan).
-fn total_angle_from_faces(mesh: &Mesh, topo: &Topology, v: usize) -> f64 {
-    let p = mesh.positions();
+fn total_angle_from_faces(mesh: &Mesh, p: &[DVec3], topo: &Topology, v: usize) -> f64 {
     let c = p[v];
     topo.faces_of(v)
         .iter()
@@ -103,8 +107,13 @@ struct Buffers {
 /// (see [`Topology`]), so `θ_j = ∠(r_j − v, r_{j+1} − v)` and `Θ = Σ_j θ_j` in fan order, with no
 /// face lookups. `Φ` reuses `θ_j` for every hull face that is a face of the star (bit-identical
 /// to [`hull_angle`], since [`angle_between`] is symmetric bit for bit).
-fn curvature_of(mesh: &Mesh, topo: &Topology, v: usize, buf: &mut Buffers) -> VertexCurvature {
-    let p = mesh.positions();
+fn curvature_of(
+    mesh: &Mesh,
+    p: &[DVec3],
+    topo: &Topology,
+    v: usize,
+    buf: &mut Buffers,
+) -> VertexCurvature {
     let c = p[v];
     let kind = topo.kind[v];
     let theta = match kind {
@@ -127,7 +136,7 @@ fn curvature_of(mesh: &Mesh, topo: &Topology, v: usize, buf: &mut Buffers) -> Ve
             }
             theta
         }
-        VertexKind::NonManifold => total_angle_from_faces(mesh, topo, v),
+        VertexKind::NonManifold => total_angle_from_faces(mesh, p, topo, v),
         VertexKind::Isolated => 0.0,
     };
     let k_gauss = TAU - theta;
@@ -180,7 +189,9 @@ fn hull_angle_reusing(c: DVec3, ring: &[DVec3], alpha: &[f64], hull: &[u32]) -> 
 }
 
 /// Curvatures of vertex `v`, with caller-provided buffers (`ring_pos` receives the positions of
-/// the one-ring, `hull` the extreme rays as returned by [`star_hull`]).
+/// the one-ring, `hull` the extreme rays as returned by [`star_hull`]). This works on the mesh's
+/// own coordinates; for coordinates far from 1 (beyond about `2^±200`) call it on
+/// [`Mesh::pow2_normalised`], as [`vertex_curvatures`] does.
 pub fn vertex_curvature(
     mesh: &Mesh,
     v: usize,
@@ -193,7 +204,7 @@ pub fn vertex_curvature(
         hull: std::mem::take(hull),
         scratch: std::mem::take(scratch),
     };
-    let out = curvature_of(mesh, mesh.topology(), v, &mut buf);
+    let out = curvature_of(mesh, mesh.positions(), mesh.topology(), v, &mut buf);
     *ring_pos = buf.ring;
     *hull = buf.hull;
     *scratch = buf.scratch;
@@ -203,8 +214,29 @@ pub fn vertex_curvature(
 /// Curvatures of every vertex, computed in parallel, and their totals over interior vertices
 /// (summed sequentially in vertex order, so that the result is bit-identical for any number of
 /// threads). Boundary, non-manifold and isolated vertices get `Θ` and `k_G` but NaN `Φ`, `k⁺`,
-/// `k⁻`, `|κ|`, and are left out of the totals.
+/// `k⁻`, `|κ|`, and are left out of the totals. Computed on the mesh scaled to a unit box by an
+/// exact power of two (see the module docs), so every value is finite for finite input.
 pub fn vertex_curvatures(mesh: &Mesh) -> VertexCurvatures {
+    let k = crate::mesh::pow2_exponent(mesh);
+    if k == 0 {
+        return curvatures_at(mesh, mesh.positions());
+    }
+    let scaled: Vec<DVec3> = mesh
+        .positions()
+        .iter()
+        .map(|p| {
+            DVec3::new(
+                crate::mesh::scale_pow2(p.x, -k),
+                crate::mesh::scale_pow2(p.y, -k),
+                crate::mesh::scale_pow2(p.z, -k),
+            )
+        })
+        .collect();
+    curvatures_at(mesh, &scaled)
+}
+
+/// [`vertex_curvatures`] of `mesh`'s connectivity at positions `p` (as many as its vertices).
+pub(crate) fn curvatures_at(mesh: &Mesh, p: &[DVec3]) -> VertexCurvatures {
     /// Vertices per parallel task (a fixed split: it does not change any value).
     const CHUNK: usize = 2048;
     let topo = mesh.topology();
@@ -235,7 +267,7 @@ pub fn vertex_curvatures(mesh: &Mesh) -> VertexCurvatures {
             Buffers::default,
             |buf, (chunk, (((((theta, phi), k_gauss), k_plus), k_minus), k_abs))| {
                 for i in 0..theta.len() {
-                    let c = curvature_of(mesh, topo, chunk * CHUNK + i, buf);
+                    let c = curvature_of(mesh, p, topo, chunk * CHUNK + i, buf);
                     theta[i] = c.theta;
                     phi[i] = c.phi;
                     k_gauss[i] = c.k_gauss;
@@ -285,6 +317,36 @@ mod tests {
         let c = vertex_curvatures(&shapes::folded_cube(0.3));
         assert!((c.totals.e19 - 4.0 * PI).abs() < 1e-12, "{}", c.totals.e19);
         assert!(c.totals.e20 > 4.0 * PI + 0.1, "{}", c.totals.e20);
+    }
+
+    /// Scaling by a power of two in the normal range changes no bit of any curvature, so running
+    /// on the normalised copy gives what an unscaled run gives.
+    #[test]
+    fn power_of_two_scaling_changes_no_bit() {
+        for m in [
+            shapes::cube(3),
+            shapes::icosphere(2),
+            shapes::add_normal_noise(&shapes::cube(4), 0.2, 7),
+            shapes::folded_cube(0.3),
+            shapes::cone_patch(9, 0.4),
+        ] {
+            let base = curvatures_at(&m, m.positions());
+            for k in [-100, -3, 1, 7, 100] {
+                let p: Vec<DVec3> = m
+                    .positions()
+                    .iter()
+                    .map(|p| *p * crate::mesh::scale_pow2(1.0, k))
+                    .collect();
+                let c = curvatures_at(&m, &p);
+                for (a, b) in base.k_abs.iter().zip(&c.k_abs) {
+                    assert_eq!(a.to_bits(), b.to_bits(), "k = {k}");
+                }
+                for (a, b) in base.theta.iter().zip(&c.theta) {
+                    assert_eq!(a.to_bits(), b.to_bits(), "k = {k}");
+                }
+                assert_eq!(base.totals.e20.to_bits(), c.totals.e20.to_bits());
+            }
+        }
     }
 
     #[test]

@@ -17,6 +17,9 @@
 //!   closed manifolds.
 //!
 //! # Conventions
+//! Both meshes are scaled by the same exact power of two to a unit box first
+//! ([`crate::mesh::pow2_exponent`] of the larger), so squared distances and volumes never overflow
+//! or underflow; every metric is a ratio and does not change, and `diagonal` is scaled back.
 //! Distance metrics are relative (divided by `D`); `diagonal` reports `D` to convert back. They
 //! use exact nearest queries through bounding-volume hierarchies ([`super::nearest`]), parallel over vertices, summed in vertex
 //! order (deterministic). Faces whose normal is undefined (zero area) in either mesh are left
@@ -106,6 +109,20 @@ pub fn mean_normal_angle(result: &Mesh, reference: &Mesh) -> Result<(Option<f64>
 /// assert_eq!(c.hausdorff, 0.0);
 /// ```
 pub fn compare(result: &Mesh, reference: &Mesh) -> Result<Comparison, CompareError> {
+    let k = crate::mesh::pow2_exponent(result).max(crate::mesh::pow2_exponent(reference));
+    if k == 0 {
+        return compare_unit(result, reference);
+    }
+    let (mut a, mut b) = (result.clone(), reference.clone());
+    a.scale_by_pow2(-k);
+    b.scale_by_pow2(-k);
+    let mut c = compare_unit(&a, &b)?;
+    c.diagonal = crate::mesh::scale_pow2(c.diagonal, k);
+    Ok(c)
+}
+
+/// [`compare`] on meshes already scaled to a unit box.
+fn compare_unit(result: &Mesh, reference: &Mesh) -> Result<Comparison, CompareError> {
     if result.num_vertices() == 0 {
         return Err(CompareError::Empty("result"));
     }

@@ -18,6 +18,11 @@
 //!   [`crate::shapes::add_normal_noise`]); for random directions a unit vector then an amplitude
 //!   per vertex; for impulsive noise first the chosen subset, then the draws of the chosen
 //!   vertices in increasing index order.
+//! - Any finite coordinates: the noise is drawn on the mesh scaled to a unit box by an exact
+//!   power of two ([`Mesh::pow2_normalised`]) and scaled back, so the mean edge length and the
+//!   normals never overflow or underflow; every formula here is homogeneous, so for ordinary
+//!   inputs the result is bit for bit what an unscaled computation gives, and a mesh scaled by
+//!   `2^j` gets the same noise scaled by `2^j`.
 //! - Vertex order and faces are kept; vertices with a zero normal (isolated, or all incident
 //!   faces degenerate) do not move under normal noise.
 
@@ -112,6 +117,17 @@ pub fn add_noise(mesh: &Mesh, opts: &NoiseOptions) -> Result<(Mesh, NoiseReport)
             return Err(NoiseError::BadFraction(f));
         }
     }
+    let (unit, k) = mesh.pow2_normalised();
+    let (mut out, mut report) = noise_unit(&unit, opts);
+    out.scale_by_pow2(k);
+    report.mean_edge_length = crate::mesh::scale_pow2(report.mean_edge_length, k);
+    report.sigma_absolute = crate::mesh::scale_pow2(report.sigma_absolute, k);
+    report.rms_displacement = crate::mesh::scale_pow2(report.rms_displacement, k);
+    Ok((out, report))
+}
+
+/// [`add_noise`] on a mesh already scaled to a unit box (options checked).
+fn noise_unit(mesh: &Mesh, opts: &NoiseOptions) -> (Mesh, NoiseReport) {
     let n = mesh.num_vertices();
     let h = mesh.mean_edge_length();
     let scale = opts.sigma * h;
@@ -152,7 +168,7 @@ pub fn add_noise(mesh: &Mesh, opts: &NoiseOptions) -> Result<(Mesh, NoiseReport)
     } else {
         (sum_sq / chosen.len() as f64).sqrt()
     };
-    Ok((
+    (
         out,
         NoiseReport {
             mean_edge_length: h,
@@ -161,7 +177,7 @@ pub fn add_noise(mesh: &Mesh, opts: &NoiseOptions) -> Result<(Mesh, NoiseReport)
             rms_displacement: rms,
             seed: opts.seed,
         },
-    ))
+    )
 }
 
 #[cfg(test)]

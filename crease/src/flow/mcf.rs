@@ -26,6 +26,12 @@
 //!   is scaled about its area-weighted centroid by `√(A₀/A)` and translated back to the input's
 //!   centroid, so the area stays `A₀` up to rounding. Plain mean curvature motion shrinks every
 //!   closed surface (its known defect, the reason for the paper's comparison).
+//! - Any finite coordinates: the flow runs on the mesh scaled to a unit box by an exact power of
+//!   two `2^−k` ([`Mesh::pow2_normalised`]) and the result is scaled back by `2^k`, so squared
+//!   lengths and cotangent weights neither overflow nor underflow; the report's lengths, times,
+//!   areas and volumes are in the input's units (`2^k`, `2^2k`, `2^2k`, `2^3k`). Every step is
+//!   homogeneous in the coordinates, so for ordinary inputs the result is what an unscaled run
+//!   gives.
 //! - Deterministic: assembly is a parallel map with ordered reduction and the factorisation runs
 //!   sequentially, so results are bit-identical for any thread count.
 
@@ -160,6 +166,25 @@ fn surface_centroid(mesh: &Mesh) -> DVec3 {
 /// assert_eq!(report.steps.len(), 4);
 /// ```
 pub fn mean_curvature_flow(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfReport), McfError> {
+    use crate::mesh::scale_pow2;
+    let (unit, k) = mesh.pow2_normalised();
+    let (mut out, mut r) = flow_unit(&unit, opts)?;
+    out.scale_by_pow2(k);
+    r.mean_edge_length = scale_pow2(r.mean_edge_length, k);
+    r.time = scale_pow2(r.time, 2 * k);
+    r.dt = scale_pow2(r.dt, 2 * k);
+    r.initial_area = scale_pow2(r.initial_area, 2 * k);
+    r.initial_volume = scale_pow2(r.initial_volume, 3 * k);
+    for s in &mut r.steps {
+        s.time = scale_pow2(s.time, 2 * k);
+        s.area = scale_pow2(s.area, 2 * k);
+        s.volume = scale_pow2(s.volume, 3 * k);
+    }
+    Ok((out, r))
+}
+
+/// [`mean_curvature_flow`] on a mesh already scaled to a unit box.
+fn flow_unit(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfReport), McfError> {
     if !opts.time.is_finite() || opts.time < 0.0 {
         return Err(McfError::InvalidOption(format!(
             "time must be finite and ≥ 0, got {}",

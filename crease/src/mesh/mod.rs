@@ -8,14 +8,42 @@
 //! through [`Mesh::positions_mut`] without invalidating it.
 //!
 //! Reading and writing files is in [`io`].
+//!
+//! # Faces for computation and faces as read
+//! [`Mesh::faces`] are the faces every computation uses (topology, curvature, flows, normals).
+//! A mesh read from a file has them **coherently oriented** ([`Mesh::orient_coherently`], run by
+//! the readers): a face listed in the opposite order to its neighbours is stored reversed, so
+//! that it does not make its edges non-manifold. [`Mesh::faces_as_read`] gives the faces exactly
+//! as the file listed them (same order, same orientation), and the writers write those, so the
+//! fix never shows in an output file. [`Mesh::flipped`] is the mask between the two.
+//!
+//! # What a file carried
+//! A mesh read from a file also carries the file's other data ([`Attributes`]: texture
+//! coordinates, normals, colours, groups, materials, extra PLY properties and elements, STL
+//! attribute bytes …). It is shared (`Arc`) and survives [`Clone`], [`Mesh::set_positions`],
+//! [`Mesh::positions_mut`] and [`Mesh::transform`], so a mesh computed from another one by
+//! moving its vertices is written back with everything the input had. A mesh built with
+//! [`Mesh::new`] carries nothing and has no flips.
+//!
+//! # Extreme coordinates
+//! [`Mesh::pow2_normalised`] scales a mesh by an exact power of two to a unit-size box, so that
+//! squared lengths and areas neither overflow nor underflow; [`scale_pow2`] maps results back.
 
+mod attributes;
 pub mod io;
+mod orient;
+pub(crate) mod scale;
 mod topology;
 
+pub use attributes::{
+    Attributes, ObjAttributes, OffAttributes, PlyAttributes, PlyProperty, StlAttributes,
+};
+pub use scale::{pow2_exponent, scale_pow2};
 pub use topology::{Topology, VertexKind};
 
 use glam::DVec3;
-use std::sync::OnceLock;
+use std::borrow::Cow;
+use std::sync::{Arc, OnceLock};
 
 /// Errors found while building a mesh from positions and faces.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -47,8 +75,13 @@ pub enum MeshError {
 #[derive(Debug, Default)]
 pub struct Mesh {
     positions: Vec<DVec3>,
+    /// Coherently oriented faces (what computations see).
     faces: Vec<[u32; 3]>,
     topology: OnceLock<Topology>,
+    /// `flipped[f]`: face `f` is stored reversed relative to the file; `None` when none is.
+    flipped: Option<Arc<Vec<bool>>>,
+    /// What the file carried beside positions and faces.
+    attributes: Option<Arc<Attributes>>,
 }
 
 impl Clone for Mesh {
@@ -61,6 +94,8 @@ impl Clone for Mesh {
             positions: self.positions.clone(),
             faces: self.faces.clone(),
             topology,
+            flipped: self.flipped.clone(),
+            attributes: self.attributes.clone(),
         }
     }
 }
@@ -97,6 +132,8 @@ impl Mesh {
             positions,
             faces,
             topology: OnceLock::new(),
+            flipped: None,
+            attributes: None,
         })
     }
 
@@ -134,9 +171,123 @@ impl Mesh {
         self.positions = positions;
     }
 
-    /// Triangles, counter-clockwise seen from outside.
+    /// Triangles, counter-clockwise seen from outside: the faces every computation uses. For a
+    /// mesh read from a file these are coherently oriented (see the module docs); the file's own
+    /// faces are [`Mesh::faces_as_read`].
     pub fn faces(&self) -> &[[u32; 3]] {
         &self.faces
+    }
+
+    /// The faces as the file listed them (same order and orientation), which the writers write:
+    /// [`Mesh::faces`] with every face of [`Mesh::flipped`] reversed back. Borrowed when no face
+    /// was flipped.
+    pub fn faces_as_read(&self) -> Cow<'_, [[u32; 3]]> {
+        match &self.flipped {
+            None => Cow::Borrowed(&self.faces),
+            Some(mask) => Cow::Owned(
+                self.faces
+                    .iter()
+                    .zip(mask.iter())
+                    .map(|(&f, &flip)| if flip { reversed(f) } else { f })
+                    .collect(),
+            ),
+        }
+    }
+
+    /// Which faces are stored reversed relative to the file (`None` when none is).
+    pub fn flipped(&self) -> Option<&[bool]> {
+        self.flipped.as_deref().map(Vec::as_slice)
+    }
+
+    /// Number of faces stored reversed relative to the file.
+    pub fn num_flipped(&self) -> usize {
+        self.flipped().map_or(0, |m| m.iter().filter(|&&b| b).count())
+    }
+
+    /// Re-orients the faces coherently: per connected component (over edges with exactly two
+    /// faces), a breadth-first walk makes every face traverse each shared edge opposite to its
+    /// neighbour. A component that cannot be oriented (Möbius-like) is left as it is; in an
+    /// orientable one the orientation that flips fewer faces is kept (ties: that of the
+    /// component's first face). Faces that repeat a vertex are never flipped. The flips are
+    /// recorded, so [`Mesh::faces_as_read`] still returns the original faces.
+    ///
+    /// Returns the number of faces whose stored order changed in this call.
+    pub fn orient_coherently(&mut self) -> usize {
+        let Some(flips) = orient::coherent_flips(self.positions.len(), &self.faces) else {
+            return 0;
+        };
+        let mut mask = self
+            .flipped
+            .as_deref()
+            .cloned()
+            .unwrap_or_else(|| vec![false; self.faces.len()]);
+        let mut n = 0;
+        for (f, flip) in flips.iter().enumerate() {
+            if *flip {
+                self.faces[f] = reversed(self.faces[f]);
+                mask[f] = !mask[f];
+                n += 1;
+            }
+        }
+        self.topology = OnceLock::new();
+        self.flipped = if mask.iter().any(|&b| b) {
+            Some(Arc::new(mask))
+        } else {
+            None
+        };
+        n
+    }
+
+    /// What the file this mesh was read from carried beside positions and faces (`None` for a
+    /// mesh built in code, or a file with nothing else).
+    pub fn attributes(&self) -> Option<&Attributes> {
+        self.attributes.as_deref()
+    }
+
+    /// Attaches file data (used by the readers).
+    pub(crate) fn set_attributes(&mut self, attributes: Option<Attributes>) {
+        self.attributes = attributes.map(Arc::new);
+    }
+
+    /// This mesh's positions and faces with the attributes and face flips of `source`, which
+    /// must have the same vertex count and the same faces (for example the mesh a computation
+    /// started from): for results built as a new mesh rather than by moving `source`'s vertices.
+    ///
+    /// # Panics
+    /// If the vertex or face counts differ (a programming error).
+    pub fn with_file_data_of(mut self, source: &Mesh) -> Mesh {
+        assert_eq!(self.positions.len(), source.positions.len(), "vertex count changed");
+        assert_eq!(self.faces.len(), source.faces.len(), "face count changed");
+        self.attributes = source.attributes.clone();
+        self.flipped = source.flipped.clone();
+        self
+    }
+
+    /// A copy scaled by the exact power of two `2^−k` that brings the largest side of the
+    /// bounding box into `[0.5, 1)` (limited so that no coordinate exceeds `2^64` after scaling),
+    /// and `k`. Computations on the copy neither overflow nor underflow for any finite input;
+    /// lengths map back by [`scale_pow2`]`(x, k)`, areas by `2k`, angles are unchanged. The scaling
+    /// is exact (no rounding) unless a coordinate falls below `2^−1022` after scaling, i.e. is
+    /// smaller than about `2^−1022` times the mesh's size. A mesh scaled by `2^j` before gives the
+    /// same copy, bit for bit, and `k + j`. Attributes, flips and the cached topology are kept.
+    pub fn pow2_normalised(&self) -> (Mesh, i32) {
+        let k = pow2_exponent(self);
+        let mut out = self.clone();
+        if k != 0 {
+            for p in &mut out.positions {
+                *p = DVec3::new(scale_pow2(p.x, -k), scale_pow2(p.y, -k), scale_pow2(p.z, -k));
+            }
+        }
+        (out, k)
+    }
+
+    /// The inverse of [`Mesh::pow2_normalised`]: multiplies every position by `2^k` in place.
+    pub fn scale_by_pow2(&mut self, k: i32) {
+        if k != 0 {
+            for p in &mut self.positions {
+                *p = DVec3::new(scale_pow2(p.x, k), scale_pow2(p.y, k), scale_pow2(p.z, k));
+            }
+        }
     }
 
     /// Number of vertices.
@@ -191,17 +342,33 @@ impl Mesh {
     }
 
     /// Mean length of the distinct edges (0 for a mesh with no faces). Every user-facing time,
-    /// step and weight in this crate is relative to it.
+    /// step and weight in this crate is relative to it. For coordinates beyond `2^±250` the
+    /// lengths are computed on the mesh scaled by an exact power of two and scaled back, so the
+    /// squares neither overflow nor underflow (ordinary meshes take the direct sum, bit for bit).
     pub fn mean_edge_length(&self) -> f64 {
         let edges = &self.topology().edges;
         if edges.is_empty() {
             return 0.0;
         }
-        let sum: f64 = edges
-            .iter()
-            .map(|&[a, b]| (self.positions[a as usize] - self.positions[b as usize]).length())
-            .sum();
-        sum / edges.len() as f64
+        let k = pow2_exponent(self);
+        let k = if (-250..=250).contains(&k) { 0 } else { k };
+        let p = &self.positions;
+        let d = |a: u32, b: u32| -> DVec3 {
+            let v = p[a as usize] - p[b as usize];
+            if k == 0 {
+                v
+            } else {
+                // Halved first: the difference of coordinates of opposite sign may overflow.
+                let h = p[a as usize] * 0.5 - p[b as usize] * 0.5;
+                DVec3::new(
+                    scale_pow2(h.x, 1 - k),
+                    scale_pow2(h.y, 1 - k),
+                    scale_pow2(h.z, 1 - k),
+                )
+            }
+        };
+        let sum: f64 = edges.iter().map(|&[a, b]| d(a, b).length()).sum();
+        scale_pow2(sum / edges.len() as f64, k)
     }
 
     /// Axis-aligned bounding box `(min, max)`; `None` for a mesh without vertices.
@@ -232,10 +399,15 @@ impl Mesh {
             .sum()
     }
 
-    /// Applies `p ↦ s·p + t` to every vertex.
+    /// Applies `p ↦ s·p + t` to every vertex (attributes and face flips are kept).
     pub fn transform(&mut self, scale: f64, translation: DVec3) {
         for p in &mut self.positions {
             *p = *p * scale + translation;
         }
     }
+}
+
+/// `[a, b, c]` ↦ `[a, c, b]`: the same triangle with the opposite orientation.
+fn reversed([a, b, c]: [u32; 3]) -> [u32; 3] {
+    [a, c, b]
 }

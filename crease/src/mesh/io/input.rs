@@ -180,6 +180,16 @@ impl<'a> Iterator for Tokens<'a> {
     }
 }
 
+impl<'a> Tokens<'a> {
+    /// What follows the tokens taken so far, leading and trailing whitespace trimmed.
+    pub(crate) fn rest(&self) -> &'a [u8] {
+        let r = self.rest;
+        let lo = r.iter().position(|&b| !is_space(b)).unwrap_or(r.len());
+        let hi = r.iter().rposition(|&b| !is_space(b)).map_or(lo, |i| i + 1);
+        &r[lo..hi.max(lo)]
+    }
+}
+
 /// The whitespace-separated tokens of `line`.
 pub(crate) fn tokens(line: &[u8]) -> Tokens<'_> {
     Tokens { rest: line }

@@ -44,6 +44,21 @@ pub fn find_issues(mesh: &Mesh) -> MeshIssues {
 
 /// As [`find_issues`], on raw arrays (every index must be in range).
 pub(crate) fn count_issues(positions: &[DVec3], faces: &[[u32; 3]]) -> MeshIssues {
+    // The exact predicates lose their exactness when products underflow or overflow: test
+    // collinearity on a copy scaled by a power of two (which changes no sign) when the
+    // coordinates are far from 1.
+    let k = crate::mesh::scale::positions_exponent(positions);
+    let scaled: Vec<DVec3>;
+    let positions = if (-250..=250).contains(&k) {
+        positions
+    } else {
+        let s = |x: f64| crate::mesh::scale_pow2(x, -k);
+        scaled = positions
+            .iter()
+            .map(|p| DVec3::new(s(p.x), s(p.y), s(p.z)))
+            .collect();
+        &scaled
+    };
     let mut out = MeshIssues {
         degenerate_faces: faces
             .par_iter()

@@ -2,22 +2,31 @@
 //!
 //! - **OBJ**: positions are the `v` lines in file order, whatever `vt`/`vn` indices say
 //!   (`f 1/2/3`, `f 1//3`), so texture seams do not split vertices; negative indices count back
-//!   from the latest `v`; extra `w` or colour values on `v` lines are ignored; polygons are
-//!   fan-triangulated.
+//!   from the latest `v`; polygons are fan-triangulated. Everything else is kept
+//!   ([`crate::mesh::ObjAttributes`]).
 //! - **OFF**: `OFF` header (also `COFF`, `NOFF`, …, with the counts on the same or the next line),
-//!   `#` comments, polygons fan-triangulated, per-face colours ignored.
+//!   `#` comments, polygons fan-triangulated; colours kept ([`crate::mesh::OffAttributes`]).
 //! - **PLY**: ascii, binary little and big endian; vertex coordinates of any scalar type; face
-//!   lists with any count and index types; other vertex and face properties (normals, colours,
-//!   alpha …) and other elements are skipped.
+//!   lists with any count and index types; every other property and element kept
+//!   ([`crate::mesh::PlyAttributes`]).
 //! - **STL**: ascii and binary (told apart by the size the binary header implies, then by the
 //!   `solid` keyword). STL has no shared vertices: exactly coincident corners are welded (`-0.0`
-//!   equals `0.0`), vertices numbered in order of first appearance.
+//!   equals `0.0`), vertices numbered in order of first appearance; attribute bytes kept
+//!   ([`crate::mesh::StlAttributes`]).
+//!
+//! # Attributes and orientation
+//! A mesh read from a file carries the file's other data ([`crate::mesh::Attributes`]) through
+//! every computation that moves its vertices; the writer of the same format writes it back (vertex
+//! normals recomputed from the new geometry), another format keeps what it can hold (vertex
+//! colours) and the writer returns warnings naming what was dropped. On load the faces are
+//! re-oriented coherently for the computations ([`Mesh::orient_coherently`]); the writers write
+//! the faces as read ([`Mesh::faces_as_read`]), so an output file has exactly the input's faces.
 //!
 //! Polygons `v0 v1 … v(k−1)` become the triangles `(v0, vi, vi+1)`. Degenerate and duplicate
 //! faces, unreferenced vertices and non-manifold elements are kept as they are (vertex order is
 //! never changed, so noisy/clean pairs stay aligned) and only counted in the [`LoadReport`].
 //!
-//! Writers keep vertex order and faces exactly. Coordinates are written as the shortest decimal
+//! Writers keep vertex order and the faces as read exactly. Coordinates are written as the shortest decimal
 //! that reads back to the same `f64` (text formats) or as `f64` (binary PLY), so a mesh read back
 //! is bit-identical; binary STL stores `f32` by definition and rounds. Every file is written
 //! atomically ([`write_atomically`]).
@@ -42,10 +51,10 @@ mod atomic;
 mod error;
 mod input;
 mod issues;
-mod obj;
-mod off;
-mod ply;
-mod stl;
+pub(crate) mod obj;
+pub(crate) mod off;
+pub(crate) mod ply;
+pub(crate) mod stl;
 
 pub use atomic::write_atomically;
 pub use error::{IoError, Location};
@@ -151,6 +160,10 @@ pub struct LoadReport {
     pub non_manifold_vertices: usize,
     /// STL corners merged into an earlier coincident vertex (0 for other formats).
     pub welded_vertices: usize,
+    /// Faces listed in the opposite order to their neighbours, re-oriented for the computations
+    /// ([`Mesh::orient_coherently`]); files written keep the input's orientation.
+    #[serde(default)]
+    pub faces_flipped: usize,
 }
 
 fn plural(n: usize, one: &str, many: &str) -> String {
@@ -184,6 +197,15 @@ impl LoadReport {
                     "triangle corner was",
                     "triangle corners were"
                 ),
+            ));
+        }
+        if self.faces_flipped > 0 {
+            w.push(format!(
+                "{} listed in the opposite order to {} neighbours {} re-oriented for the \
+                 computations; the output keeps the input's face order and orientation",
+                plural(self.faces_flipped, "face", "faces"),
+                if self.faces_flipped == 1 { "its" } else { "their" },
+                if self.faces_flipped == 1 { "was" } else { "were" },
             ));
         }
         if self.degenerate_faces > 0 {
@@ -272,6 +294,7 @@ pub(crate) struct Parsed {
     pub encoding: Encoding,
     pub polygons_triangulated: usize,
     pub welded_vertices: usize,
+    pub attributes: Option<crate::mesh::Attributes>,
 }
 
 /// Reads a mesh file; the format comes from the extension (case-insensitive).
@@ -358,9 +381,10 @@ fn finish(mut parsed: Parsed, format: Format, ctx: &Ctx) -> Result<LoadedMesh, I
     }
     parsed.positions.shrink_to_fit();
     parsed.faces.shrink_to_fit();
-    let issues = issues::count_issues(&parsed.positions, &parsed.faces);
+    let mut issues = issues::count_issues(&parsed.positions, &parsed.faces);
     let (vertices, faces) = (parsed.positions.len(), parsed.faces.len());
-    let mesh = Mesh::new(parsed.positions, parsed.faces).map_err(|e| match e {
+    let attributes = parsed.attributes.take();
+    let mut mesh = Mesh::new(parsed.positions, parsed.faces).map_err(|e| match e {
         crate::mesh::MeshError::TooManyVertices(n) => IoError::TooManyVertices {
             file: ctx.file.clone(),
             count: n as u64,
@@ -368,6 +392,16 @@ fn finish(mut parsed: Parsed, format: Format, ctx: &Ctx) -> Result<LoadedMesh, I
         // The parsers have checked indices and coordinates; report anything else plainly.
         other => ctx.syntax(Location::Byte(0), other.to_string()),
     })?;
+    mesh.set_attributes(attributes);
+    // Only an edge that two faces traverse in the same direction can call for a flip, and each
+    // such edge is counted as non-manifold: a mesh without one needs no orientation pass.
+    let mut faces_flipped = 0;
+    if issues.non_manifold_edges > 0 {
+        faces_flipped = mesh.orient_coherently();
+        if faces_flipped > 0 {
+            issues = issues::count_issues(mesh.positions(), mesh.faces());
+        }
+    }
     let report = LoadReport {
         format,
         encoding: parsed.encoding,
@@ -381,30 +415,58 @@ fn finish(mut parsed: Parsed, format: Format, ctx: &Ctx) -> Result<LoadedMesh, I
         non_manifold_edges: issues.non_manifold_edges,
         non_manifold_vertices: issues.non_manifold_vertices,
         welded_vertices: parsed.welded_vertices,
+        faces_flipped,
     };
     Ok(LoadedMesh { mesh, report })
 }
 
 /// Writes `mesh` to `path` with the default [`WriteOptions`] (binary PLY and STL); the format
-/// comes from the extension.
+/// comes from the extension. Returns the warnings of [`write_warnings`] (what was recomputed or
+/// dropped), for the caller to show.
 ///
 /// # Errors
 /// [`IoError::UnknownExtension`], or [`IoError::Io`] when the file cannot be written (the
 /// destination is then left as it was).
-pub fn write_mesh(path: &Path, mesh: &Mesh) -> Result<(), IoError> {
+pub fn write_mesh(path: &Path, mesh: &Mesh) -> Result<Vec<String>, IoError> {
     write_mesh_with(path, mesh, &WriteOptions::default())
 }
 
-/// Writes `mesh` to `path` atomically, in the format of its extension, with `options`.
+/// Writes `mesh` to `path` atomically, in the format of its extension, with `options`; returns
+/// the warnings of [`write_warnings`].
 ///
 /// # Errors
 /// As [`write_mesh`].
-pub fn write_mesh_with(path: &Path, mesh: &Mesh, options: &WriteOptions) -> Result<(), IoError> {
+pub fn write_mesh_with(
+    path: &Path,
+    mesh: &Mesh,
+    options: &WriteOptions,
+) -> Result<Vec<String>, IoError> {
     let format = Format::from_path(path)?;
-    write_atomically(path, |w| write_mesh_to(w, mesh, format, options))
+    let mut warnings = Vec::new();
+    write_atomically(path, |w| {
+        warnings = write_mesh_to(w, mesh, format, options)?;
+        Ok(())
+    })?;
+    Ok(warnings)
 }
 
-/// Writes `mesh` in `format` to any writer (no atomicity; see [`write_mesh_with`]).
+/// What writing `mesh` as `format` with `options` does to the attributes it carries: the
+/// sentences say which are recomputed (vertex normals) and which the format cannot hold and are
+/// dropped. Empty for a mesh without attributes.
+pub fn write_warnings(mesh: &Mesh, format: Format, options: &WriteOptions) -> Vec<String> {
+    let encoding = match format {
+        Format::Ply => options.ply,
+        Format::Stl => options.stl,
+        Format::Obj | Format::Off => Encoding::Ascii,
+    };
+    mesh.attributes().map_or_else(Vec::new, |a| {
+        a.conversion_warnings(mesh.num_vertices(), format, encoding)
+    })
+}
+
+/// Writes `mesh` in `format` to any writer (no atomicity; see [`write_mesh_with`]): the faces as
+/// read, and the attributes the mesh carries (see the module docs). Returns the warnings of
+/// [`write_warnings`].
 ///
 /// # Errors
 /// The writer's error.
@@ -413,13 +475,27 @@ pub fn write_mesh_to(
     mesh: &Mesh,
     format: Format,
     options: &WriteOptions,
-) -> std::io::Result<()> {
+) -> std::io::Result<Vec<String>> {
+    let warnings = write_warnings(mesh, format, options);
+    // Vertex colours from another format, for the formats that hold them.
+    let colours = mesh
+        .attributes()
+        .filter(|a| a.format() != format)
+        .and_then(|a| a.vertex_colours(mesh.num_vertices()));
+    let colours = colours.as_deref();
     match format {
-        Format::Obj => obj::write(w, mesh),
-        Format::Off => off::write(w, mesh),
-        Format::Ply => ply::write(w, mesh, options.ply),
-        Format::Stl => stl::write(w, mesh, options.stl),
+        Format::Obj => obj::write(w, mesh, colours)?,
+        Format::Off => off::write(w, mesh, colours)?,
+        Format::Ply => ply::write(w, mesh, options.ply, colours)?,
+        Format::Stl => stl::write(w, mesh, options.stl)?,
     }
+    Ok(warnings)
+}
+
+/// Area-weighted unit vertex normals of the coherent faces, computed on the mesh scaled to a unit
+/// box so that they exist for any finite coordinates.
+pub(crate) fn unit_vertex_normals(mesh: &Mesh) -> Vec<DVec3> {
+    mesh.pow2_normalised().0.vertex_normals()
 }
 
 /// Pushes the fan triangulation of `poly` onto `faces`; returns whether it was a polygon (> 3).
@@ -532,6 +608,7 @@ mod tests {
             non_manifold_edges: 0,
             non_manifold_vertices: 0,
             welded_vertices: 0,
+            faces_flipped: 0,
         };
         assert!(r.warnings().is_empty());
         r.polygons_triangulated = 1;

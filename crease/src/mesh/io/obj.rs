@@ -1,31 +1,227 @@
-//! Wavefront OBJ: `v x y z [w | r g b]` positions and `f` faces.
+//! Wavefront OBJ: `v x y z [w | r g b]` positions and `f` faces, and everything else kept.
 //!
 //! Positions are the `v` lines in file order. A face corner `i`, `i/t`, `i//n` or `i/t/n` uses
-//! only `i`, the position index: texture and normal indices are ignored, so texture seams do
-//! not split vertices. Indices are 1-based; a negative index `−k` means the `k`-th latest `v`
-//! line before the face (relative indexing); 0 is invalid. Polygons are fan-triangulated.
-//! Other statements (`vt`, `vn`, `g`, `o`, `s`, `usemtl`, `mtllib`, `l`, `p`, …) and `#`
-//! comments are skipped.
+//! only `i`, the position index, for the geometry: texture seams do not split vertices. Indices
+//! are 1-based; a negative index `−k` means the `k`-th latest `v` line before the face (relative
+//! indexing); 0 is invalid. Polygons are fan-triangulated. `#` comments are skipped.
+//!
+//! # What is kept ([`ObjAttributes`])
+//! Every line other than `v`, `vn` and plain triangles is kept verbatim, in file order: `vt`,
+//! `mtllib`, `usemtl`, `g`, `o`, `s`, `l`, `p`, comments …, and every `f` line that has
+//! texture or normal indices (`i/t/n`) or more than three corners. The values after `x y z` on a
+//! `v` line (`w`, or a vertex colour `r g b`) are kept per vertex. So the writer reproduces the
+//! file with new `v` coordinates: the same lines in the same order, texture coordinates and
+//! seams, materials, groups, polygons and colours. `vn` normals are **recomputed** from the new
+//! geometry: normal `n` becomes the normalised sum of the area vectors of the polygons whose
+//! corners use `n` (smooth, flat and split normals all follow the surface); a normal no face uses
+//! keeps its value. A file of nothing but `v` lines and plain triangles carries no attributes.
+//!
+//! The written file refers to the same material library (`mtllib`) as the input; the library and
+//! its textures are not copied.
 
 use super::error::{Ctx, IoError, Location};
 use super::input::{parse_f64, parse_i64, tokens, Input};
 use super::{push_coords, push_fan, push_uint, Encoding, Parsed};
+use crate::mesh::Attributes;
 use crate::Mesh;
 use glam::DVec3;
 use std::io::{Read, Write};
+
+/// One run of lines of an OBJ file, in file order.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum ObjItem {
+    /// Verbatim lines: `text[previous end..end]`, whose `f` lines made `triangles` triangles.
+    Text { end: usize, triangles: u32 },
+    /// `count` consecutive `v` lines.
+    Vertices(u32),
+    /// `count` consecutive `vn` lines.
+    Normals(u32),
+    /// `count` consecutive plain triangle `f` lines.
+    Faces(u32),
+}
+
+/// What an OBJ file carried beside positions and triangles (see the [module docs](self)).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjAttributes {
+    pub(crate) items: Vec<ObjItem>,
+    pub(crate) text: Vec<u8>,
+    /// End offsets into `tails` per vertex (empty when no `v` line had extra values).
+    pub(crate) tail_ends: Vec<u32>,
+    pub(crate) tails: Vec<u8>,
+    /// The `vn` values as read.
+    pub(crate) normals: Vec<DVec3>,
+    /// `(normal, first triangle, triangle count)` for every face corner with a normal index.
+    pub(crate) normal_uses: Vec<(u32, u32, u32)>,
+    pub(crate) texcoords: usize,
+    pub(crate) materials: usize,
+    pub(crate) groups: usize,
+    pub(crate) other_lines: usize,
+    pub(crate) polygons: usize,
+}
+
+impl ObjAttributes {
+    /// Number of texture coordinates (`vt` lines).
+    pub fn texture_coordinates(&self) -> usize {
+        self.texcoords
+    }
+
+    /// Number of normals (`vn` lines).
+    pub fn normals(&self) -> usize {
+        self.normals.len()
+    }
+
+    /// The values after `x y z` on `v` line `v` (`w`, or a colour `r g b`), empty if none.
+    pub fn vertex_tail(&self, v: usize) -> &[u8] {
+        if self.tail_ends.is_empty() {
+            return &[];
+        }
+        let lo = if v == 0 { 0 } else { self.tail_ends[v - 1] as usize };
+        &self.tails[lo..self.tail_ends[v] as usize]
+    }
+
+    /// The verbatim lines kept (everything but `v`, `vn` and plain triangle lines).
+    pub fn kept_text(&self) -> &[u8] {
+        &self.text
+    }
+
+    /// Vertex colours `r g b [a]` from the `v` lines, if every vertex has 3 or 4 extra values.
+    pub fn vertex_colours(&self, num_vertices: usize) -> Option<Vec<[f32; 4]>> {
+        if self.tail_ends.is_empty() {
+            return None;
+        }
+        (0..num_vertices)
+            .map(|v| {
+                let vals: Option<Vec<f32>> = tokens(self.vertex_tail(v))
+                    .map(|t| parse_f64(t).map(|x| x as f32))
+                    .collect();
+                let vals = vals?;
+                match vals.len() {
+                    3 => Some([vals[0], vals[1], vals[2], 1.0]),
+                    4 => Some([vals[0], vals[1], vals[2], vals[3]]),
+                    _ => None,
+                }
+            })
+            .collect()
+    }
+
+    /// What this data holds, as phrases for messages ("3225 texture coordinates (vt)" …).
+    pub fn describe(&self, num_vertices: usize) -> Vec<String> {
+        let mut d = Vec::new();
+        if self.texcoords > 0 {
+            d.push(format!(
+                "{} texture coordinates (vt) and the faces' texture indices",
+                self.texcoords
+            ));
+        }
+        if !self.normals.is_empty() {
+            d.push(format!("{} normals (vn)", self.normals.len()));
+        }
+        if !self.tail_ends.is_empty() {
+            if self.vertex_colours(num_vertices).is_some() {
+                d.push("vertex colours".to_string());
+            } else {
+                d.push("extra values on 'v' lines".to_string());
+            }
+        }
+        if self.materials > 0 {
+            d.push(format!("{} material lines (mtllib/usemtl)", self.materials));
+        }
+        if self.groups > 0 {
+            d.push(format!("{} group/object/smoothing lines (g/o/s)", self.groups));
+        }
+        if self.polygons > 0 {
+            d.push(format!("{} polygons (kept as polygons)", self.polygons));
+        }
+        if self.other_lines > 0 {
+            d.push(format!("{} other lines (comments, l, p …)", self.other_lines));
+        }
+        d
+    }
+}
+
+/// Builds the attributes while the file is read.
+struct Keeper {
+    a: ObjAttributes,
+    has_tails: bool,
+}
+
+impl Keeper {
+    fn verbatim(&mut self, line: &[u8], triangles: u32) {
+        self.a.text.extend_from_slice(line);
+        self.a.text.push(b'\n');
+        let end = self.a.text.len();
+        match self.a.items.last_mut() {
+            Some(ObjItem::Text { end: e, triangles: t }) => {
+                *e = end;
+                *t += triangles;
+            }
+            _ => self.a.items.push(ObjItem::Text { end, triangles }),
+        }
+    }
+
+    fn run(&mut self, make: fn(u32) -> ObjItem) {
+        match (self.a.items.last_mut(), make(0)) {
+            (Some(ObjItem::Vertices(c)), ObjItem::Vertices(_))
+            | (Some(ObjItem::Normals(c)), ObjItem::Normals(_))
+            | (Some(ObjItem::Faces(c)), ObjItem::Faces(_)) => *c += 1,
+            _ => self.a.items.push(make(1)),
+        }
+    }
+
+    fn tail(&mut self, v: usize, tail: &[u8]) {
+        if !self.has_tails {
+            if tail.is_empty() {
+                return;
+            }
+            self.has_tails = true;
+            self.a.tail_ends = vec![0; v];
+        }
+        self.a.tails.extend_from_slice(tail);
+        self.a.tail_ends.push(self.a.tails.len() as u32);
+    }
+
+    fn finish(self) -> Option<ObjAttributes> {
+        let a = self.a;
+        let plain = a.items.iter().all(|i| matches!(i, ObjItem::Vertices(_) | ObjItem::Faces(_)))
+            && a.tail_ends.is_empty();
+        (!plain).then_some(a)
+    }
+}
 
 pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, IoError> {
     let mut positions: Vec<DVec3> = Vec::new();
     let mut faces: Vec<[u32; 3]> = Vec::new();
     let mut poly: Vec<u32> = Vec::new();
     let mut polygons = 0;
+    let mut keep = Keeper {
+        a: ObjAttributes {
+            items: Vec::new(),
+            text: Vec::new(),
+            tail_ends: Vec::new(),
+            tails: Vec::new(),
+            normals: Vec::new(),
+            normal_uses: Vec::new(),
+            texcoords: 0,
+            materials: 0,
+            groups: 0,
+            other_lines: 0,
+            polygons: 0,
+        },
+        has_tails: false,
+    };
+    let mut corner_normals: Vec<i64> = Vec::new();
     // Largest positive index beyond the vertices read so far, with its line: OBJ allows no
     // forward references, but we accept them if the vertex exists by the end of the file.
     let mut forward: Option<(u64, i64)> = None;
     while let Some((ln, line)) = input.next_line().map_err(|e| ctx.io("cannot read", e))? {
         let at = Location::Line(ln);
         let mut t = tokens(line);
-        let Some(key) = t.next() else { continue };
+        let Some(key) = t.next() else {
+            if !line.is_empty() {
+                keep.verbatim(line, 0);
+            }
+            continue;
+        };
         match key {
             b"v" => {
                 let mut p = [0.0; 3];
@@ -38,13 +234,41 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
                         return Err(ctx.non_finite(at, positions.len(), *c));
                     }
                 }
+                keep.tail(positions.len(), t.rest());
                 positions.push(DVec3::from_array(p));
+                keep.run(ObjItem::Vertices);
+            }
+            b"vn" => {
+                let mut p = [0.0; 3];
+                for c in &mut p {
+                    let tok = t.next().ok_or_else(|| {
+                        ctx.syntax(at, "a 'vn' line needs 3 coordinates".to_string())
+                    })?;
+                    *c = parse_f64(tok).ok_or_else(|| ctx.number(at, tok, "a normal"))?;
+                }
+                keep.a.normals.push(DVec3::from_array(p));
+                keep.run(ObjItem::Normals);
             }
             b"f" => {
                 poly.clear();
+                corner_normals.clear();
+                let mut slashed = false;
                 let n = positions.len() as i64;
                 for tok in t {
-                    let idx_tok = &tok[..memchr::memchr(b'/', tok).unwrap_or(tok.len())];
+                    let slash = memchr::memchr(b'/', tok);
+                    let idx_tok = &tok[..slash.unwrap_or(tok.len())];
+                    if let Some(s) = slash {
+                        slashed = true;
+                        let rest = &tok[s + 1..];
+                        if let Some(s2) = memchr::memchr(b'/', rest) {
+                            let ntok = &rest[s2 + 1..];
+                            if !ntok.is_empty() {
+                                let ni = parse_i64(ntok)
+                                    .ok_or_else(|| ctx.number(at, tok, "a normal index"))?;
+                                corner_normals.push(ni);
+                            }
+                        }
+                    }
                     let idx =
                         parse_i64(idx_tok).ok_or_else(|| ctx.number(at, tok, "a vertex index"))?;
                     let zero_based = if idx > 0 {
@@ -73,9 +297,34 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
                 if poly.len() < 3 {
                     return Err(ctx.too_small(at, poly.len()));
                 }
-                polygons += usize::from(push_fan(&mut faces, &poly));
+                let first = faces.len() as u32;
+                let is_polygon = push_fan(&mut faces, &poly);
+                polygons += usize::from(is_polygon);
+                let tris = faces.len() as u32 - first;
+                let nn = keep.a.normals.len() as i64;
+                for &ni in &corner_normals {
+                    // Out-of-range normal indices are kept verbatim and simply not recomputed.
+                    let k = if ni > 0 { ni - 1 } else { nn + ni };
+                    if (0..nn).contains(&k) {
+                        keep.a.normal_uses.push((k as u32, first, tris));
+                    }
+                }
+                if slashed || is_polygon {
+                    keep.a.polygons += usize::from(is_polygon);
+                    keep.verbatim(line, tris);
+                } else {
+                    keep.run(ObjItem::Faces);
+                }
             }
-            _ => {}
+            other => {
+                match other {
+                    b"vt" => keep.a.texcoords += 1,
+                    b"mtllib" | b"usemtl" => keep.a.materials += 1,
+                    b"g" | b"o" | b"s" => keep.a.groups += 1,
+                    _ => keep.a.other_lines += 1,
+                }
+                keep.verbatim(line, 0);
+            }
         }
     }
     if let Some((ln, idx)) = forward {
@@ -93,30 +342,157 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
         encoding: Encoding::Ascii,
         polygons_triangulated: polygons,
         welded_vertices: 0,
+        attributes: keep.finish().map(Attributes::Obj),
     })
 }
 
-pub(super) fn write(w: &mut dyn Write, mesh: &Mesh) -> std::io::Result<()> {
-    let mut buf = ryu::Buffer::new();
-    let mut line: Vec<u8> = Vec::with_capacity(96);
-    for p in mesh.positions() {
-        line.clear();
-        line.extend_from_slice(b"v ");
-        push_coords(&mut line, &mut buf, *p);
-        line.push(b'\n');
-        w.write_all(&line)?;
-    }
-    for f in mesh.faces() {
-        line.clear();
-        line.push(b'f');
-        for &v in f {
-            line.push(b' ');
-            push_uint(&mut line, u64::from(v) + 1);
+/// Writes `mesh` as OBJ: with its OBJ attributes, the input's lines with new coordinates and
+/// recomputed normals; otherwise `v` lines and triangles. `colours`, when given (vertex colours
+/// from another format), are written as `v x y z r g b`.
+pub(super) fn write(
+    w: &mut dyn Write,
+    mesh: &Mesh,
+    colours: Option<&[[f32; 4]]>,
+) -> std::io::Result<()> {
+    let faces = mesh.faces_as_read();
+    let mut out = Writer {
+        w,
+        line: Vec::with_capacity(1 << 16),
+        buf: ryu::Buffer::new(),
+    };
+    let obj = match mesh.attributes() {
+        Some(Attributes::Obj(a)) => Some(a),
+        _ => None,
+    };
+    let Some(a) = obj else {
+        out.vertices(mesh, 0, mesh.num_vertices(), None, colours)?;
+        out.faces(&faces, 0, faces.len())?;
+        return out.flush_all();
+    };
+    let normals = recomputed_normals(mesh, a);
+    let (mut v, mut f, mut n, mut t) = (0usize, 0usize, 0usize, 0usize);
+    for item in &a.items {
+        match *item {
+            ObjItem::Text { end, triangles } => {
+                out.line.extend_from_slice(&a.text[t..end]);
+                out.flush_if_full()?;
+                t = end;
+                f += triangles as usize;
+            }
+            ObjItem::Vertices(c) => {
+                let hi = (v + c as usize).min(mesh.num_vertices());
+                out.vertices(mesh, v, hi, Some(a), None)?;
+                v = hi;
+            }
+            ObjItem::Normals(c) => {
+                for nv in &normals[n..n + c as usize] {
+                    out.line.extend_from_slice(b"vn ");
+                    push_coords(&mut out.line, &mut out.buf, *nv);
+                    out.line.push(b'\n');
+                    out.flush_if_full()?;
+                }
+                n += c as usize;
+            }
+            ObjItem::Faces(c) => {
+                let hi = (f + c as usize).min(faces.len());
+                out.faces(&faces, f, hi)?;
+                f = hi;
+            }
         }
-        line.push(b'\n');
-        w.write_all(&line)?;
     }
-    Ok(())
+    // Nothing is left over for data read from a file; guard against a mismatch all the same.
+    out.vertices(mesh, v, mesh.num_vertices(), Some(a), None)?;
+    if f < faces.len() {
+        out.faces(&faces, f, faces.len())?;
+    }
+    out.flush_all()
+}
+
+/// Every `vn` recomputed: the normalised sum of the area vectors of the polygons using it.
+fn recomputed_normals(mesh: &Mesh, a: &ObjAttributes) -> Vec<DVec3> {
+    let mut sum = vec![DVec3::ZERO; a.normals.len()];
+    let nf = mesh.num_faces() as u32;
+    for &(k, first, count) in &a.normal_uses {
+        for f in first..(first + count).min(nf) {
+            sum[k as usize] += mesh.face_area_vector(f as usize);
+        }
+    }
+    // Normalise without overflow: scale the sum to a unit box first.
+    sum.iter()
+        .zip(&a.normals)
+        .map(|(s, old)| {
+            let m = s.abs().max_element();
+            if m > 0.0 && m.is_finite() {
+                (*s / m).normalize()
+            } else {
+                *old
+            }
+        })
+        .collect()
+}
+
+struct Writer<'a> {
+    w: &'a mut dyn Write,
+    line: Vec<u8>,
+    buf: ryu::Buffer,
+}
+
+impl Writer<'_> {
+    fn flush_if_full(&mut self) -> std::io::Result<()> {
+        if self.line.len() >= 1 << 16 {
+            self.w.write_all(&self.line)?;
+            self.line.clear();
+        }
+        Ok(())
+    }
+
+    fn flush_all(&mut self) -> std::io::Result<()> {
+        self.w.write_all(&self.line)?;
+        self.line.clear();
+        Ok(())
+    }
+
+    fn vertices(
+        &mut self,
+        mesh: &Mesh,
+        lo: usize,
+        hi: usize,
+        a: Option<&ObjAttributes>,
+        colours: Option<&[[f32; 4]]>,
+    ) -> std::io::Result<()> {
+        for (v, p) in mesh.positions().iter().enumerate().take(hi).skip(lo) {
+            self.line.extend_from_slice(b"v ");
+            push_coords(&mut self.line, &mut self.buf, *p);
+            if let Some(a) = a {
+                let tail = a.vertex_tail(v);
+                if !tail.is_empty() {
+                    self.line.push(b' ');
+                    self.line.extend_from_slice(tail);
+                }
+            } else if let Some(c) = colours.and_then(|c| c.get(v)) {
+                for x in &c[..3] {
+                    self.line.push(b' ');
+                    self.line.extend_from_slice(self.buf.format(*x).as_bytes());
+                }
+            }
+            self.line.push(b'\n');
+            self.flush_if_full()?;
+        }
+        Ok(())
+    }
+
+    fn faces(&mut self, faces: &[[u32; 3]], lo: usize, hi: usize) -> std::io::Result<()> {
+        for f in &faces[lo..hi] {
+            self.line.push(b'f');
+            for &v in f {
+                self.line.push(b' ');
+                push_uint(&mut self.line, u64::from(v) + 1);
+            }
+            self.line.push(b'\n');
+            self.flush_if_full()?;
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]

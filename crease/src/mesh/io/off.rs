@@ -9,13 +9,128 @@
 //! `#` starts a comment to the end of the line; blank lines are skipped. The 4D (`4OFF`),
 //! n-dimensional (`nOFF`) and binary variants are not supported and say so. Data after the
 //! announced faces is an error (the counts disagree with the file).
+//!
+//! # What is kept ([`OffAttributes`])
+//! The header keyword (`COFF`, `NOFF` …), the values after `x y z` on every vertex line (colours,
+//! normals, texture coordinates) and after the indices on every face line (colours), verbatim, and
+//! the polygons: the writer writes the same keyword, the same polygons (not their triangles) and
+//! the same extra values with the new coordinates. Vertex normals of an `N…OFF` file (the three
+//! values after `x y z`) are recomputed from the new geometry. A file with the plain `OFF` keyword,
+//! no extra values and only triangles carries no attributes.
 
 use super::error::{Ctx, IoError, Location};
 use super::input::{parse_f64, parse_u64, tokens, Input};
 use super::{bounded_capacity, push_coords, push_fan, push_uint, Encoding, Parsed};
+use crate::mesh::Attributes;
 use crate::Mesh;
 use glam::DVec3;
 use std::io::{Read, Write};
+
+/// What an OFF file carried beside positions and triangles (see the [module docs](self)).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OffAttributes {
+    pub(crate) keyword: Vec<u8>,
+    /// Per-vertex end offsets into `vertex_tails` (empty when no vertex line had extra values).
+    pub(crate) vertex_tail_ends: Vec<u32>,
+    pub(crate) vertex_tails: Vec<u8>,
+    /// Per-polygon end offsets into `face_tails` (empty when no face line had extra values).
+    pub(crate) face_tail_ends: Vec<u32>,
+    pub(crate) face_tails: Vec<u8>,
+    /// Vertex count of every polygon (empty when all are triangles).
+    pub(crate) polygon_sizes: Vec<u32>,
+}
+
+fn tail<'a>(ends: &[u32], text: &'a [u8], i: usize) -> &'a [u8] {
+    if ends.is_empty() {
+        return &[];
+    }
+    let lo = if i == 0 { 0 } else { ends[i - 1] as usize };
+    &text[lo..ends[i] as usize]
+}
+
+fn push_tail(ends: &mut Vec<u32>, text: &mut Vec<u8>, i: usize, t: &[u8]) {
+    if ends.is_empty() {
+        if t.is_empty() {
+            return;
+        }
+        *ends = vec![0; i];
+    }
+    text.extend_from_slice(t);
+    ends.push(text.len() as u32);
+}
+
+impl OffAttributes {
+    /// The header keyword (`OFF`, `COFF`, `NOFF` …).
+    pub fn keyword(&self) -> &[u8] {
+        &self.keyword
+    }
+
+    /// The values after `x y z` on vertex line `v`, verbatim (empty if none).
+    pub fn vertex_tail(&self, v: usize) -> &[u8] {
+        tail(&self.vertex_tail_ends, &self.vertex_tails, v)
+    }
+
+    /// The values after the indices on face line `f` (a polygon), verbatim (empty if none).
+    pub fn face_tail(&self, f: usize) -> &[u8] {
+        tail(&self.face_tail_ends, &self.face_tails, f)
+    }
+
+    /// Whether the vertex lines start with a normal (`N` in the keyword).
+    fn has_normals(&self) -> bool {
+        let k = &self.keyword[..self.keyword.len().saturating_sub(3)];
+        k.contains(&b'N')
+    }
+
+    /// Vertex colours, if the keyword has `C` and every vertex line has 3 or 4 colour values
+    /// (after the normal for `CN…`); integers are read as 0–255.
+    pub fn vertex_colours(&self, num_vertices: usize) -> Option<Vec<[f32; 4]>> {
+        let k = &self.keyword[..self.keyword.len().saturating_sub(3)];
+        if !k.contains(&b'C') || self.vertex_tail_ends.is_empty() {
+            return None;
+        }
+        let skip = if self.has_normals() { 3 } else { 0 };
+        (0..num_vertices)
+            .map(|v| colour(tokens(self.vertex_tail(v)).skip(skip)))
+            .collect()
+    }
+
+    /// What this data holds, as phrases for messages.
+    pub fn describe(&self, num_vertices: usize) -> Vec<String> {
+        let mut d = Vec::new();
+        if !self.vertex_tail_ends.is_empty() {
+            if self.vertex_colours(num_vertices).is_some() {
+                d.push("vertex colours".to_string());
+            } else {
+                d.push("extra values on vertex lines".to_string());
+            }
+        }
+        if !self.face_tail_ends.is_empty() {
+            d.push("face colours".to_string());
+        }
+        if !self.polygon_sizes.is_empty() {
+            d.push(format!(
+                "{} polygons (kept as polygons)",
+                self.polygon_sizes.iter().filter(|&&k| k > 3).count()
+            ));
+        }
+        d
+    }
+}
+
+/// A colour from 3 or 4 values: all integers → 0–255, else floats 0–1.
+pub(crate) fn colour<'a>(vals: impl Iterator<Item = &'a [u8]>) -> Option<[f32; 4]> {
+    let toks: Vec<&[u8]> = vals.collect();
+    if toks.len() != 3 && toks.len() != 4 {
+        return None;
+    }
+    let ints = toks.iter().all(|t| t.iter().all(u8::is_ascii_digit));
+    let mut c = [1.0f32; 4];
+    for (slot, t) in c.iter_mut().zip(&toks) {
+        let x = parse_f64(t)? as f32;
+        *slot = if ints { x / 255.0 } else { x };
+    }
+    Some(c)
+}
 
 /// The next line with content (comment removed), or `None` at the end.
 fn next_content<'a, R: Read>(
@@ -56,6 +171,7 @@ pub(super) fn read<R: Read>(
     let Some(pos) = memchr::memmem::find(first, b"OFF") else {
         return Err(ctx.syntax(at, "the file does not start with an OFF header"));
     };
+    let keyword = first[..pos + 3].to_vec();
     let prefix = &first[..pos];
     if prefix.contains(&b'4') || prefix.contains(&b'n') {
         return Err(ctx.syntax(at, "4D and n-dimensional OFF files are not supported"));
@@ -83,6 +199,14 @@ pub(super) fn read<R: Read>(
     let nv = count(ctx, counts_at, h.next(), "vertex count")?;
     let nf = count(ctx, counts_at, h.next(), "face count")?;
 
+    let mut attrs = OffAttributes {
+        keyword,
+        vertex_tail_ends: Vec::new(),
+        vertex_tails: Vec::new(),
+        face_tail_ends: Vec::new(),
+        face_tails: Vec::new(),
+        polygon_sizes: Vec::new(),
+    };
     let mut positions = Vec::with_capacity(bounded_capacity(nv, size, 6));
     let mut faces = Vec::with_capacity(bounded_capacity(nf, size, 8));
     let promise = format!("the header announces {nv} vertices and {nf} faces");
@@ -103,6 +227,12 @@ pub(super) fn read<R: Read>(
                 return Err(ctx.non_finite(at, positions.len(), *c));
             }
         }
+        push_tail(
+            &mut attrs.vertex_tail_ends,
+            &mut attrs.vertex_tails,
+            positions.len(),
+            t.rest(),
+        );
         positions.push(DVec3::from_array(p));
     }
     let mut poly: Vec<u32> = Vec::new();
@@ -134,6 +264,18 @@ pub(super) fn read<R: Read>(
             }
             poly.push(idx as u32);
         }
+        push_tail(
+            &mut attrs.face_tail_ends,
+            &mut attrs.face_tails,
+            i as usize,
+            t.rest(),
+        );
+        if k > 3 && attrs.polygon_sizes.is_empty() {
+            attrs.polygon_sizes = vec![3; i as usize];
+        }
+        if !attrs.polygon_sizes.is_empty() {
+            attrs.polygon_sizes.push(k as u32);
+        }
         polygons += usize::from(push_fan(&mut faces, &poly));
     }
     if let Some((ln, _)) = next_content(input, ctx)? {
@@ -148,28 +290,109 @@ pub(super) fn read<R: Read>(
         encoding: Encoding::Ascii,
         polygons_triangulated: polygons,
         welded_vertices: 0,
+        attributes: {
+            let plain = attrs.keyword == b"OFF"
+                && attrs.vertex_tail_ends.is_empty()
+                && attrs.face_tail_ends.is_empty()
+                && attrs.polygon_sizes.is_empty();
+            (!plain).then_some(Attributes::Off(attrs))
+        },
     })
 }
 
-pub(super) fn write(w: &mut dyn Write, mesh: &Mesh) -> std::io::Result<()> {
+/// Writes `mesh` as OFF: with its OFF attributes, the input's keyword, polygons and extra values
+/// (normals recomputed); otherwise triangles, with `colours` (from another format) as `COFF`.
+pub(super) fn write(
+    w: &mut dyn Write,
+    mesh: &Mesh,
+    colours: Option<&[[f32; 4]]>,
+) -> std::io::Result<()> {
     let mut buf = ryu::Buffer::new();
-    let mut line: Vec<u8> = Vec::with_capacity(96);
-    writeln!(w, "OFF\n{} {} 0", mesh.num_vertices(), mesh.num_faces())?;
-    for p in mesh.positions() {
-        line.clear();
+    let mut line: Vec<u8> = Vec::with_capacity(1 << 16);
+    let faces = mesh.faces_as_read();
+    let a = match mesh.attributes() {
+        Some(Attributes::Off(a)) => Some(a),
+        _ => None,
+    };
+    let normals = a
+        .filter(|a| a.has_normals())
+        .map(|_| super::unit_vertex_normals(mesh));
+    let keyword: &[u8] = match (a, colours) {
+        (Some(a), _) => &a.keyword,
+        (None, Some(_)) => b"COFF",
+        (None, None) => b"OFF",
+    };
+    let polygons = a.map_or(0, |a| a.polygon_sizes.len());
+    let nfaces = if polygons > 0 { polygons } else { faces.len() };
+    line.extend_from_slice(keyword);
+    line.push(b'\n');
+    push_uint(&mut line, mesh.num_vertices() as u64);
+    line.push(b' ');
+    push_uint(&mut line, nfaces as u64);
+    line.extend_from_slice(b" 0\n");
+    for (v, p) in mesh.positions().iter().enumerate() {
         push_coords(&mut line, &mut buf, *p);
+        if let Some(a) = a {
+            let tail = a.vertex_tail(v);
+            if let Some(n) = &normals {
+                // `x y z nx ny nz [rest]`: the normal replaced, the rest kept.
+                line.push(b' ');
+                push_coords(&mut line, &mut buf, n[v]);
+                let mut t = tokens(tail);
+                t.next();
+                t.next();
+                t.next();
+                let rest = t.rest();
+                if !rest.is_empty() {
+                    line.push(b' ');
+                    line.extend_from_slice(rest);
+                }
+            } else if !tail.is_empty() {
+                line.push(b' ');
+                line.extend_from_slice(tail);
+            }
+        } else if let Some(c) = colours.and_then(|c| c.get(v)) {
+            for x in c {
+                line.push(b' ');
+                push_uint(&mut line, (x.clamp(0.0, 1.0) * 255.0).round() as u64);
+            }
+        }
         line.push(b'\n');
-        w.write_all(&line)?;
+        flush_if_full(w, &mut line)?;
     }
-    for f in mesh.faces() {
-        line.clear();
-        line.push(b'3');
-        for &v in f {
+    let sizes: &[u32] = a.map_or(&[], |a| &a.polygon_sizes);
+    let mut f = 0usize;
+    for i in 0..nfaces {
+        let k = sizes.get(i).copied().unwrap_or(3) as usize;
+        let first = faces[f.min(faces.len().saturating_sub(1))];
+        push_uint(&mut line, k as u64);
+        // Fan triangles (v0, vi, vi+1) give back the polygon v0 v1 … v(k−1).
+        for &v in &[first[0], first[1]] {
             line.push(b' ');
             push_uint(&mut line, u64::from(v));
         }
+        for t in &faces[f..(f + k - 2).min(faces.len())] {
+            line.push(b' ');
+            push_uint(&mut line, u64::from(t[2]));
+        }
+        f += k - 2;
+        if let Some(a) = a {
+            let tail = a.face_tail(i);
+            if !tail.is_empty() {
+                line.push(b' ');
+                line.extend_from_slice(tail);
+            }
+        }
         line.push(b'\n');
-        w.write_all(&line)?;
+        flush_if_full(w, &mut line)?;
+    }
+    w.write_all(&line)
+}
+
+fn flush_if_full(w: &mut dyn Write, line: &mut Vec<u8>) -> std::io::Result<()> {
+    if line.len() >= 1 << 16 {
+        w.write_all(line)?;
+        line.clear();
     }
     Ok(())
 }

@@ -14,15 +14,224 @@
 //! not required); error positions are lines. Binary error positions are byte offsets from the
 //! start of the file, header included.
 //!
-//! The writer emits `double x y z` and `list uchar uint vertex_indices`, binary little-endian by
+//! # What is kept ([`PlyAttributes`])
+//! Every element and property, with its name, type and order, and every value, as read
+//! (values are stored as `f64`, which holds every PLY scalar type exactly), plus the `comment` and
+//! `obj_info` lines. The writer reproduces that header (in the encoding asked for) and those
+//! values, with `x y z` from the mesh (in their original type, so `float` coordinates stay
+//! `float`), the face lists from the mesh's faces as read (polygons stay polygons), and vertex
+//! normals `nx ny nz`, where present, **recomputed** from the new geometry. A file whose only
+//! elements are `vertex` with `x y z` and `face` with triangles carries no attributes; it is
+//! written with `double x y z` and `list uchar uint vertex_indices`, binary little-endian by
 //! default: positions read back bit-identical.
 
 use super::error::{quote, Ctx, IoError, Location};
 use super::input::{parse_f64, parse_i64, tokens, Input};
-use super::{bounded_capacity, push_coords, push_fan, push_uint, Encoding, Parsed};
+use super::{bounded_capacity, push_fan, push_uint, Encoding, Parsed};
+use crate::mesh::Attributes;
 use crate::Mesh;
 use glam::DVec3;
 use std::io::{Read, Write};
+
+/// One element of a PLY file as read: its declaration and the values of its non-derived
+/// properties (see [`PlyAttributes`]).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct KeptElement {
+    name: Vec<u8>,
+    count: u64,
+    props: Vec<Property>,
+    /// Per property: taken from the mesh when written (x, y, z, nx, ny, nz, face indices).
+    derived: Vec<Derived>,
+    /// Non-derived values, record by record; a list gives its length and then its items.
+    values: Vec<f64>,
+    /// Vertex count of every polygon of the face element (empty when all are triangles).
+    polygon_sizes: Vec<u32>,
+}
+
+/// Where a property's value comes from when the element is written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Derived {
+    Kept,
+    Position(usize),
+    Normal(usize),
+    FaceIndices,
+}
+
+/// What a PLY file carried beside positions and triangles (see the [module docs](self)).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlyAttributes {
+    comments: Vec<Vec<u8>>,
+    elements: Vec<KeptElement>,
+}
+
+/// A property's declaration, for [`PlyAttributes::properties`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PlyProperty {
+    /// The element's name.
+    pub element: String,
+    /// The property's name.
+    pub name: String,
+    /// Its type as declared, e.g. `uchar` or `list uchar int`.
+    pub kind: String,
+}
+
+fn type_name(s: Scalar) -> &'static str {
+    match s {
+        Scalar::I8 => "char",
+        Scalar::U8 => "uchar",
+        Scalar::I16 => "short",
+        Scalar::U16 => "ushort",
+        Scalar::I32 => "int",
+        Scalar::U32 => "uint",
+        Scalar::F32 => "float",
+        Scalar::F64 => "double",
+    }
+}
+
+impl PlyAttributes {
+    /// Every property of every element, in header order.
+    pub fn properties(&self) -> Vec<PlyProperty> {
+        let mut out = Vec::new();
+        for el in &self.elements {
+            for p in &el.props {
+                out.push(PlyProperty {
+                    element: String::from_utf8_lossy(&el.name).into_owned(),
+                    name: String::from_utf8_lossy(&p.name).into_owned(),
+                    kind: match p.kind {
+                        Kind::Scalar(s) => type_name(s).to_string(),
+                        Kind::List(c, i) => format!("list {} {}", type_name(c), type_name(i)),
+                    },
+                });
+            }
+        }
+        out
+    }
+
+    /// The `comment` and `obj_info` lines of the header.
+    pub fn comments(&self) -> Vec<String> {
+        self.comments
+            .iter()
+            .map(|c| String::from_utf8_lossy(c).into_owned())
+            .collect()
+    }
+
+    /// The values of every non-derived property of `element`, record by record (a list gives
+    /// its length, then its items); derived ones (`x y z`, `nx ny nz`, face indices) come from
+    /// the mesh. `None` if there is no such element.
+    pub fn kept_values(&self, element: &str) -> Option<&[f64]> {
+        self.elements
+            .iter()
+            .find(|e| e.name == element.as_bytes())
+            .map(|e| e.values.as_slice())
+    }
+
+    /// The values of the scalar property `name` of `element`, one per record (`None` if there
+    /// is no such kept scalar property).
+    pub fn scalar(&self, element: &str, name: &str) -> Option<Vec<f64>> {
+        let el = self.elements.iter().find(|e| e.name == element.as_bytes())?;
+        let want = el.props.iter().position(|p| p.name == name.as_bytes())?;
+        if !matches!(el.props[want].kind, Kind::Scalar(_)) || el.derived[want] != Derived::Kept {
+            return None;
+        }
+        let mut out = Vec::with_capacity(el.count as usize);
+        let mut at = 0;
+        for _ in 0..el.count {
+            for (i, p) in el.props.iter().enumerate() {
+                if el.derived[i] != Derived::Kept {
+                    continue;
+                }
+                match p.kind {
+                    Kind::Scalar(_) => {
+                        if i == want {
+                            out.push(*el.values.get(at)?);
+                        }
+                        at += 1;
+                    }
+                    Kind::List(..) => at += 1 + *el.values.get(at)? as usize,
+                }
+            }
+        }
+        Some(out)
+    }
+
+    fn has_normals(&self) -> bool {
+        self.elements
+            .iter()
+            .any(|e| e.derived.iter().any(|d| matches!(d, Derived::Normal(_))))
+    }
+
+    /// Vertex colours from `red green blue [alpha]` (or `r g b [a]`) vertex properties:
+    /// integer types are scaled by their maximum, floats taken as 0–1.
+    pub fn vertex_colours(&self) -> Option<Vec<[f32; 4]>> {
+        let el = self.elements.iter().find(|e| e.name == b"vertex")?;
+        let find = |names: [&str; 2]| {
+            names.iter().find_map(|n| {
+                let i = el.props.iter().position(|p| p.name == n.as_bytes())?;
+                let Kind::Scalar(s) = el.props[i].kind else {
+                    return None;
+                };
+                let max = match s {
+                    Scalar::U8 => 255.0,
+                    Scalar::U16 => 65535.0,
+                    Scalar::I8 => 127.0,
+                    Scalar::I16 => 32767.0,
+                    Scalar::I32 => f64::from(i32::MAX),
+                    Scalar::U32 => f64::from(u32::MAX),
+                    Scalar::F32 | Scalar::F64 => 1.0,
+                };
+                Some((self.scalar("vertex", n)?, max))
+            })
+        };
+        let r = find(["red", "r"])?;
+        let g = find(["green", "g"])?;
+        let b = find(["blue", "b"])?;
+        let a = find(["alpha", "a"]);
+        Some(
+            (0..r.0.len())
+                .map(|i| {
+                    [
+                        (r.0[i] / r.1) as f32,
+                        (g.0[i] / g.1) as f32,
+                        (b.0[i] / b.1) as f32,
+                        a.as_ref().map_or(1.0, |a| (a.0[i] / a.1) as f32),
+                    ]
+                })
+                .collect(),
+        )
+    }
+
+    /// What this data holds, as phrases for messages.
+    pub fn describe(&self) -> Vec<String> {
+        let mut d = Vec::new();
+        for el in &self.elements {
+            let name = String::from_utf8_lossy(&el.name);
+            let kept: Vec<String> = el
+                .props
+                .iter()
+                .zip(&el.derived)
+                .filter(|(_, d)| !matches!(d, Derived::Position(_) | Derived::FaceIndices))
+                .map(|(p, _)| String::from_utf8_lossy(&p.name).into_owned())
+                .collect();
+            match el.name.as_slice() {
+                b"vertex" | b"face" if !kept.is_empty() => {
+                    d.push(format!("{name} properties {}", kept.join(" ")));
+                }
+                b"vertex" | b"face" => {}
+                _ => d.push(format!("the '{name}' element ({} records)", el.count)),
+            }
+            if !el.polygon_sizes.is_empty() {
+                d.push(format!(
+                    "{} polygons (kept as polygons)",
+                    el.polygon_sizes.iter().filter(|&&k| k > 3).count()
+                ));
+            }
+        }
+        if !self.comments.is_empty() {
+            d.push(format!("{} header comments", self.comments.len()));
+        }
+        d
+    }
+}
 
 /// A PLY scalar type.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -120,13 +329,13 @@ fn decode_int(t: Scalar, b: &[u8], big: bool) -> i64 {
     }
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 enum Kind {
     Scalar(Scalar),
     List(Scalar, Scalar),
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 struct Property {
     name: Vec<u8>,
     kind: Kind,
@@ -151,6 +360,7 @@ enum Role {
 struct Header {
     encoding: Encoding,
     elements: Vec<Element>,
+    comments: Vec<Vec<u8>>,
 }
 
 fn read_header<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Header, IoError> {
@@ -170,6 +380,7 @@ fn read_header<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Header, IoErr
     }
     let mut encoding = None;
     let mut elements: Vec<Element> = Vec::new();
+    let mut comments: Vec<Vec<u8>> = Vec::new();
     loop {
         let last = input.line();
         let Some((ln, line)) = input.next_line().map_err(io)? else {
@@ -179,7 +390,7 @@ fn read_header<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Header, IoErr
         let t: Vec<&[u8]> = tokens(line).collect();
         match t.first().copied() {
             None => {}
-            Some(b"comment") | Some(b"obj_info") => {}
+            Some(b"comment") | Some(b"obj_info") => comments.push(line.to_vec()),
             Some(b"end_header") => break,
             Some(b"format") => {
                 encoding = Some(match t.get(1).copied() {
@@ -255,7 +466,11 @@ fn read_header<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Header, IoErr
             "the header has no 'format' line",
         )
     })?;
-    Ok(Header { encoding, elements })
+    Ok(Header {
+        encoding,
+        elements,
+        comments,
+    })
 }
 
 fn role(el: &Element, ctx: &Ctx, at: Location) -> Result<Role, IoError> {
@@ -315,6 +530,10 @@ struct Sink {
     polygons: usize,
     /// Vertex count declared in the header (face indices are checked against it).
     nv: u64,
+    /// Kept values of the element being read.
+    values: Vec<f64>,
+    /// Polygon sizes of the face element (filled once a polygon is met).
+    sizes: Vec<u32>,
 }
 
 impl Sink {
@@ -340,7 +559,14 @@ impl Sink {
         Ok(())
     }
 
-    fn end_face(&mut self) {
+    fn end_face(&mut self, index: u64) {
+        let k = self.poly.len();
+        if k > 3 && self.sizes.is_empty() {
+            self.sizes = vec![3; index as usize];
+        }
+        if !self.sizes.is_empty() {
+            self.sizes.push(k as u32);
+        }
         self.polygons += usize::from(push_fan(&mut self.faces, &self.poly));
         self.poly.clear();
     }
@@ -377,6 +603,8 @@ pub(super) fn read<R: Read>(
         poly: Vec::new(),
         polygons: 0,
         nv,
+        values: Vec::new(),
+        sizes: Vec::new(),
     };
     for (el, role) in header.elements.iter().zip(&roles) {
         let min_bytes = if binary {
@@ -400,18 +628,76 @@ pub(super) fn read<R: Read>(
             Role::Skip => {}
         }
     }
-    if binary {
-        read_binary(input, ctx, &header, &roles, &mut sink)?;
+    let derived: Vec<Vec<Derived>> = header
+        .elements
+        .iter()
+        .zip(&roles)
+        .map(|(el, role)| derived_of(el, role))
+        .collect();
+    let kept = if binary {
+        read_binary(input, ctx, &header, &roles, &derived, &mut sink)?
     } else {
-        read_ascii(input, ctx, &header, &roles, &mut sink)?;
-    }
+        read_ascii(input, ctx, &header, &roles, &derived, &mut sink)?
+    };
+    let plain = kept.iter().all(|e| {
+        e.derived.iter().all(|d| matches!(d, Derived::Position(_) | Derived::FaceIndices))
+            && e.polygon_sizes.is_empty()
+            && (e.name == b"vertex" || e.name == b"face")
+    });
+    let attributes = (!plain).then(|| {
+        Attributes::Ply(PlyAttributes {
+            comments: header.comments.clone(),
+            elements: kept,
+        })
+    });
     Ok(Parsed {
         positions: sink.positions,
         faces: sink.faces,
         encoding: header.encoding,
         polygons_triangulated: sink.polygons,
         welded_vertices: 0,
+        attributes,
     })
+}
+
+/// Which properties of `el` are taken from the mesh when it is written.
+fn derived_of(el: &Element, role: &Role) -> Vec<Derived> {
+    el.props
+        .iter()
+        .enumerate()
+        .map(|(i, p)| match role {
+            Role::Vertex(xyz) => {
+                if let Some(k) = xyz.iter().position(|&x| x == i) {
+                    Derived::Position(k)
+                } else if let (Some(k), Kind::Scalar(_)) = (
+                    [&b"nx"[..], b"ny", b"nz"].iter().position(|n| p.name == *n),
+                    p.kind,
+                ) {
+                    Derived::Normal(k)
+                } else {
+                    Derived::Kept
+                }
+            }
+            Role::Face(f) if *f == i => Derived::FaceIndices,
+            _ => Derived::Kept,
+        })
+        .collect()
+}
+
+/// Moves the values and polygon sizes gathered for `el` into a kept element.
+fn keep(el: &Element, derived: &[Derived], sink: &mut Sink, is_face: bool) -> KeptElement {
+    KeptElement {
+        name: el.name.clone(),
+        count: el.count,
+        props: el.props.clone(),
+        derived: derived.to_vec(),
+        values: std::mem::take(&mut sink.values),
+        polygon_sizes: if is_face {
+            std::mem::take(&mut sink.sizes)
+        } else {
+            Vec::new()
+        },
+    }
 }
 
 fn what(el: &Element, i: u64) -> String {
@@ -428,13 +714,28 @@ fn read_binary<R: Read>(
     ctx: &Ctx,
     header: &Header,
     roles: &[Role],
+    derived: &[Vec<Derived>],
     sink: &mut Sink,
-) -> Result<(), IoError> {
+) -> Result<Vec<KeptElement>, IoError> {
     let big = header.encoding == Encoding::BinaryBigEndian;
     let io = |e| ctx.io("cannot read", e);
-    for (el, role) in header.elements.iter().zip(roles) {
+    let mut kept = Vec::new();
+    for ((el, role), der) in header.elements.iter().zip(roles).zip(derived) {
+        let is_face = matches!(role, Role::Face(_));
         if el.props.is_empty() {
+            kept.push(keep(el, der, sink, is_face));
             continue;
+        }
+        // Byte offsets and types of the kept scalars of a fixed-size record.
+        let mut kept_scalars: Vec<(usize, Scalar)> = Vec::new();
+        let mut off = 0;
+        for (p, d) in el.props.iter().zip(der) {
+            if let Kind::Scalar(s) = p.kind {
+                if *d == Derived::Kept {
+                    kept_scalars.push((off, s));
+                }
+                off += s.size();
+            }
         }
         let fixed: Option<usize> = el
             .props
@@ -467,16 +768,23 @@ fn read_binary<R: Read>(
                         .map_err(io)?
                         .ok_or_else(|| ctx.truncated(Location::Byte(at), what(el, i)))?;
                     let p = offs.map(|(o, s)| decode_f64(s, &b[o..], big));
+                    for &(o, s) in &kept_scalars {
+                        sink.values.push(decode_f64(s, &b[o..], big));
+                    }
                     sink.vertex(ctx, Location::Byte(at), p)?;
                 }
             }
             (Role::Skip, Some(record)) => {
+                sink.values.reserve(el.count as usize * kept_scalars.len());
                 for i in 0..el.count {
                     let at = input.offset();
-                    input
+                    let b = input
                         .take(record)
                         .map_err(io)?
                         .ok_or_else(|| ctx.truncated(Location::Byte(at), what(el, i)))?;
+                    for &(o, s) in &kept_scalars {
+                        sink.values.push(decode_f64(s, &b[o..], big));
+                    }
                 }
             }
             _ => {
@@ -497,6 +805,9 @@ fn read_binary<R: Read>(
                                         }
                                     }
                                 }
+                                if der[pi] == Derived::Kept {
+                                    sink.values.push(decode_f64(s, b, big));
+                                }
                             }
                             Kind::List(ct, it) => {
                                 let b = input.take(ct.size()).map_err(io)?.ok_or_else(trunc)?;
@@ -507,7 +818,7 @@ fn read_binary<R: Read>(
                                         format!("negative list length {n}"),
                                     ));
                                 }
-                                let is_face = matches!(role, Role::Face(f) if *f == pi);
+                                let is_face = der[pi] == Derived::FaceIndices;
                                 if is_face && n < 3 {
                                     return Err(ctx.too_small(Location::Byte(start), n as usize));
                                 }
@@ -525,7 +836,12 @@ fn read_binary<R: Read>(
                                         let idx = decode_int(it, c, big);
                                         sink.index(ctx, Location::Byte(start), idx)?;
                                     }
-                                    sink.end_face();
+                                    sink.end_face(i);
+                                } else {
+                                    sink.values.push(n as f64);
+                                    for c in items.chunks_exact(it.size()) {
+                                        sink.values.push(decode_f64(it, c, big));
+                                    }
                                 }
                             }
                         }
@@ -536,6 +852,7 @@ fn read_binary<R: Read>(
                 }
             }
         }
+        kept.push(keep(el, der, sink, is_face));
     }
     let at = input.offset();
     let (extra, blank) = input.drain().map_err(io)?;
@@ -545,7 +862,7 @@ fn read_binary<R: Read>(
             format!("{extra} bytes after the last element declared in the header"),
         ));
     }
-    Ok(())
+    Ok(kept)
 }
 
 /// Whitespace-separated values of an ascii PLY body, across lines.
@@ -594,16 +911,20 @@ fn read_ascii<R: Read>(
     ctx: &Ctx,
     header: &Header,
     roles: &[Role],
+    derived: &[Vec<Derived>],
     sink: &mut Sink,
-) -> Result<(), IoError> {
+) -> Result<Vec<KeptElement>, IoError> {
+    let mut kept = Vec::new();
     let mut values = AsciiValues {
         input,
         line: Vec::new(),
         pos: 0,
         ln: 0,
     };
-    for (el, role) in header.elements.iter().zip(roles) {
+    for ((el, role), der) in header.elements.iter().zip(roles).zip(derived) {
+        let el_is_face = matches!(role, Role::Face(_));
         if el.props.is_empty() {
+            kept.push(keep(el, der, sink, el_is_face));
             continue;
         }
         for i in 0..el.count {
@@ -623,6 +944,12 @@ fn read_ascii<R: Read>(
                                 })?;
                             }
                         }
+                        if der[pi] == Derived::Kept {
+                            let x = parse_f64(tok).ok_or_else(|| {
+                                ctx.number(Location::Line(ln), tok, "a property value")
+                            })?;
+                            sink.values.push(x);
+                        }
                     }
                     Kind::List(_, _) => {
                         let (ln, tok) = values.next(ctx)?.ok_or_else(trunc)?;
@@ -630,12 +957,14 @@ fn read_ascii<R: Read>(
                         let at = Location::Line(ln);
                         let n = super::input::parse_u64(tok)
                             .ok_or_else(|| ctx.number(at, tok, "a list length"))?;
-                        let is_face = matches!(role, Role::Face(f) if *f == pi);
+                        let is_face = der[pi] == Derived::FaceIndices;
                         if is_face && n < 3 {
                             return Err(ctx.too_small(at, n as usize));
                         }
                         if is_face {
                             sink.poly.clear();
+                        } else {
+                            sink.values.push(n as f64);
                         }
                         for _ in 0..n {
                             let next_line = values.ln + 1;
@@ -647,10 +976,15 @@ fn read_ascii<R: Read>(
                                 let idx = parse_i64(tok)
                                     .ok_or_else(|| ctx.number(at, tok, "a vertex index"))?;
                                 sink.index(ctx, at, idx)?;
+                            } else {
+                                let at = Location::Line(ln);
+                                let x = parse_f64(tok)
+                                    .ok_or_else(|| ctx.number(at, tok, "a list item"))?;
+                                sink.values.push(x);
                             }
                         }
                         if is_face {
-                            sink.end_face();
+                            sink.end_face(i);
                         }
                     }
                 }
@@ -659,6 +993,7 @@ fn read_ascii<R: Read>(
                 sink.vertex(ctx, Location::Line(start.unwrap_or(values.ln)), p)?;
             }
         }
+        kept.push(keep(el, der, sink, el_is_face));
     }
     if let Some((ln, _)) = values.next(ctx)? {
         return Err(ctx.mismatch(
@@ -666,7 +1001,7 @@ fn read_ascii<R: Read>(
             "more values after the last element declared in the header",
         ));
     }
-    Ok(())
+    Ok(kept)
 }
 
 /// Buffered little helper: flushes `buf` to `w` when it grows past 64 KiB.
@@ -678,63 +1013,209 @@ fn flush_if_full(w: &mut dyn Write, buf: &mut Vec<u8>) -> std::io::Result<()> {
     Ok(())
 }
 
-pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, encoding: Encoding) -> std::io::Result<()> {
-    let format = match encoding {
+/// Appends `v` as PLY type `t`, in `encoding` (ascii values are followed by a space).
+fn put(buf: &mut Vec<u8>, fbuf: &mut ryu::Buffer, t: Scalar, v: f64, encoding: Encoding) {
+    let big = encoding == Encoding::BinaryBigEndian;
+    macro_rules! bin {
+        ($x:expr) => {
+            if big {
+                buf.extend_from_slice(&$x.to_be_bytes())
+            } else {
+                buf.extend_from_slice(&$x.to_le_bytes())
+            }
+        };
+    }
+    if encoding == Encoding::Ascii {
+        match t {
+            Scalar::F32 => buf.extend_from_slice(fbuf.format(v as f32).as_bytes()),
+            Scalar::F64 => buf.extend_from_slice(fbuf.format(v).as_bytes()),
+            _ => {
+                let i = v as i64;
+                if i < 0 {
+                    buf.push(b'-');
+                }
+                push_uint(buf, i.unsigned_abs());
+            }
+        }
+        buf.push(b' ');
+        return;
+    }
+    match t {
+        Scalar::I8 => bin!(v as i8),
+        Scalar::U8 => bin!(v as u8),
+        Scalar::I16 => bin!(v as i16),
+        Scalar::U16 => bin!(v as u16),
+        Scalar::I32 => bin!(v as i32),
+        Scalar::U32 => bin!(v as u32),
+        Scalar::F32 => bin!(v as f32),
+        Scalar::F64 => bin!(v),
+    }
+}
+
+fn end_record(buf: &mut Vec<u8>, encoding: Encoding) {
+    if encoding == Encoding::Ascii {
+        if buf.last() == Some(&b' ') {
+            buf.pop();
+        }
+        buf.push(b'\n');
+    }
+}
+
+fn format_line(encoding: Encoding) -> &'static str {
+    match encoding {
         Encoding::Ascii => "ascii",
         Encoding::BinaryLittleEndian => "binary_little_endian",
         Encoding::BinaryBigEndian => "binary_big_endian",
+    }
+}
+
+/// Writes `mesh` as PLY in `encoding`: with its PLY attributes, the input's header and values
+/// (see the module docs); otherwise `double x y z` (with `uchar red green blue alpha` when
+/// `colours` come from another format) and `list uchar uint vertex_indices`.
+pub(super) fn write(
+    w: &mut dyn Write,
+    mesh: &Mesh,
+    encoding: Encoding,
+    colours: Option<&[[f32; 4]]>,
+) -> std::io::Result<()> {
+    if let Some(Attributes::Ply(a)) = mesh.attributes() {
+        return write_kept(w, mesh, a, encoding);
+    }
+    let colour_props = if colours.is_some() {
+        "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n"
+    } else {
+        ""
     };
     write!(
         w,
-        "ply\nformat {format} 1.0\ncomment written by crease\nelement vertex {}\n\
-         property double x\nproperty double y\nproperty double z\nelement face {}\n\
+        "ply\nformat {} 1.0\ncomment written by crease\nelement vertex {}\n\
+         property double x\nproperty double y\nproperty double z\n{colour_props}element face {}\n\
          property list uchar uint vertex_indices\nend_header\n",
+        format_line(encoding),
         mesh.num_vertices(),
         mesh.num_faces()
     )?;
     let mut buf: Vec<u8> = Vec::with_capacity((1 << 16) + 128);
     let mut fbuf = ryu::Buffer::new();
-    let big = encoding == Encoding::BinaryBigEndian;
-    for p in mesh.positions() {
-        match encoding {
-            Encoding::Ascii => {
-                push_coords(&mut buf, &mut fbuf, *p);
-                buf.push(b'\n');
-            }
-            _ => {
-                for c in p.to_array() {
-                    buf.extend_from_slice(&if big {
-                        c.to_be_bytes()
-                    } else {
-                        c.to_le_bytes()
-                    });
-                }
+    for (v, p) in mesh.positions().iter().enumerate() {
+        for c in p.to_array() {
+            put(&mut buf, &mut fbuf, Scalar::F64, c, encoding);
+        }
+        if let Some(c) = colours.and_then(|c| c.get(v)) {
+            for x in c {
+                let q = (f64::from(*x).clamp(0.0, 1.0) * 255.0).round();
+                put(&mut buf, &mut fbuf, Scalar::U8, q, encoding);
             }
         }
+        end_record(&mut buf, encoding);
         flush_if_full(w, &mut buf)?;
     }
-    for f in mesh.faces() {
-        match encoding {
-            Encoding::Ascii => {
-                buf.push(b'3');
-                for &v in f {
-                    buf.push(b' ');
-                    push_uint(&mut buf, u64::from(v));
-                }
-                buf.push(b'\n');
-            }
-            _ => {
-                buf.push(3);
-                for &v in f {
-                    buf.extend_from_slice(&if big {
-                        v.to_be_bytes()
-                    } else {
-                        v.to_le_bytes()
-                    });
-                }
-            }
+    for f in mesh.faces_as_read().iter() {
+        put(&mut buf, &mut fbuf, Scalar::U8, 3.0, encoding);
+        for &v in f {
+            put(&mut buf, &mut fbuf, Scalar::U32, f64::from(v), encoding);
         }
+        end_record(&mut buf, encoding);
         flush_if_full(w, &mut buf)?;
+    }
+    w.write_all(&buf)
+}
+
+fn write_kept(
+    w: &mut dyn Write,
+    mesh: &Mesh,
+    a: &PlyAttributes,
+    encoding: Encoding,
+) -> std::io::Result<()> {
+    let mut head: Vec<u8> = Vec::new();
+    head.extend_from_slice(b"ply\nformat ");
+    head.extend_from_slice(format_line(encoding).as_bytes());
+    head.extend_from_slice(b" 1.0\n");
+    for c in &a.comments {
+        head.extend_from_slice(c);
+        head.push(b'\n');
+    }
+    for el in &a.elements {
+        head.extend_from_slice(b"element ");
+        head.extend_from_slice(&el.name);
+        head.push(b' ');
+        push_uint(&mut head, el.count);
+        head.push(b'\n');
+        for p in &el.props {
+            head.extend_from_slice(b"property ");
+            match p.kind {
+                Kind::Scalar(t) => head.extend_from_slice(type_name(t).as_bytes()),
+                Kind::List(c, i) => {
+                    head.extend_from_slice(b"list ");
+                    head.extend_from_slice(type_name(c).as_bytes());
+                    head.push(b' ');
+                    head.extend_from_slice(type_name(i).as_bytes());
+                }
+            }
+            head.push(b' ');
+            head.extend_from_slice(&p.name);
+            head.push(b'\n');
+        }
+    }
+    head.extend_from_slice(b"end_header\n");
+    w.write_all(&head)?;
+    let normals = if a.has_normals() {
+        super::unit_vertex_normals(mesh)
+    } else {
+        Vec::new()
+    };
+    let faces = mesh.faces_as_read();
+    let mut buf: Vec<u8> = Vec::with_capacity((1 << 16) + 128);
+    let mut fbuf = ryu::Buffer::new();
+    let positions = mesh.positions();
+    for el in &a.elements {
+        let mut at = 0usize; // cursor into el.values
+        let mut tri = 0usize; // cursor into faces
+        for r in 0..el.count as usize {
+            for (p, d) in el.props.iter().zip(&el.derived) {
+                match (*d, p.kind) {
+                    (Derived::Position(k), Kind::Scalar(t)) => {
+                        let x = positions.get(r).map_or(0.0, |q| q.to_array()[k]);
+                        put(&mut buf, &mut fbuf, t, x, encoding);
+                    }
+                    (Derived::Normal(k), Kind::Scalar(t)) => {
+                        let x = normals.get(r).map_or(0.0, |q| q.to_array()[k]);
+                        put(&mut buf, &mut fbuf, t, x, encoding);
+                    }
+                    (Derived::FaceIndices, Kind::List(ct, it)) => {
+                        let k = el.polygon_sizes.get(r).copied().unwrap_or(3) as usize;
+                        put(&mut buf, &mut fbuf, ct, k as f64, encoding);
+                        let Some(first) = faces.get(tri) else {
+                            continue;
+                        };
+                        // Fan triangles (v0, vi, vi+1) give back the polygon v0 v1 … v(k−1).
+                        put(&mut buf, &mut fbuf, it, f64::from(first[0]), encoding);
+                        put(&mut buf, &mut fbuf, it, f64::from(first[1]), encoding);
+                        for t in faces.iter().skip(tri).take(k - 2) {
+                            put(&mut buf, &mut fbuf, it, f64::from(t[2]), encoding);
+                        }
+                        tri += k - 2;
+                    }
+                    (_, Kind::Scalar(t)) => {
+                        let x = el.values.get(at).copied().unwrap_or(0.0);
+                        at += 1;
+                        put(&mut buf, &mut fbuf, t, x, encoding);
+                    }
+                    (_, Kind::List(ct, it)) => {
+                        let n = el.values.get(at).copied().unwrap_or(0.0);
+                        at += 1;
+                        put(&mut buf, &mut fbuf, ct, n, encoding);
+                        for _ in 0..n as usize {
+                            let x = el.values.get(at).copied().unwrap_or(0.0);
+                            at += 1;
+                            put(&mut buf, &mut fbuf, it, x, encoding);
+                        }
+                    }
+                }
+            }
+            end_record(&mut buf, encoding);
+            flush_if_full(w, &mut buf)?;
+        }
     }
     w.write_all(&buf)
 }

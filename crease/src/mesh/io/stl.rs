@@ -9,8 +9,13 @@
 //! Binary or ascii: a file whose size is exactly `84 + 50 × count` (the count at byte 80) is
 //! binary; otherwise a file starting with `solid` whose first bytes are text is ascii; anything
 //! else is binary and its size must match. Binary coordinates are `f32` (little-endian); facet
-//! normals and attribute bytes are ignored. Ascii facets with more than three vertices are
+//! normals are recomputed on write. Ascii facets with more than three vertices are
 //! fan-triangulated.
+//!
+//! # What is kept ([`StlAttributes`])
+//! When some triangle of a binary file has non-zero attribute bytes (often a colour), the 16-bit
+//! attribute of every triangle and the 80-byte header (which may say how to read them) are kept
+//! and written back into a binary STL, triangle by triangle.
 //!
 //! The writer does not store unreferenced vertices, and reading a written file gives vertices in
 //! first-appearance order, which may differ from the mesh's own order. Binary STL rounds
@@ -19,9 +24,34 @@
 use super::error::{Ctx, IoError, Location};
 use super::input::{parse_f64, tokens, Input};
 use super::{bounded_capacity, push_coords, push_fan, Encoding, Parsed};
+use crate::mesh::Attributes;
 use crate::Mesh;
 use glam::DVec3;
 use std::collections::HashMap;
+
+/// What a binary STL file carried beside the triangles: its header and per-triangle attributes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct StlAttributes {
+    pub(crate) header: Vec<u8>,
+    pub(crate) attributes: Vec<u16>,
+}
+
+impl StlAttributes {
+    /// The 16-bit attribute of every triangle, in file order.
+    pub fn triangle_attributes(&self) -> &[u16] {
+        &self.attributes
+    }
+
+    /// The 80-byte header.
+    pub fn header(&self) -> &[u8] {
+        &self.header
+    }
+
+    /// What this data holds, as phrases for messages.
+    pub fn describe(&self) -> Vec<String> {
+        vec!["the 16-bit attribute of each STL triangle".to_string()]
+    }
+}
 use std::io::{Read, Write};
 
 /// Welds exactly coincident points, numbering them in order of first appearance.
@@ -71,6 +101,7 @@ impl Welder {
             encoding,
             polygons_triangulated: polygons,
             welded_vertices: welded,
+            attributes: None,
         }
     }
 }
@@ -122,6 +153,8 @@ fn read_binary<R: Read>(
     let n = u32::from_le_bytes([head[80], head[81], head[82], head[83]]);
     let mut welder = Welder::with_capacity(bounded_capacity(u64::from(n) / 2 + 3, size, 25));
     let mut faces = Vec::with_capacity(bounded_capacity(u64::from(n), size, 50));
+    let header = head[..80].to_vec();
+    let mut attributes: Vec<u16> = Vec::new();
     for i in 0..n {
         let at = input.offset();
         let rec = input.take(50).map_err(io)?.ok_or_else(|| {
@@ -147,6 +180,13 @@ fn read_binary<R: Read>(
             let corner_at = Location::Byte(at + 12 + 12 * k as u64);
             f[k] = welder.add(ctx, corner_at, corners[k])?;
         }
+        let attr = u16::from_le_bytes([rec[48], rec[49]]);
+        if attr != 0 && attributes.is_empty() {
+            attributes = vec![0; i as usize];
+        }
+        if !attributes.is_empty() {
+            attributes.push(attr);
+        }
         faces.push(f);
     }
     let at = input.offset();
@@ -157,7 +197,11 @@ fn read_binary<R: Read>(
             format!("{extra} bytes after the {n} triangles announced at byte 80"),
         ));
     }
-    Ok(welder.finish(faces, Encoding::BinaryLittleEndian, 0))
+    let mut parsed = welder.finish(faces, Encoding::BinaryLittleEndian, 0);
+    if !attributes.is_empty() {
+        parsed.attributes = Some(Attributes::Stl(StlAttributes { header, attributes }));
+    }
+    Ok(parsed)
 }
 
 fn read_ascii<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, IoError> {
@@ -236,13 +280,27 @@ fn read_ascii<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, IoErro
 }
 
 pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, encoding: Encoding) -> std::io::Result<()> {
-    let normals = mesh.face_normals();
+    // Face normals of the faces as read, without overflow for any finite coordinates.
+    let faces = mesh.faces_as_read();
+    let unit = mesh.pow2_normalised().0;
+    let normals: Vec<DVec3> = faces
+        .iter()
+        .map(|&[a, b, c]| {
+            let p = unit.positions();
+            let (a, b, c) = (p[a as usize], p[b as usize], p[c as usize]);
+            (b - a).cross(c - a).normalize_or_zero()
+        })
+        .collect();
+    let stl = match mesh.attributes() {
+        Some(Attributes::Stl(a)) if a.attributes.len() == faces.len() => Some(a),
+        _ => None,
+    };
     match encoding {
         Encoding::Ascii => {
             let mut buf = ryu::Buffer::new();
             let mut line: Vec<u8> = Vec::with_capacity(1 << 16);
             line.extend_from_slice(b"solid crease\n");
-            for (f, n) in mesh.faces().iter().zip(&normals) {
+            for (f, n) in faces.iter().zip(&normals) {
                 line.extend_from_slice(b"  facet normal ");
                 push_coords(&mut line, &mut buf, *n);
                 line.extend_from_slice(b"\n    outer loop\n");
@@ -264,6 +322,9 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, encoding: Encoding) -> std::
             let mut head = [b' '; 80];
             let text = b"binary STL written by crease";
             head[..text.len()].copy_from_slice(text);
+            if let Some(a) = stl {
+                head.copy_from_slice(&a.header[..80]);
+            }
             w.write_all(&head)?;
             let n = u32::try_from(mesh.num_faces()).map_err(|_| {
                 std::io::Error::new(
@@ -273,7 +334,7 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, encoding: Encoding) -> std::
             })?;
             w.write_all(&n.to_le_bytes())?;
             let mut buf: Vec<u8> = Vec::with_capacity((1 << 16) + 64);
-            for (f, nrm) in mesh.faces().iter().zip(&normals) {
+            for (i, (f, nrm)) in faces.iter().zip(&normals).enumerate() {
                 let pts = [*nrm]
                     .into_iter()
                     .chain(f.iter().map(|&v| mesh.positions()[v as usize]));
@@ -282,7 +343,8 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, encoding: Encoding) -> std::
                         buf.extend_from_slice(&(c as f32).to_le_bytes());
                     }
                 }
-                buf.extend_from_slice(&[0, 0]);
+                let attr = stl.map_or(0, |a| a.attributes[i]);
+                buf.extend_from_slice(&attr.to_le_bytes());
                 if buf.len() >= 1 << 16 {
                     w.write_all(&buf)?;
                     buf.clear();

@@ -1,0 +1,389 @@
+//! Attributes survive reading, moving the vertices and writing: per format, and through the
+//! denoiser; what another format cannot hold is named in the writer's warnings.
+
+use crease::flow::{curvature_flow, FlowOptions};
+use crease::mesh::io::{
+    read_mesh_from_bytes, write_mesh_to, Encoding, Format, LoadedMesh, WriteOptions,
+};
+use crease::mesh::Attributes;
+use crease::{shapes, Mesh};
+use glam::DVec3;
+
+fn write(mesh: &Mesh, format: Format, options: &WriteOptions) -> (Vec<u8>, Vec<String>) {
+    let mut out = Vec::new();
+    let warnings = write_mesh_to(&mut out, mesh, format, options).unwrap();
+    (out, warnings)
+}
+
+fn read(bytes: &[u8], format: Format) -> LoadedMesh {
+    read_mesh_from_bytes(bytes, format, "t").unwrap()
+}
+
+/// Moves every vertex (an affine map, so that the result is a different, valid geometry).
+fn moved(mesh: &Mesh) -> Mesh {
+    let mut m = mesh.clone();
+    let p: Vec<DVec3> = m
+        .positions()
+        .iter()
+        .map(|p| DVec3::new(1.5 * p.x + 0.25, p.y - 0.5 * p.z, 2.0 * p.z))
+        .collect();
+    m.set_positions(p);
+    m
+}
+
+/// A textured, coloured OBJ of a subdivided cube, generated here: every face corner has its own
+/// `vt` (so every position has several: texture seams everywhere), per-vertex `vn`, a material
+/// library, an object, two groups with their materials, smoothing groups, vertex colours and a
+/// comment. Returns the text and the number of `vt` lines.
+fn textured_obj(mesh: &Mesh) -> (String, usize) {
+    let mut s = String::from("# made by a test\nmtllib cube.mtl\no cube\n");
+    for (i, p) in mesh.positions().iter().enumerate() {
+        let c = (i % 7) as f64 / 7.0;
+        s += &format!("v {} {} {} {c} {} 0.5\n", p.x, p.y, p.z, 1.0 - c);
+    }
+    let n = mesh.num_faces();
+    for f in 0..n {
+        for k in 0..3 {
+            s += &format!("vt {} {}\n", (f as f64 + 0.1 * k as f64) / n as f64, k as f64 / 3.0);
+        }
+    }
+    for nrm in mesh.vertex_normals() {
+        s += &format!("vn {} {} {}\n", nrm.x, nrm.y, nrm.z);
+    }
+    for (f, face) in mesh.faces().iter().enumerate() {
+        if f == 0 {
+            s += "g first\nusemtl red\ns 1\n";
+        }
+        if f == n / 2 {
+            s += "g second\nusemtl blue\ns off\n";
+        }
+        s += "f";
+        for (k, &v) in face.iter().enumerate() {
+            s += &format!(" {}/{}/{}", v + 1, 3 * f + k + 1, v + 1);
+        }
+        s += "\n";
+    }
+    (s, 3 * n)
+}
+
+fn obj(m: &Mesh) -> &crease::mesh::ObjAttributes {
+    match m.attributes() {
+        Some(Attributes::Obj(a)) => a,
+        other => panic!("expected OBJ attributes, got {other:?}"),
+    }
+}
+
+/// Lines of an OBJ text other than `v` and `vn` (which carry the geometry).
+fn non_geometry_lines(text: &[u8]) -> Vec<String> {
+    String::from_utf8_lossy(text)
+        .lines()
+        .filter(|l| !l.starts_with("v ") && !l.starts_with("vn "))
+        .map(str::to_string)
+        .collect()
+}
+
+/// The extra values of the `v` lines of an OBJ text.
+fn vertex_tails(text: &[u8]) -> Vec<String> {
+    String::from_utf8_lossy(text)
+        .lines()
+        .filter(|l| l.starts_with("v "))
+        .map(|l| l.split_whitespace().skip(4).collect::<Vec<_>>().join(" "))
+        .collect()
+}
+
+#[test]
+fn obj_round_trip_keeps_every_attribute() {
+    let cube = shapes::cube(2);
+    let (text, vt) = textured_obj(&cube);
+    let a = read(text.as_bytes(), Format::Obj);
+    assert_eq!(obj(&a.mesh).texture_coordinates(), vt);
+    assert_eq!(obj(&a.mesh).normals(), cube.num_vertices());
+    let changed = moved(&a.mesh);
+    let (bytes, warnings) = write(&changed, Format::Obj, &WriteOptions::default());
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("normals were recomputed"), "{warnings:?}");
+    // Every line but v/vn is byte for byte the input's, in the same order.
+    assert_eq!(non_geometry_lines(&bytes), non_geometry_lines(text.as_bytes()));
+    assert_eq!(vertex_tails(&bytes), vertex_tails(text.as_bytes()));
+    let b = read(&bytes, Format::Obj);
+    let (oa, ob) = (obj(&a.mesh), obj(&b.mesh));
+    assert_eq!(ob.kept_text(), oa.kept_text());
+    assert_eq!(ob.normals(), oa.normals());
+    for v in 0..a.mesh.num_vertices() {
+        assert_eq!(ob.vertex_tail(v), oa.vertex_tail(v));
+    }
+    assert_eq!(b.mesh.positions(), changed.positions());
+    assert_eq!(b.mesh.faces(), a.mesh.faces());
+    // The normals follow the new geometry: each is the area-weighted normal of its vertex.
+    let want = changed.vertex_normals();
+    let got = String::from_utf8_lossy(&bytes)
+        .lines()
+        .filter(|l| l.starts_with("vn "))
+        .map(|l| {
+            let v: Vec<f64> = l.split_whitespace().skip(1).map(|t| t.parse().unwrap()).collect();
+            DVec3::new(v[0], v[1], v[2])
+        })
+        .collect::<Vec<_>>();
+    assert_eq!(got.len(), want.len());
+    for (g, w) in got.iter().zip(&want) {
+        assert!((*g - *w).length() < 1e-12, "{g} vs {w}");
+    }
+}
+
+#[test]
+fn textured_obj_keeps_its_texture_through_denoise() {
+    let noisy = shapes::add_normal_noise(&shapes::cube(4), 0.2, 3);
+    let (text, vt) = textured_obj(&noisy);
+    let a = read(text.as_bytes(), Format::Obj);
+    let opts = FlowOptions {
+        max_steps: 3,
+        ..FlowOptions::default()
+    };
+    let (out, _) = curvature_flow(&a.mesh, &opts, &mut |_| true).unwrap();
+    let (bytes, _) = write(&out, Format::Obj, &WriteOptions::default());
+    let b = read(&bytes, Format::Obj);
+    assert_eq!(obj(&b.mesh).texture_coordinates(), vt);
+    // Same f lines (the face-texture indices), vt lines, groups and materials.
+    assert_eq!(non_geometry_lines(&bytes), non_geometry_lines(text.as_bytes()));
+    assert_ne!(b.mesh.positions(), a.mesh.positions());
+}
+
+#[test]
+fn plain_obj_carries_nothing_and_writes_as_before() {
+    let cube = shapes::cube(2);
+    let (bytes, warnings) = write(&cube, Format::Obj, &WriteOptions::default());
+    assert!(warnings.is_empty());
+    let a = read(&bytes, Format::Obj);
+    assert!(a.mesh.attributes().is_none());
+    let (again, _) = write(&a.mesh, Format::Obj, &WriteOptions::default());
+    assert_eq!(again, bytes);
+}
+
+/// A PLY with every kind of extra data: float coordinates between other vertex properties,
+/// normals, colours, a quality value, a per-vertex list, a quad and triangles with flags and a
+/// float per face, an extra element with a list, comments.
+fn rich_ply(encoding: Encoding) -> Vec<u8> {
+    let fmt = match encoding {
+        Encoding::Ascii => "ascii",
+        Encoding::BinaryLittleEndian => "binary_little_endian",
+        Encoding::BinaryBigEndian => "binary_big_endian",
+    };
+    let mut s = format!(
+        "ply\nformat {fmt} 1.0\ncomment scanned by a test\nobj_info units mm\n\
+         element vertex 5\nproperty uchar red\nproperty float x\nproperty float y\n\
+         property float z\nproperty float nx\nproperty float ny\nproperty float nz\n\
+         property uchar green\nproperty uchar blue\nproperty double quality\n\
+         property list uchar short tags\n\
+         element face 3\nproperty uchar flags\nproperty list uchar int vertex_indices\n\
+         property float q\n\
+         element material 2\nproperty int id\nproperty list uchar float shine\nend_header\n"
+    )
+    .into_bytes();
+    let pts = [
+        [0.0f32, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.5, 0.5, 1.0],
+    ];
+    let big = encoding == Encoding::BinaryBigEndian;
+    macro_rules! put {
+        ($x:expr) => {
+            if encoding == Encoding::Ascii {
+                s.extend_from_slice(format!("{} ", $x).as_bytes());
+            } else if big {
+                s.extend_from_slice(&$x.to_be_bytes());
+            } else {
+                s.extend_from_slice(&$x.to_le_bytes());
+            }
+        };
+    }
+    let nl = |s: &mut Vec<u8>| {
+        if encoding == Encoding::Ascii {
+            s.push(b'\n');
+        }
+    };
+    for (i, p) in pts.iter().enumerate() {
+        put!(10u8 * i as u8);
+        for c in p {
+            put!(*c);
+        }
+        for c in [0.0f32, 0.0, 1.0] {
+            put!(c);
+        }
+        put!(200u8 - i as u8);
+        put!(7u8);
+        put!(0.25f64 * i as f64);
+        put!(i as u8);
+        for t in 0..i as i16 {
+            put!(-t);
+        }
+        nl(&mut s);
+    }
+    for (flag, face, q) in [
+        (1u8, &[0i32, 1, 2, 3][..], 0.5f32),
+        (2, &[0, 1, 4][..], 1.5),
+        (3, &[1, 2, 4][..], -2.0),
+    ] {
+        put!(flag);
+        put!(face.len() as u8);
+        for &v in face {
+            put!(v);
+        }
+        put!(q);
+        nl(&mut s);
+    }
+    for (id, shine) in [(4i32, &[0.5f32][..]), (-9, &[1.0, 2.0][..])] {
+        put!(id);
+        put!(shine.len() as u8);
+        for &x in shine {
+            put!(x);
+        }
+        nl(&mut s);
+    }
+    s
+}
+
+fn ply(m: &Mesh) -> &crease::mesh::PlyAttributes {
+    match m.attributes() {
+        Some(Attributes::Ply(a)) => a,
+        other => panic!("expected PLY attributes, got {other:?}"),
+    }
+}
+
+#[test]
+fn ply_round_trip_keeps_every_property_and_element() {
+    for input in [
+        Encoding::Ascii,
+        Encoding::BinaryLittleEndian,
+        Encoding::BinaryBigEndian,
+    ] {
+        let a = read(&rich_ply(input), Format::Ply);
+        assert_eq!(a.mesh.num_faces(), 4);
+        let pa = ply(&a.mesh);
+        assert_eq!(pa.properties().len(), 11 + 3 + 2);
+        assert_eq!(pa.scalar("vertex", "green").unwrap(), vec![200.0, 199.0, 198.0, 197.0, 196.0]);
+        let changed = moved(&a.mesh);
+        for output in [
+            Encoding::Ascii,
+            Encoding::BinaryLittleEndian,
+            Encoding::BinaryBigEndian,
+        ] {
+            let options = WriteOptions {
+                ply: output,
+                ..WriteOptions::default()
+            };
+            let (bytes, warnings) = write(&changed, Format::Ply, &options);
+            assert_eq!(warnings, vec!["vertex normals were recomputed from the new geometry"]);
+            let b = read(&bytes, Format::Ply);
+            let pb = ply(&b.mesh);
+            let what = format!("{input:?} -> {output:?}");
+            assert_eq!(pb.properties(), pa.properties(), "{what}");
+            assert_eq!(pb.comments(), pa.comments(), "{what}");
+            for el in ["vertex", "face", "material"] {
+                assert_eq!(pb.kept_values(el), pa.kept_values(el), "{what} {el}");
+            }
+            // Same faces, the quad still a quad (4 triangles from 3 polygons).
+            assert_eq!(b.mesh.faces_as_read(), a.mesh.faces_as_read(), "{what}");
+            assert_eq!(b.report.polygons_triangulated, 1);
+            // Coordinates keep their type: float.
+            for (p, q) in b.mesh.positions().iter().zip(changed.positions()) {
+                let f = DVec3::new(q.x as f32 as f64, q.y as f32 as f64, q.z as f32 as f64);
+                assert_eq!(*p, f, "{what}");
+            }
+            // Normals recomputed.
+            let nx = String::from_utf8_lossy(&bytes).contains("property float nx");
+            assert!(nx);
+        }
+    }
+}
+
+#[test]
+fn off_round_trip_keeps_colours_and_polygons() {
+    let text = "COFF\n5 3 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n1 1 0 0 0 255 255\n\
+                0 1 0 9 9 9 255\n0.5 0.5 1 1 2 3 4\n4 0 1 2 3 10 20 30\n3 0 1 4 1 1 1\n\
+                3 1 2 4 0.5 0.5 0.5\n";
+    let a = read(text.as_bytes(), Format::Off);
+    let changed = moved(&a.mesh);
+    let (bytes, warnings) = write(&changed, Format::Off, &WriteOptions::default());
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let lines_in: Vec<&str> = text.lines().collect();
+    let out = String::from_utf8(bytes.clone()).unwrap();
+    let lines_out: Vec<&str> = out.lines().collect();
+    assert_eq!(lines_out.len(), lines_in.len());
+    assert_eq!(lines_out[0], "COFF");
+    // Face lines identical; vertex lines keep their colours.
+    assert_eq!(lines_out[7..], lines_in[7..]);
+    for (o, i) in lines_out[2..7].iter().zip(&lines_in[2..7]) {
+        let tail = |s: &str| s.split_whitespace().skip(3).collect::<Vec<_>>().join(" ");
+        assert_eq!(tail(o), tail(i));
+    }
+    let b = read(&bytes, Format::Off);
+    assert_eq!(b.mesh.positions(), changed.positions());
+    assert_eq!(b.mesh.attributes(), a.mesh.attributes());
+}
+
+#[test]
+fn stl_round_trip_keeps_triangle_attributes() {
+    let tet = shapes::tetrahedron();
+    let mut b = vec![b'C'; 80];
+    b.extend_from_slice(&(tet.num_faces() as u32).to_le_bytes());
+    for (i, f) in tet.faces().iter().enumerate() {
+        b.extend_from_slice(&[0u8; 12]);
+        for &v in f {
+            for c in tet.positions()[v as usize].to_array() {
+                b.extend_from_slice(&(c as f32).to_le_bytes());
+            }
+        }
+        b.extend_from_slice(&(0x8000u16 | i as u16 * 31).to_le_bytes());
+    }
+    let a = read(&b, Format::Stl);
+    let Some(Attributes::Stl(sa)) = a.mesh.attributes() else {
+        panic!("no STL attributes");
+    };
+    assert_eq!(sa.triangle_attributes(), &[0x8000, 0x801f, 0x803e, 0x805d]);
+    let changed = moved(&a.mesh);
+    let (bytes, warnings) = write(&changed, Format::Stl, &WriteOptions::default());
+    assert!(warnings.is_empty());
+    assert_eq!(&bytes[..80], &b[..80]);
+    let c = read(&bytes, Format::Stl);
+    assert_eq!(c.mesh.attributes(), a.mesh.attributes());
+    // Ascii STL cannot hold them, and says so.
+    let ascii = WriteOptions {
+        stl: Encoding::Ascii,
+        ..WriteOptions::default()
+    };
+    let (_, warnings) = write(&changed, Format::Stl, &ascii);
+    assert!(warnings[0].contains("attribute"), "{warnings:?}");
+}
+
+#[test]
+fn other_formats_keep_colours_and_name_what_they_drop() {
+    let (text, _) = textured_obj(&shapes::cube(1));
+    let a = read(text.as_bytes(), Format::Obj);
+    let colours = a.mesh.attributes().unwrap().vertex_colours(a.mesh.num_vertices()).unwrap();
+    for format in [Format::Ply, Format::Off] {
+        let (bytes, warnings) = write(&a.mesh, format, &WriteOptions::default());
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        for needle in ["texture coordinates", "normals", "material", "group", "vertex colours kept"] {
+            assert!(warnings[0].contains(needle), "{needle}: {}", warnings[0]);
+        }
+        let b = read(&bytes, format);
+        let got = b.mesh.attributes().unwrap().vertex_colours(b.mesh.num_vertices()).unwrap();
+        for (g, w) in got.iter().zip(&colours) {
+            for k in 0..3 {
+                assert!((g[k] - w[k]).abs() <= 0.5 / 255.0 + 1e-6, "{g:?} {w:?}");
+            }
+        }
+        assert_eq!(b.mesh.faces(), a.mesh.faces());
+    }
+    let (_, warnings) = write(&a.mesh, Format::Stl, &WriteOptions::default());
+    assert!(warnings[0].contains("vertex colours") && !warnings[0].contains("kept"));
+    // And from PLY to OBJ: colours kept as `v x y z r g b`.
+    let p = read(&rich_ply(Encoding::Ascii), Format::Ply);
+    let (bytes, warnings) = write(&p.mesh, Format::Obj, &WriteOptions::default());
+    assert!(warnings[0].contains("the 'material' element"), "{warnings:?}");
+    let o = read(&bytes, Format::Obj);
+    let c = o.mesh.attributes().unwrap().vertex_colours(5).unwrap();
+    assert!((c[1][1] - 199.0 / 255.0).abs() < 1e-6, "{:?}", c[1]);
+}
