@@ -44,7 +44,11 @@ fn textured_obj(mesh: &Mesh) -> (String, usize) {
     let n = mesh.num_faces();
     for f in 0..n {
         for k in 0..3 {
-            s += &format!("vt {} {}\n", (f as f64 + 0.1 * k as f64) / n as f64, k as f64 / 3.0);
+            s += &format!(
+                "vt {} {}\n",
+                (f as f64 + 0.1 * k as f64) / n as f64,
+                k as f64 / 3.0
+            );
         }
     }
     for nrm in mesh.vertex_normals() {
@@ -101,9 +105,15 @@ fn obj_round_trip_keeps_every_attribute() {
     let changed = moved(&a.mesh);
     let (bytes, warnings) = write(&changed, Format::Obj, &WriteOptions::default());
     assert_eq!(warnings.len(), 1, "{warnings:?}");
-    assert!(warnings[0].contains("normals were recomputed"), "{warnings:?}");
+    assert!(
+        warnings[0].contains("normals were recomputed"),
+        "{warnings:?}"
+    );
     // Every line but v/vn is byte for byte the input's, in the same order.
-    assert_eq!(non_geometry_lines(&bytes), non_geometry_lines(text.as_bytes()));
+    assert_eq!(
+        non_geometry_lines(&bytes),
+        non_geometry_lines(text.as_bytes())
+    );
     assert_eq!(vertex_tails(&bytes), vertex_tails(text.as_bytes()));
     let b = read(&bytes, Format::Obj);
     let (oa, ob) = (obj(&a.mesh), obj(&b.mesh));
@@ -120,7 +130,11 @@ fn obj_round_trip_keeps_every_attribute() {
         .lines()
         .filter(|l| l.starts_with("vn "))
         .map(|l| {
-            let v: Vec<f64> = l.split_whitespace().skip(1).map(|t| t.parse().unwrap()).collect();
+            let v: Vec<f64> = l
+                .split_whitespace()
+                .skip(1)
+                .map(|t| t.parse().unwrap())
+                .collect();
             DVec3::new(v[0], v[1], v[2])
         })
         .collect::<Vec<_>>();
@@ -144,7 +158,10 @@ fn textured_obj_keeps_its_texture_through_denoise() {
     let b = read(&bytes, Format::Obj);
     assert_eq!(obj(&b.mesh).texture_coordinates(), vt);
     // Same f lines (the face-texture indices), vt lines, groups and materials.
-    assert_eq!(non_geometry_lines(&bytes), non_geometry_lines(text.as_bytes()));
+    assert_eq!(
+        non_geometry_lines(&bytes),
+        non_geometry_lines(text.as_bytes())
+    );
     assert_ne!(b.mesh.positions(), a.mesh.positions());
 }
 
@@ -262,7 +279,10 @@ fn ply_round_trip_keeps_every_property_and_element() {
         assert_eq!(a.mesh.num_faces(), 4);
         let pa = ply(&a.mesh);
         assert_eq!(pa.properties().len(), 11 + 3 + 2);
-        assert_eq!(pa.scalar("vertex", "green").unwrap(), vec![200.0, 199.0, 198.0, 197.0, 196.0]);
+        assert_eq!(
+            pa.scalar("vertex", "green").unwrap(),
+            vec![200.0, 199.0, 198.0, 197.0, 196.0]
+        );
         let changed = moved(&a.mesh);
         for output in [
             Encoding::Ascii,
@@ -274,7 +294,10 @@ fn ply_round_trip_keeps_every_property_and_element() {
                 ..WriteOptions::default()
             };
             let (bytes, warnings) = write(&changed, Format::Ply, &options);
-            assert_eq!(warnings, vec!["vertex normals were recomputed from the new geometry"]);
+            assert_eq!(
+                warnings,
+                vec!["vertex normals were recomputed from the new geometry"]
+            );
             let b = read(&bytes, Format::Ply);
             let pb = ply(&b.mesh);
             let what = format!("{input:?} -> {output:?}");
@@ -361,15 +384,31 @@ fn stl_round_trip_keeps_triangle_attributes() {
 fn other_formats_keep_colours_and_name_what_they_drop() {
     let (text, _) = textured_obj(&shapes::cube(1));
     let a = read(text.as_bytes(), Format::Obj);
-    let colours = a.mesh.attributes().unwrap().vertex_colours(a.mesh.num_vertices()).unwrap();
+    let colours = a
+        .mesh
+        .attributes()
+        .unwrap()
+        .vertex_colours(a.mesh.num_vertices())
+        .unwrap();
     for format in [Format::Ply, Format::Off] {
         let (bytes, warnings) = write(&a.mesh, format, &WriteOptions::default());
         assert_eq!(warnings.len(), 1, "{warnings:?}");
-        for needle in ["texture coordinates", "normals", "material", "group", "vertex colours kept"] {
+        for needle in [
+            "texture coordinates",
+            "normals",
+            "material",
+            "group",
+            "vertex colours kept",
+        ] {
             assert!(warnings[0].contains(needle), "{needle}: {}", warnings[0]);
         }
         let b = read(&bytes, format);
-        let got = b.mesh.attributes().unwrap().vertex_colours(b.mesh.num_vertices()).unwrap();
+        let got = b
+            .mesh
+            .attributes()
+            .unwrap()
+            .vertex_colours(b.mesh.num_vertices())
+            .unwrap();
         for (g, w) in got.iter().zip(&colours) {
             for k in 0..3 {
                 assert!((g[k] - w[k]).abs() <= 0.5 / 255.0 + 1e-6, "{g:?} {w:?}");
@@ -382,7 +421,10 @@ fn other_formats_keep_colours_and_name_what_they_drop() {
     // And from PLY to OBJ: colours kept as `v x y z r g b`.
     let p = read(&rich_ply(Encoding::Ascii), Format::Ply);
     let (bytes, warnings) = write(&p.mesh, Format::Obj, &WriteOptions::default());
-    assert!(warnings[0].contains("the 'material' element"), "{warnings:?}");
+    assert!(
+        warnings[0].contains("the 'material' element"),
+        "{warnings:?}"
+    );
     let o = read(&bytes, Format::Obj);
     let c = o.mesh.attributes().unwrap().vertex_colours(5).unwrap();
     assert!((c[1][1] - 199.0 / 255.0).abs() < 1e-6, "{:?}", c[1]);

@@ -17,7 +17,11 @@ fn random_closed(rng: &mut StableRng) -> Mesh {
     match rng.below(4) {
         0 => {
             let n = 8 + rng.below(40) as usize;
-            let axes = DVec3::new(rng.range(0.5, 2.0), rng.range(0.5, 2.0), rng.range(0.5, 2.0));
+            let axes = DVec3::new(
+                rng.range(0.5, 2.0),
+                rng.range(0.5, 2.0),
+                rng.range(0.5, 2.0),
+            );
             let pts: Vec<DVec3> = (0..n).map(|_| rng.unit_vector() * axes).collect();
             shapes::convex_hull(&pts).expect("points in general position")
         }
@@ -78,7 +82,13 @@ fn randomly_flipped(m: &Mesh, rng: &mut StableRng) -> Mesh {
     let faces = m
         .faces()
         .iter()
-        .map(|&[a, b, c]| if rng.below(4) == 0 { [a, c, b] } else { [a, b, c] })
+        .map(|&[a, b, c]| {
+            if rng.below(4) == 0 {
+                [a, c, b]
+            } else {
+                [a, b, c]
+            }
+        })
         .collect();
     Mesh::new(m.positions().to_vec(), faces).unwrap()
 }
@@ -97,8 +107,16 @@ fn gauss_bonnet_and_the_lower_bound_on_closed_meshes() {
         assert!(t.is_closed_manifold(), "seed {seed}");
         let chi = t.euler_characteristic as f64;
         let c = vertex_curvatures(&m).totals;
-        assert!((c.e18 - TAU * chi).abs() < 1e-8, "seed {seed}: E18 {} χ {chi}", c.e18);
-        assert!(c.e20 >= TAU * (4.0 - chi) - 1e-8, "seed {seed}: E20 {}", c.e20);
+        assert!(
+            (c.e18 - TAU * chi).abs() < 1e-8,
+            "seed {seed}: E18 {} χ {chi}",
+            c.e18
+        );
+        assert!(
+            c.e20 >= TAU * (4.0 - chi) - 1e-8,
+            "seed {seed}: E20 {}",
+            c.e20
+        );
         assert!(c.e20.is_finite() && c.e19 >= c.e18.abs() - 1e-9);
     }
 }
@@ -117,7 +135,10 @@ fn curvatures_do_not_depend_on_vertex_order_face_flips_or_scale() {
         let c = vertex_curvatures(&p);
         for v in 0..m.num_vertices() {
             let (a, b) = (base.k_abs[v], c.k_abs[perm[v]]);
-            assert!(a.to_bits() == b.to_bits() || (a - b).abs() < 1e-12, "seed {seed} v {v}");
+            assert!(
+                a.to_bits() == b.to_bits() || (a - b).abs() < 1e-12,
+                "seed {seed} v {v}"
+            );
         }
         assert!((c.totals.e20 - base.totals.e20).abs() < 1e-9, "seed {seed}");
         let mut f = randomly_flipped(&m, &mut rng);
@@ -130,8 +151,14 @@ fn curvatures_do_not_depend_on_vertex_order_face_flips_or_scale() {
         let k = random_scale(&mut rng);
         s.transform(k, DVec3::ZERO);
         let c = vertex_curvatures(&s);
-        assert!((c.totals.e20 - base.totals.e20).abs() < 1e-8, "seed {seed} scale {k:e}");
-        assert!((c.totals.e18 - base.totals.e18).abs() < 1e-8, "seed {seed} scale {k:e}");
+        assert!(
+            (c.totals.e20 - base.totals.e20).abs() < 1e-8,
+            "seed {seed} scale {k:e}"
+        );
+        assert!(
+            (c.totals.e18 - base.totals.e18).abs() < 1e-8,
+            "seed {seed} scale {k:e}"
+        );
     }
 }
 
@@ -161,7 +188,11 @@ fn denoise_output_is_finite_lower_energy_same_faces_fixed_boundary() {
         let t = m.topology();
         for v in 0..m.num_vertices() {
             if !t.is_interior(v) {
-                assert_eq!(out.positions()[v], m.positions()[v], "seed {seed} vertex {v}");
+                assert_eq!(
+                    out.positions()[v],
+                    m.positions()[v],
+                    "seed {seed} vertex {v}"
+                );
             }
         }
     }

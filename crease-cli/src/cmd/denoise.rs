@@ -190,7 +190,10 @@ fn write_outputs(
             args.input.display()
         );
     }
-    crate::load::print_write_warnings(&args.output, crease::mesh::io::write_mesh(&args.output, out)?);
+    crate::load::print_write_warnings(
+        &args.output,
+        crease::mesh::io::write_mesh(&args.output, out)?,
+    );
     if let Some(path) = &args.report {
         let json = serde_json::to_string_pretty(report)?;
         crease::mesh::io::write_atomically(path, |w| w.write_all(json.as_bytes()))?;

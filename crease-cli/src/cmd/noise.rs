@@ -48,7 +48,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         impulsive: args.impulsive,
     };
     let (noisy, report) = add_noise(&mesh, &opts).context("invalid noise options")?;
-    crate::load::print_write_warnings(&args.output, crease::mesh::io::write_mesh(&args.output, &noisy)?);
+    crate::load::print_write_warnings(
+        &args.output,
+        crease::mesh::io::write_mesh(&args.output, &noisy)?,
+    );
     println!(
         "{}: sigma {} x mean edge {:.6} = {:.6}, {} of {} vertices displaced (rms {:.6}), seed {}",
         args.output.display(),

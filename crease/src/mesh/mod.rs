@@ -201,7 +201,8 @@ impl Mesh {
 
     /// Number of faces stored reversed relative to the file.
     pub fn num_flipped(&self) -> usize {
-        self.flipped().map_or(0, |m| m.iter().filter(|&&b| b).count())
+        self.flipped()
+            .map_or(0, |m| m.iter().filter(|&&b| b).count())
     }
 
     /// Re-orients the faces coherently: per connected component (over edges with exactly two
@@ -256,7 +257,11 @@ impl Mesh {
     /// # Panics
     /// If the vertex or face counts differ (a programming error).
     pub fn with_file_data_of(mut self, source: &Mesh) -> Mesh {
-        assert_eq!(self.positions.len(), source.positions.len(), "vertex count changed");
+        assert_eq!(
+            self.positions.len(),
+            source.positions.len(),
+            "vertex count changed"
+        );
         assert_eq!(self.faces.len(), source.faces.len(), "face count changed");
         self.attributes = source.attributes.clone();
         self.flipped = source.flipped.clone();
@@ -275,7 +280,11 @@ impl Mesh {
         let mut out = self.clone();
         if k != 0 {
             for p in &mut out.positions {
-                *p = DVec3::new(scale_pow2(p.x, -k), scale_pow2(p.y, -k), scale_pow2(p.z, -k));
+                *p = DVec3::new(
+                    scale_pow2(p.x, -k),
+                    scale_pow2(p.y, -k),
+                    scale_pow2(p.z, -k),
+                );
             }
         }
         (out, k)

@@ -25,7 +25,10 @@ pub(super) fn coherent_flips(num_vertices: usize, faces: &[[u32; 3]]) -> Option<
         for k in 0..3 {
             let (a, b) = (f[k], f[(k + 1) % 3]);
             let (lo, hi, fwd) = if a < b { (a, b, 1) } else { (b, a, 0) };
-            half.push(((u64::from(lo) << 32) | u64::from(hi), ((fi as u32) << 1) | fwd));
+            half.push((
+                (u64::from(lo) << 32) | u64::from(hi),
+                ((fi as u32) << 1) | fwd,
+            ));
         }
     }
     half.sort_unstable();
@@ -125,7 +128,10 @@ mod tests {
         assert_eq!(flips, vec![false, false, true, false]);
         // If the first face is the odd one, the majority still wins.
         let g = vec![[0, 1, 2], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
-        assert_eq!(coherent_flips(4, &g).unwrap(), vec![true, false, false, false]);
+        assert_eq!(
+            coherent_flips(4, &g).unwrap(),
+            vec![true, false, false, false]
+        );
     }
 
     #[test]

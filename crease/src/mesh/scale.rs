@@ -111,8 +111,7 @@ mod tests {
         for x in [1.0, 1.0 / 3.0, -7.25e-300, 1e300, f64::MAX, 5e-324, 1e-310] {
             for k in [-2000, -1074, -900, -1, 0, 1, 900, 1074, 2000] {
                 let y = scale_pow2(x, k);
-                if y.is_finite() && y.abs() >= f64::MIN_POSITIVE && x.abs() >= f64::MIN_POSITIVE
-                {
+                if y.is_finite() && y.abs() >= f64::MIN_POSITIVE && x.abs() >= f64::MIN_POSITIVE {
                     assert_eq!(scale_pow2(y, -k).to_bits(), x.to_bits(), "{x} {k}");
                 }
             }

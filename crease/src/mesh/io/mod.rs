@@ -204,8 +204,16 @@ impl LoadReport {
                 "{} listed in the opposite order to {} neighbours {} re-oriented for the \
                  computations; the output keeps the input's face order and orientation",
                 plural(self.faces_flipped, "face", "faces"),
-                if self.faces_flipped == 1 { "its" } else { "their" },
-                if self.faces_flipped == 1 { "was" } else { "were" },
+                if self.faces_flipped == 1 {
+                    "its"
+                } else {
+                    "their"
+                },
+                if self.faces_flipped == 1 {
+                    "was"
+                } else {
+                    "were"
+                },
             ));
         }
         if self.degenerate_faces > 0 {

@@ -75,7 +75,11 @@ impl ObjAttributes {
         if self.tail_ends.is_empty() {
             return &[];
         }
-        let lo = if v == 0 { 0 } else { self.tail_ends[v - 1] as usize };
+        let lo = if v == 0 {
+            0
+        } else {
+            self.tail_ends[v - 1] as usize
+        };
         &self.tails[lo..self.tail_ends[v] as usize]
     }
 
@@ -127,13 +131,19 @@ impl ObjAttributes {
             d.push(format!("{} material lines (mtllib/usemtl)", self.materials));
         }
         if self.groups > 0 {
-            d.push(format!("{} group/object/smoothing lines (g/o/s)", self.groups));
+            d.push(format!(
+                "{} group/object/smoothing lines (g/o/s)",
+                self.groups
+            ));
         }
         if self.polygons > 0 {
             d.push(format!("{} polygons (kept as polygons)", self.polygons));
         }
         if self.other_lines > 0 {
-            d.push(format!("{} other lines (comments, l, p …)", self.other_lines));
+            d.push(format!(
+                "{} other lines (comments, l, p …)",
+                self.other_lines
+            ));
         }
         d
     }
@@ -151,7 +161,10 @@ impl Keeper {
         self.a.text.push(b'\n');
         let end = self.a.text.len();
         match self.a.items.last_mut() {
-            Some(ObjItem::Text { end: e, triangles: t }) => {
+            Some(ObjItem::Text {
+                end: e,
+                triangles: t,
+            }) => {
                 *e = end;
                 *t += triangles;
             }
@@ -182,7 +195,10 @@ impl Keeper {
 
     fn finish(self) -> Option<ObjAttributes> {
         let a = self.a;
-        let plain = a.items.iter().all(|i| matches!(i, ObjItem::Vertices(_) | ObjItem::Faces(_)))
+        let plain = a
+            .items
+            .iter()
+            .all(|i| matches!(i, ObjItem::Vertices(_) | ObjItem::Faces(_)))
             && a.tail_ends.is_empty();
         (!plain).then_some(a)
     }

@@ -272,8 +272,8 @@ pub(super) fn read<R: Read>(
         );
         if k > 3 && attrs.polygon_sizes.is_empty() {
             attrs.polygon_sizes = vec![3; i as usize];
-        }
-        if !attrs.polygon_sizes.is_empty() {
+            attrs.polygon_sizes.push(k as u32);
+        } else if !attrs.polygon_sizes.is_empty() {
             attrs.polygon_sizes.push(k as u32);
         }
         polygons += usize::from(push_fan(&mut faces, &poly));

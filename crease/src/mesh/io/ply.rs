@@ -128,7 +128,10 @@ impl PlyAttributes {
     /// The values of the scalar property `name` of `element`, one per record (`None` if there
     /// is no such kept scalar property).
     pub fn scalar(&self, element: &str, name: &str) -> Option<Vec<f64>> {
-        let el = self.elements.iter().find(|e| e.name == element.as_bytes())?;
+        let el = self
+            .elements
+            .iter()
+            .find(|e| e.name == element.as_bytes())?;
         let want = el.props.iter().position(|p| p.name == name.as_bytes())?;
         if !matches!(el.props[want].kind, Kind::Scalar(_)) || el.derived[want] != Derived::Kept {
             return None;
@@ -563,8 +566,8 @@ impl Sink {
         let k = self.poly.len();
         if k > 3 && self.sizes.is_empty() {
             self.sizes = vec![3; index as usize];
-        }
-        if !self.sizes.is_empty() {
+            self.sizes.push(k as u32);
+        } else if !self.sizes.is_empty() {
             self.sizes.push(k as u32);
         }
         self.polygons += usize::from(push_fan(&mut self.faces, &self.poly));
@@ -640,7 +643,9 @@ pub(super) fn read<R: Read>(
         read_ascii(input, ctx, &header, &roles, &derived, &mut sink)?
     };
     let plain = kept.iter().all(|e| {
-        e.derived.iter().all(|d| matches!(d, Derived::Position(_) | Derived::FaceIndices))
+        e.derived
+            .iter()
+            .all(|d| matches!(d, Derived::Position(_) | Derived::FaceIndices))
             && e.polygon_sizes.is_empty()
             && (e.name == b"vertex" || e.name == b"face")
     });

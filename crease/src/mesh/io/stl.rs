@@ -183,8 +183,8 @@ fn read_binary<R: Read>(
         let attr = u16::from_le_bytes([rec[48], rec[49]]);
         if attr != 0 && attributes.is_empty() {
             attributes = vec![0; i as usize];
-        }
-        if !attributes.is_empty() {
+            attributes.push(attr);
+        } else if !attributes.is_empty() {
             attributes.push(attr);
         }
         faces.push(f);
