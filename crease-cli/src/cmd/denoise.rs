@@ -276,7 +276,10 @@ fn write_outputs(
         )?),
         None => None,
     };
-    crease::mesh::io::write_mesh(&args.output, out)?;
+    crate::load::print_write_warnings(
+        &args.output,
+        crease::mesh::io::write_mesh(&args.output, out)?,
+    );
     if let (Some(path), Some(json)) = (&args.report, json) {
         report::write(path, &json)?;
     }

@@ -66,10 +66,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         impulsive: args.impulsive,
     };
     let (noisy, report) = add_noise(&mesh, &opts).context("invalid noise options")?;
-    crease::mesh::io::write_mesh(&args.output, &noisy)?;
+    let warnings = crease::mesh::io::write_mesh(&args.output, &noisy)?;
     if args.quiet {
         return Ok(());
     }
+    crate::load::print_write_warnings(&args.output, warnings);
     println!(
         "{}: sigma {} x mean edge {:.6} = {:.6}, {} of {} vertices displaced (rms {:.6}), seed {}",
         args.output.display(),
