@@ -64,21 +64,19 @@ fn denoise_writes_the_same_file_for_one_and_two_threads() {
     let steps = json["steps"].as_array().unwrap();
     assert!(!steps.is_empty());
     assert!(steps[0].get("max_displacement").is_some() && steps[0].get("dt").is_some());
-    // the naive energy and mean curvature motion run through the same command
-    for method in ["naive", "mcf"] {
+    // every method runs through the same command, with its own options
+    for (method, extra) in [
+        ("naive", ["--max-steps", "20"]),
+        ("mcf", ["--mcf-steps", "2"]),
+        ("bnf", ["--sigma-s", "0.3"]),
+    ] {
         let o = dir.path().join(format!("{method}.obj"));
         let r = crease(
             &[
-                "denoise",
-                s(&input),
-                "-o",
-                s(&o),
-                "--method",
-                method,
-                "--max-steps",
-                "20",
-                "-q",
-            ],
+                &["denoise", s(&input), "-o", s(&o), "--method", method, "-q"][..],
+                &extra[..],
+            ]
+            .concat(),
             None,
         );
         assert!(
@@ -90,6 +88,23 @@ fn denoise_writes_the_same_file_for_one_and_two_threads() {
             read_mesh(&o).unwrap().mesh.num_vertices(),
             clean.num_vertices()
         );
+    }
+    // an option another method's: an error naming the flag and the method, nothing written
+    for (method, flag) in [
+        ("tagc", "--restore-area"),
+        ("mcf", "--max-steps=20"),
+        ("bnf", "--time=1"),
+    ] {
+        let o = dir.path().join(format!("refused-{method}.obj"));
+        let r = crease(
+            &["denoise", s(&input), "-o", s(&o), "--method", method, flag],
+            None,
+        );
+        assert!(!r.status.success());
+        let err = String::from_utf8_lossy(&r.stderr);
+        let name = flag.split('=').next().unwrap();
+        assert!(err.contains(name) && err.contains(method), "{err}");
+        assert!(!o.exists());
     }
 }
 

@@ -3,7 +3,9 @@
 //! data, and skips (saying so) when it is absent.
 
 use crease::eval::bench::{bench_pair, parse_pairs, run_bench, BenchOptions};
-use crease::eval::denoiser::{Denoiser, McfDenoiser};
+use crease::eval::denoiser::{
+    find, Method, MethodReport, OptionMap, OptionSpec, Output, ProgressFn, Request,
+};
 use crease::eval::metrics::compare;
 use crease::eval::noise::{add_noise, NoiseDirection, NoiseOptions};
 use crease::flow::laplacian::CotanLaplacian;
@@ -446,18 +448,53 @@ fn mcf_reduces_noise_on_a_smooth_shape() {
 /// Returns the input unchanged: its scores must be the input's.
 struct Identity;
 
-impl Denoiser for Identity {
-    fn name(&self) -> String {
+#[derive(Debug)]
+struct NoReport;
+
+impl MethodReport for NoReport {
+    fn to_json(&self) -> serde_json::Value {
+        serde_json::Value::Null
+    }
+    fn summary(&self) -> String {
         "identity".into()
     }
-    fn run(&self, noisy: &Mesh, _strength: Option<f64>) -> Result<Mesh, String> {
-        Ok(noisy.clone())
+    fn cancelled(&self) -> bool {
+        false
     }
-    fn strength_grid(&self) -> Vec<f64> {
-        vec![1.0]
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
-    fn default_strength_label(&self) -> String {
-        "-".into()
+}
+
+impl Method for Identity {
+    fn name(&self) -> &'static str {
+        "identity"
+    }
+    fn description(&self) -> &'static str {
+        "returns its input"
+    }
+    fn options(&self) -> Vec<OptionSpec> {
+        Vec::new()
+    }
+    fn strength(&self, _: &OptionMap) -> Result<String, crease::eval::DenoiseError> {
+        Ok("-".into())
+    }
+    fn sweep_grid(&self) -> Vec<OptionMap> {
+        vec![OptionMap::new()]
+    }
+    fn run(
+        &self,
+        noisy: &Mesh,
+        _: &Request,
+        _: &mut ProgressFn,
+    ) -> Result<Output, crease::eval::DenoiseError> {
+        Ok(Output {
+            method: "identity",
+            strength: "-".into(),
+            mesh: noisy.clone(),
+            seconds: 0.0,
+            report: Box::new(NoReport),
+        })
     }
 }
 
@@ -472,8 +509,8 @@ fn bench_runs_pluggable_denoisers_and_sweeps() {
         },
     )
     .unwrap();
-    let mcf = McfDenoiser::default();
-    let methods: [&dyn Denoiser; 2] = [&Identity, &mcf];
+    let mcf = find("mcf").unwrap();
+    let methods: [&dyn Method; 2] = [&Identity, mcf];
     let mut calls = 0;
     let (input, rows) = bench_pair(
         "sphere",
@@ -482,17 +519,17 @@ fn bench_runs_pluggable_denoisers_and_sweeps() {
         &clean,
         &methods,
         &BenchOptions { sweep: true },
-        &mut |_, _| calls += 1,
+        &mut |p| calls += !p.starting as usize,
     )
     .unwrap();
-    assert_eq!(calls, 2 + 1 + mcf.strength_grid().len());
+    assert_eq!(calls, 2 + 1 + mcf.sweep_grid().len());
     assert_eq!(rows.len(), 2);
     let id = rows[0].score.as_ref().unwrap();
     assert_eq!(id.mean_angle_deg, input.comparison.mean_angle_deg);
     assert_eq!(id.ev, input.comparison.ev);
     let row = &rows[1];
     let sweep = row.sweep.as_ref().unwrap();
-    assert_eq!(sweep.points.len(), mcf.strength_grid().len());
+    assert_eq!(sweep.points.len(), mcf.sweep_grid().len());
     let best = sweep.best.as_ref().unwrap().mean_angle_deg.unwrap();
     for p in &sweep.points {
         assert!(best <= p.score.as_ref().unwrap().mean_angle_deg.unwrap());
@@ -509,7 +546,7 @@ fn bench_runs_pluggable_denoisers_and_sweeps() {
         &clean,
         &methods,
         &BenchOptions::default(),
-        &mut |_, _| {},
+        &mut |_| {},
     )
     .unwrap_err();
     assert!(e.to_string().contains("pair bad"), "{e}");
@@ -547,14 +584,14 @@ fn bench_parses_the_shared_csv_and_runs_a_small_pair() {
         })
         .unwrap()
         .clone();
-    let mcf = McfDenoiser::default();
+    let mcf = find("mcf").unwrap();
     let mut events = 0;
     let report = run_bench(
         std::slice::from_ref(&small),
-        &[&mcf],
+        &[mcf],
         &BenchOptions::default(),
         &mut |p| {
-            events += 1;
+            events += !p.starting as usize;
             assert_eq!(p.total, 1);
         },
     )

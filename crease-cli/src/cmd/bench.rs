@@ -2,7 +2,7 @@
 
 use crate::progress;
 use crease::eval::bench::{read_pairs, run_bench, BenchOptions, BenchReport};
-use crease::eval::denoiser::{CurvatureFlowDenoiser, Denoiser, McfDenoiser};
+use crease::eval::denoiser::{self, Method};
 use std::path::PathBuf;
 
 /// Arguments of `crease bench`.
@@ -27,41 +27,18 @@ pub struct Args {
     pub verbose: bool,
 }
 
-/// Every method the benchmark knows, by name.
-pub fn registry() -> Vec<Box<dyn Denoiser>> {
-    vec![
-        Box::new(CurvatureFlowDenoiser::default()),
-        Box::new(CurvatureFlowDenoiser {
-            options: crease::flow::FlowOptions {
-                energy: crease::flow::Energy::Naive,
-                ..Default::default()
-            },
-        }),
-        Box::new(McfDenoiser::default()),
-    ]
-}
-
-/// Picks the named methods from the registry (all of them when `names` is empty).
-fn select(names: &[String]) -> anyhow::Result<Vec<Box<dyn Denoiser>>> {
-    let all = registry();
+/// Picks the named methods from the library's registry (all of them when `names` is empty).
+fn select(names: &[String]) -> anyhow::Result<Vec<&'static dyn Method>> {
     if names.is_empty() {
-        return Ok(all);
+        return Ok(denoiser::methods().to_vec());
     }
-    let known: Vec<String> = all.iter().map(|d| d.name()).collect();
-    let mut pool: Vec<Option<Box<dyn Denoiser>>> = all.into_iter().map(Some).collect();
-    let mut chosen = Vec::new();
+    let mut chosen: Vec<&'static dyn Method> = Vec::new();
     for name in names {
-        let name = name.trim();
-        match known.iter().position(|k| k == name) {
-            Some(i) => match pool[i].take() {
-                Some(d) => chosen.push(d),
-                None => anyhow::bail!("method `{name}` is given twice"),
-            },
-            None => anyhow::bail!(
-                "unknown method `{name}`; known methods: {}",
-                known.join(", ")
-            ),
+        let m = denoiser::find(name.trim())?;
+        if chosen.iter().any(|c| c.name() == m.name()) {
+            anyhow::bail!("method `{}` is given twice", m.name());
         }
+        chosen.push(m);
     }
     Ok(chosen)
 }
@@ -124,7 +101,7 @@ pub fn table(r: &BenchReport) -> String {
                 secs,
             ];
             if let Some(sw) = &row.sweep {
-                l.push(fmt_opt(sw.best_strength, 3));
+                l.push(sw.best_strength.clone().unwrap_or_else(|| "-".into()));
                 l.push(fmt_opt(sw.best.as_ref().and_then(|b| b.mean_angle_deg), 3));
                 l.push(
                     sw.best
@@ -138,6 +115,8 @@ pub fn table(r: &BenchReport) -> String {
         }
     }
     let mut out = render(&lines);
+    out.push('\n');
+    out += &side_by_side(r);
     out.push('\n');
     let mut sum: Vec<Vec<String>> =
         vec![["noise", "method", "pairs", "mean angle(deg)", "mean Ev"]
@@ -162,6 +141,57 @@ pub fn table(r: &BenchReport) -> String {
     }
     out += &render(&sum);
     out
+}
+
+/// One line per pair: the input's mean angle and each method's at its default and, with a sweep,
+/// at its best grid point (with the point).
+fn side_by_side(r: &BenchReport) -> String {
+    let mut methods: Vec<&str> = Vec::new();
+    for row in &r.rows {
+        if !methods.contains(&row.method.as_str()) {
+            methods.push(&row.method);
+        }
+    }
+    let mut head = vec!["pair".to_string(), "noise".into(), "input".into()];
+    for m in &methods {
+        head.push(format!("{m} default"));
+        if r.sweep {
+            head.push(format!("{m} best"));
+            head.push(format!("{m} best at"));
+        }
+    }
+    let mut lines = vec![head];
+    for input in &r.inputs {
+        let mut l = vec![
+            input.pair.clone(),
+            format!("{}", input.sigma),
+            fmt_opt(input.comparison.mean_angle_deg, 2),
+        ];
+        for m in &methods {
+            let row = r
+                .rows
+                .iter()
+                .find(|row| row.pair == input.pair && row.method == *m);
+            l.push(fmt_opt(
+                row.and_then(|x| x.score.as_ref())
+                    .and_then(|s| s.mean_angle_deg),
+                2,
+            ));
+            if r.sweep {
+                let sw = row.and_then(|x| x.sweep.as_ref());
+                l.push(fmt_opt(
+                    sw.and_then(|s| s.best.as_ref()).and_then(|b| b.mean_angle_deg),
+                    2,
+                ));
+                l.push(
+                    sw.and_then(|s| s.best_strength.clone())
+                        .unwrap_or_else(|| "-".into()),
+                );
+            }
+        }
+        lines.push(l);
+    }
+    render(&lines)
 }
 
 /// Left-aligned columns separated by two spaces, with a rule under the header.
@@ -197,9 +227,8 @@ fn render(lines: &[Vec<String>]) -> String {
 
 /// Runs `crease bench`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let methods = select(&args.methods)?;
+    let refs = select(&args.methods)?;
     let pairs = read_pairs(&args.pairs)?;
-    let refs: Vec<&dyn Denoiser> = methods.iter().map(|d| d.as_ref()).collect();
     let opts = BenchOptions { sweep: args.sweep };
     let total = crease::eval::bench::runs_per_pair(&refs, &opts) as u64 * pairs.len() as u64;
     let mode = progress::mode(args.quiet, args.verbose);
@@ -209,11 +238,24 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "{elapsed_precise} [{bar:40}] {pos}/{len} runs  {msg}",
     );
     let report = run_bench(&pairs, &refs, &opts, &mut |p| {
+        if !p.starting {
+            if let Some(b) = &bar {
+                b.set_position(p.done as u64);
+            }
+            return;
+        }
         if let Some(b) = &bar {
             b.set_position(p.done as u64);
-            b.set_message(format!("{} {}", p.pair, p.method));
+            b.set_message(format!("{} {} {}", p.pair, p.method, p.point));
         } else if mode == progress::Mode::Lines {
-            eprintln!("[{}/{}] {} {}", p.done, p.total, p.pair, p.method);
+            eprintln!(
+                "[{}/{}] {} {} {}",
+                p.done + 1,
+                p.total,
+                p.pair,
+                p.method,
+                p.point
+            );
         }
     });
     if let Some(b) = &bar {

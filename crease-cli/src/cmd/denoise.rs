@@ -1,22 +1,12 @@
-//! `crease denoise IN -o OUT`: total absolute Gaussian curvature flow (default), the naive
-//! energy's flow, or mean curvature motion.
+//! `crease denoise IN -o OUT`: any method of the library's registry
+//! ([`crease::eval::denoiser`]): total absolute Gaussian curvature flow (default), the naive
+//! energy's flow, mean curvature motion, bilateral normal filtering.
 
 use crate::load::load_mesh;
 use crate::progress;
 use anyhow::{bail, Context};
-use crease::flow::{curvature_flow, AreaKind, Descent, Energy, FlowOptions, Projection, Strength};
+use crease::eval::denoiser::{self, DenoiseError, OptionMap, OptionValue, Request};
 use std::path::{Path, PathBuf};
-
-/// Denoising method.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Method {
-    /// Total absolute Gaussian curvature (Banchoff–Kühnel, eq. 20): keeps creases and corners.
-    Tagc,
-    /// The naive energy Σ|2π − Θ| (eq. 19), which the paper shows to stall.
-    Naive,
-    /// Mean curvature motion (implicit, cotangent Laplacian): the baseline; rounds creases.
-    Mcf,
-}
 
 /// Arguments of `crease denoise`.
 #[derive(clap::Args, Debug)]
@@ -26,55 +16,73 @@ pub struct Args {
     /// Output mesh (format by extension; vertex order and faces are kept).
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Method.
-    #[arg(long, value_enum, default_value_t = Method::Tagc)]
-    pub method: Method,
-    /// Fidelity weight λ (relative: λ / h⁴ with h the mean edge length); descent to a
+    /// Method, by its name in the registry: tagc (default), naive, mcf or bnf. Each option below
+    /// applies to the methods it names; giving one to another method is an error.
+    #[arg(long, default_value = "tagc")]
+    pub method: String,
+    /// tagc, naive: fidelity weight, in units of h⁻⁴ (h the mean edge length); descent to a
     /// stationary state.
     #[arg(long, conflicts_with_all = ["time", "discrepancy"])]
     pub lambda: Option<f64>,
-    /// Stopping time, relative to the mean edge length h: t / h⁴ for the curvature flows (no
-    /// fidelity), t / h² for mcf (default 0.5).
+    /// Stopping time in the method's unit: t / h⁴ for tagc and naive (no fidelity), t / h² for
+    /// mcf (default 0.5).
     #[arg(long, conflicts_with = "discrepancy")]
     pub time: Option<f64>,
-    /// mcf: number of implicit steps the time is divided into.
-    #[arg(long, default_value_t = 4)]
-    pub mcf_steps: usize,
+    /// mcf: number of implicit steps the time is divided into [default: 4].
+    #[arg(long)]
+    pub mcf_steps: Option<usize>,
     /// mcf: rescale to the input's area after each step.
     #[arg(long)]
     pub restore_area: bool,
-    /// Automatic rule (the default): stop when the RMS displacement reaches this multiple of the
-    /// noise level estimated from the mesh.
+    /// tagc, naive: the automatic rule (their default, factor 1): stop when the RMS displacement
+    /// reaches this multiple of the noise level estimated from the mesh.
     #[arg(long)]
     pub discrepancy: Option<f64>,
-    /// Maximum number of steps.
-    #[arg(long, default_value_t = FlowOptions::default().max_steps)]
-    pub max_steps: usize,
-    /// Largest vertex displacement per step, as a fraction of the local edge length.
-    #[arg(long, default_value_t = FlowOptions::default().max_displacement)]
-    pub step: f64,
-    /// Stop when the energy falls by less than this fraction over 50 steps.
-    #[arg(long, default_value_t = FlowOptions::default().tolerance)]
-    pub tolerance: f64,
-    /// Wall-clock limit in seconds.
+    /// tagc, naive: maximum number of steps [default: 1000].
+    #[arg(long)]
+    pub max_steps: Option<usize>,
+    /// tagc, naive: largest vertex displacement per step, as a fraction of the local edge
+    /// length [default: 0.02].
+    #[arg(long)]
+    pub step: Option<f64>,
+    /// tagc, naive: stop when the energy falls by less than this fraction over 50 steps
+    /// [default: 1e-6].
+    #[arg(long)]
+    pub tolerance: Option<f64>,
+    /// tagc, naive: wall-clock limit in seconds.
     #[arg(long)]
     pub wall_clock: Option<f64>,
-    /// Vertex areas of the flow.
-    #[arg(long, value_enum, default_value_t = AreaArg::Barycentric)]
-    pub area: AreaArg,
-    /// Move vertices along the full gradient instead of its normal component.
+    /// tagc, naive: vertex areas of the flow [default: barycentric].
+    #[arg(long, value_enum)]
+    pub area: Option<AreaArg>,
+    /// tagc, naive: move vertices along the full gradient instead of its normal component.
     #[arg(long)]
     pub unprojected: bool,
-    /// Tangential relaxation per step (fraction of the way to the ring centroid; 0 = off).
-    #[arg(long, default_value_t = 0.0)]
-    pub relax: f64,
-    /// Step scheme.
-    #[arg(long, value_enum, default_value_t = DescentArg::Hybrid)]
-    pub descent: DescentArg,
+    /// tagc, naive: tangential relaxation per step (fraction of the way to the ring centroid)
+    /// [default: 0].
+    #[arg(long)]
+    pub relax: Option<f64>,
+    /// tagc, naive: step scheme [default: hybrid].
+    #[arg(long, value_enum)]
+    pub descent: Option<DescentArg>,
+    /// bnf: range parameter σ_s of the normal-difference Gaussian [default: 0.35].
+    #[arg(long)]
+    pub sigma_s: Option<f64>,
+    /// bnf: normal filtering iterations [default: 20].
+    #[arg(long)]
+    pub normal_iterations: Option<usize>,
+    /// bnf: vertex update iterations [default: 10].
+    #[arg(long)]
+    pub vertex_iterations: Option<usize>,
+    /// Any option of the method by its registry name, as NAME=VALUE (repeatable), e.g.
+    /// `-O sigma_s=0.5`.
+    #[arg(short = 'O', long = "option", value_name = "NAME=VALUE")]
+    pub options: Vec<String>,
     /// File of vertex indices (0-based, one per line; `#` comments) held fixed.
     #[arg(long)]
     pub pin: Option<PathBuf>,
-    /// Let boundary and non-manifold vertices move (they are held fixed by default).
+    /// tagc, naive, bnf: let boundary and non-manifold vertices move (they are held fixed by
+    /// default).
     #[arg(long)]
     pub move_boundary: bool,
     /// Write a JSON report (parameters, per-step energy, step size, displacement, time, stop
@@ -90,7 +98,7 @@ pub struct Args {
 }
 
 /// Vertex area choice.
-#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AreaArg {
     /// One third of the incident triangle areas.
     Barycentric,
@@ -99,7 +107,7 @@ pub enum AreaArg {
 }
 
 /// Step scheme choice.
-#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DescentArg {
     /// Explicit steps, with independent-set sweeps where they stall.
     Hybrid,
@@ -132,48 +140,99 @@ pub fn read_pins(path: &Path) -> anyhow::Result<Vec<u32>> {
 }
 
 impl Args {
-    /// The flow options these arguments ask for.
-    pub fn flow_options(&self) -> anyhow::Result<FlowOptions> {
-        let d = FlowOptions::default();
-        let strength = match (self.lambda, self.time, self.discrepancy) {
-            (Some(l), _, _) => Strength::Lambda(l),
-            (_, Some(t), _) => Strength::Time(t),
-            (_, _, Some(f)) => Strength::Discrepancy(f),
-            _ => d.strength,
+    /// The method options given on the command line, each with the flag it came from.
+    fn given_options(&self) -> anyhow::Result<Vec<(String, String, OptionValue)>> {
+        let mut o: Vec<(String, String, OptionValue)> = Vec::new();
+        let mut num = |flag: &str, name: &str, v: Option<f64>| {
+            if let Some(x) = v {
+                o.push((format!("--{flag}"), name.into(), x.into()));
+            }
         };
+        num("lambda", "lambda", self.lambda);
+        num("time", "time", self.time);
+        num("discrepancy", "discrepancy", self.discrepancy);
+        num("step", "step", self.step);
+        num("tolerance", "tolerance", self.tolerance);
+        num("wall-clock", "wall_clock", self.wall_clock);
+        num("relax", "relax", self.relax);
+        num("sigma-s", "sigma_s", self.sigma_s);
+        let counts = [
+            ("mcf-steps", "steps", self.mcf_steps),
+            ("max-steps", "max_steps", self.max_steps),
+            ("normal-iterations", "normal_iterations", self.normal_iterations),
+            ("vertex-iterations", "vertex_iterations", self.vertex_iterations),
+        ];
+        for (flag, name, v) in counts {
+            if let Some(x) = v {
+                o.push((format!("--{flag}"), name.into(), x.into()));
+            }
+        }
+        let flags = [
+            ("restore-area", "restore_area", self.restore_area),
+            ("unprojected", "unprojected", self.unprojected),
+            ("move-boundary", "move_boundary", self.move_boundary),
+        ];
+        for (flag, name, v) in flags {
+            if v {
+                o.push((format!("--{flag}"), name.into(), true.into()));
+            }
+        }
+        if let Some(a) = self.area {
+            let v = match a {
+                AreaArg::Barycentric => "barycentric",
+                AreaArg::MixedVoronoi => "mixed-voronoi",
+            };
+            o.push(("--area".into(), "area".into(), v.into()));
+        }
+        if let Some(d) = self.descent {
+            let v = match d {
+                DescentArg::Hybrid => "hybrid",
+                DescentArg::Explicit => "explicit",
+                DescentArg::Sweeps => "sweeps",
+            };
+            o.push(("--descent".into(), "descent".into(), v.into()));
+        }
+        for kv in &self.options {
+            let Some((k, v)) = kv.split_once('=') else {
+                bail!("--option `{kv}`: expected NAME=VALUE");
+            };
+            let k = k.trim().replace('-', "_");
+            if let Some((flag, _, _)) = o.iter().find(|(_, n, _)| *n == k) {
+                bail!("option `{k}` is given twice (by {flag} and by --option)");
+            }
+            o.push((format!("--option {kv}"), k, OptionValue::Text(v.trim().into())));
+        }
+        Ok(o)
+    }
+
+    /// The registry request these arguments ask for, checked against the method: an option the
+    /// method does not have is an error naming the flag and the method.
+    pub fn request(&self) -> anyhow::Result<(&'static dyn denoiser::Method, Request)> {
+        let method = denoiser::find(&self.method)?;
+        let given = self.given_options()?;
+        let options: OptionMap = given
+            .iter()
+            .map(|(_, n, v)| (n.clone(), v.clone()))
+            .collect();
+        if let Err(e) = denoiser::check_options(method, &options) {
+            if let DenoiseError::UnknownOption { option, known, .. } = &e {
+                let flag = given
+                    .iter()
+                    .find(|(_, n, _)| n == option)
+                    .map(|(f, _, _)| f.as_str())
+                    .unwrap_or(option);
+                bail!(
+                    "{flag} does not apply to --method {} (its options: {known})",
+                    method.name()
+                );
+            }
+            return Err(e.into());
+        }
         let pins = match &self.pin {
             Some(p) => read_pins(p)?,
             None => Vec::new(),
         };
-        Ok(FlowOptions {
-            energy: match self.method {
-                Method::Naive => Energy::Naive,
-                _ => Energy::Tagc,
-            },
-            strength,
-            max_displacement: self.step,
-            max_steps: self.max_steps,
-            tolerance: self.tolerance,
-            wall_clock: self.wall_clock,
-            area: match self.area {
-                AreaArg::Barycentric => AreaKind::Barycentric,
-                AreaArg::MixedVoronoi => AreaKind::MixedVoronoi,
-            },
-            projection: if self.unprojected {
-                Projection::None
-            } else {
-                Projection::Normal
-            },
-            relaxation: self.relax,
-            descent: match self.descent {
-                DescentArg::Hybrid => Descent::Hybrid,
-                DescentArg::Explicit => Descent::Explicit,
-                DescentArg::Sweeps => Descent::Sweeps,
-            },
-            fix_boundary: !self.move_boundary,
-            pins,
-            ..d
-        })
+        Ok((method, Request { options, pins }))
     }
 }
 
@@ -198,40 +257,10 @@ fn write_outputs(
     Ok(())
 }
 
-/// Runs mean curvature motion for `crease denoise --method mcf`.
-fn run_mcf(args: &Args, mesh: &crease::Mesh) -> anyhow::Result<()> {
-    if args.lambda.is_some() || args.discrepancy.is_some() {
-        bail!("--lambda and --discrepancy apply to the curvature flows, not to mcf (use --time)");
-    }
-    let d = crease::flow::mcf::McfOptions::default();
-    let opts = crease::flow::mcf::McfOptions {
-        time: args.time.unwrap_or(d.time),
-        steps: args.mcf_steps,
-        restore_area: args.restore_area,
-        ..d
-    };
-    let (out, report) = crease::flow::mcf::mean_curvature_flow(mesh, &opts)
-        .with_context(|| format!("{}: mean curvature motion failed", args.input.display()))?;
-    write_outputs(args, &out, &report)?;
-    if !args.quiet {
-        println!(
-            "{} -> {}: mean curvature motion, time {} h², {} steps",
-            args.input.display(),
-            args.output.display(),
-            opts.time,
-            opts.steps
-        );
-    }
-    Ok(())
-}
-
 /// Runs `crease denoise`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let opts = args.flow_options()?;
+    let (method, request) = args.request()?;
     let mesh = load_mesh(&args.input)?;
-    if args.method == Method::Mcf {
-        return run_mcf(&args, &mesh);
-    }
     let mode = progress::mode(args.quiet, args.verbose);
     let bar = progress::bar(
         mode,
@@ -239,42 +268,41 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "{spinner} [{elapsed_precise}] {wide_bar} {msg} ETA {eta}",
     );
     let mut last_line = std::time::Instant::now();
-    let mut cb = |p: &crease::flow::Progress| {
+    let mut cb = |p: &denoiser::MethodProgress| {
         let frac = p
             .fraction
             .unwrap_or(0.0)
             .max(p.step as f64 / p.max_steps.max(1) as f64);
         if let Some(b) = &bar {
             b.set_position((frac * 1000.0) as u64);
-            b.set_message(format!("step {} E={:.4}", p.step, p.energy));
+            b.set_message(match p.energy {
+                Some(e) => format!("step {} E={e:.4}", p.step),
+                None => format!("step {}", p.step),
+            });
         } else if mode == progress::Mode::Lines && last_line.elapsed().as_secs_f64() > 1.0 {
-            eprintln!(
-                "step {} energy {:.6} ({:.0}%)",
-                p.step,
-                p.energy,
-                frac * 100.0
-            );
+            match p.energy {
+                Some(e) => eprintln!("step {} energy {e:.6} ({:.0}%)", p.step, frac * 100.0),
+                None => eprintln!("step {} ({:.0}%)", p.step, frac * 100.0),
+            }
             last_line = std::time::Instant::now();
         }
         true
     };
-    let (out, report) = curvature_flow(&mesh, &opts, &mut cb)
-        .with_context(|| format!("{}: the flow failed", args.input.display()))?;
+    let output = method
+        .run(&mesh, &request, &mut cb)
+        .with_context(|| format!("{}: denoising failed", args.input.display()))?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    write_outputs(&args, &out, &report)?;
+    write_outputs(&args, &output.mesh, &output.report_json())?;
     if !args.quiet {
         println!(
-            "{} -> {}: {} steps ({:?}), E {:.4} -> {:.4}, noise estimate {:.3} h, {:.2} s",
+            "{} -> {}: {} ({}): {}",
             args.input.display(),
             args.output.display(),
-            report.steps_taken,
-            report.stop_reason,
-            report.energy_initial,
-            report.energy_final,
-            report.noise_estimate,
-            report.seconds
+            output.method,
+            output.strength,
+            output.report.summary()
         );
     }
     Ok(())

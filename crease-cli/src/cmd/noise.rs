@@ -33,6 +33,10 @@ pub struct Args {
     /// Displace only this fraction (in (0, 1]) of the vertices, chosen by the seed.
     #[arg(long, value_name = "FRACTION", allow_hyphen_values = true)]
     pub impulsive: Option<f64>,
+    /// Spatially correlated noise: smooth the displacement field over this many rings (one-ring
+    /// means, repeated), keeping its RMS at sigma.
+    #[arg(long, value_name = "RINGS", default_value_t = 0)]
+    pub correlation: usize,
 }
 
 /// Runs `crease noise`.
@@ -46,6 +50,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             Direction::Random => NoiseDirection::Random,
         },
         impulsive: args.impulsive,
+        correlation: args.correlation,
     };
     let (noisy, report) = add_noise(&mesh, &opts).context("invalid noise options")?;
     crease::mesh::io::write_mesh(&args.output, &noisy)?;

@@ -10,18 +10,21 @@
 //!
 //! # What is measured
 //! For each pair the input itself is scored (noisy against clean), then each method at its default
-//! strength; with [`BenchOptions::sweep`] also at every point of its strength grid, reporting the
-//! best point (least mean normal angle, or least Ev when angles are undefined) beside the default.
-//! `seconds` is the wall time of the method's run only. Runs are sequential (methods may use
+//! strength; with [`BenchOptions::sweep`] also at every point of its sweep grid
+//! ([`Method::sweep_grid`], run by [`Method::run_sweep`], so a grid over a stopping rule runs one
+//! trajectory), reporting the best point (least mean normal angle, or least Ev when angles are
+//! undefined) beside the default. Every method runs through the registry
+//! ([`super::denoiser`]). `seconds` is the wall time of the method's run only (for a point of a
+//! one-trajectory sweep, until its iterate was reached). Runs are sequential (methods may use
 //! threads inside), so timings are not disturbed by each other. The summary averages each
-//! method's metrics over the pairs of each noise level, in order of first appearance.
+//! method's metrics over the pairs of each noise level, by increasing noise level (the input
+//! first, then the methods in the given order).
 
-use super::denoiser::Denoiser;
+use super::denoiser::{Method, OptionMap, Output, Request};
 use super::metrics::{compare, Comparison};
 use crate::mesh::io::read_mesh;
 use crate::mesh::Mesh;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// One noisy/clean pair of the pairs file.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -91,13 +94,17 @@ pub struct RunScore {
     pub ev: f64,
     /// Wall time of the method, seconds.
     pub seconds: f64,
+    /// The method's own account of the run (steps, stop reason, ...).
+    pub note: String,
 }
 
 /// One point of a strength sweep.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SweepPoint {
-    /// The strength, in the method's unit.
-    pub strength: f64,
+    /// The grid point's options (laid over the defaults).
+    pub options: OptionMap,
+    /// The strength, with its unit.
+    pub strength: String,
     /// The scores, or `None` when the run failed.
     pub score: Option<RunScore>,
     /// The failure message, if any.
@@ -110,8 +117,8 @@ pub struct SweepPoint {
 pub struct Sweep {
     /// Every grid point, in grid order.
     pub points: Vec<SweepPoint>,
-    /// The best strength (least mean angle, or least Ev when no angle is defined).
-    pub best_strength: Option<f64>,
+    /// The best grid point's strength (least mean angle, or least Ev when no angle is defined).
+    pub best_strength: Option<String>,
     /// The scores at the best strength.
     pub best: Option<RunScore>,
 }
@@ -183,17 +190,34 @@ pub struct BenchReport {
     pub summary: Vec<SummaryRow>,
 }
 
-/// Progress of [`run_bench`], passed to its callback after every run.
+/// Progress of [`run_bench`], passed to its callback as each run starts and after it ends.
 #[derive(Debug, Clone)]
 pub struct BenchProgress<'a> {
-    /// Runs done so far.
+    /// Runs done so far (a one-trajectory sweep counts one run per grid point it serves).
     pub done: usize,
     /// Total runs.
     pub total: usize,
-    /// The pair of the run just done.
+    /// The pair of the run.
     pub pair: &'a str,
-    /// The method of the run just done.
+    /// The method of the run.
     pub method: &'a str,
+    /// The run: `default`, or the sweep grid points it serves.
+    pub point: &'a str,
+    /// Whether the run is starting (else it has just ended).
+    pub starting: bool,
+}
+
+/// Progress within one pair (see [`bench_pair`]).
+#[derive(Debug, Clone)]
+pub struct PairProgress<'a> {
+    /// Runs done in this pair.
+    pub done: usize,
+    /// The method.
+    pub method: &'a str,
+    /// The run: `default`, or the sweep grid points it serves.
+    pub point: &'a str,
+    /// Whether the run is starting (else it has just ended).
+    pub starting: bool,
 }
 
 /// Parses a pairs CSV (`source` names it in errors; relative paths resolve against `base`).
@@ -315,35 +339,42 @@ fn check_pair(name: &str, noisy: &Mesh, clean: &Mesh) -> Result<(), BenchError> 
     Ok(())
 }
 
-fn score(result: &Mesh, clean: &Mesh, seconds: f64) -> RunScore {
-    match compare(result, clean) {
+fn score(out: &Result<Output, super::denoiser::DenoiseError>, clean: &Mesh) -> Result<RunScore, String> {
+    let out = out.as_ref().map_err(|e| e.to_string())?;
+    let result = &out.mesh;
+    if result.num_vertices() != clean.num_vertices() || result.faces() != clean.faces() {
+        return Err("the method changed the vertices or faces".into());
+    }
+    let note = out.report.summary();
+    Ok(match compare(result, clean) {
         Ok(c) => RunScore {
             mean_angle_deg: c.mean_angle_deg,
             ev: c.ev,
-            seconds,
+            seconds: out.seconds,
+            note,
         },
         // compare fails only for meshes without vertices, which check_pair has ruled out
         Err(_) => RunScore {
             mean_angle_deg: None,
             ev: f64::INFINITY,
-            seconds,
+            seconds: out.seconds,
+            note,
         },
-    }
+    })
 }
 
-fn run_once(
-    d: &dyn Denoiser,
-    noisy: &Mesh,
-    clean: &Mesh,
-    s: Option<f64>,
-) -> Result<RunScore, String> {
-    let t = Instant::now();
-    let result = d.run(noisy, s)?;
-    let seconds = t.elapsed().as_secs_f64();
-    if result.num_vertices() != clean.num_vertices() || result.faces() != clean.faces() {
-        return Err("the method changed the vertices or faces".into());
-    }
-    Ok(score(&result, clean, seconds))
+/// Label of a set of grid points: `name=value ...` joined by `; `.
+fn point_label(grid: &[OptionMap], idx: &[usize]) -> String {
+    idx.iter()
+        .map(|&k| {
+            grid[k]
+                .iter()
+                .map(|(n, v)| format!("{n}={v}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// Key for choosing the best sweep point: angle when defined, else Ev.
@@ -357,12 +388,12 @@ fn better(a: &RunScore, b: &RunScore) -> bool {
 }
 
 /// Number of runs [`bench_pair`] makes for one pair.
-pub fn runs_per_pair(denoisers: &[&dyn Denoiser], opts: &BenchOptions) -> usize {
-    denoisers
+pub fn runs_per_pair(methods: &[&dyn Method], opts: &BenchOptions) -> usize {
+    methods
         .iter()
         .map(|d| {
             1 + if opts.sweep {
-                d.strength_grid().len()
+                d.sweep_grid().len()
             } else {
                 0
             }
@@ -370,8 +401,8 @@ pub fn runs_per_pair(denoisers: &[&dyn Denoiser], opts: &BenchOptions) -> usize 
         .sum()
 }
 
-/// Runs every denoiser on one in-memory pair; returns the input's scores and one row per method.
-/// `progress` is called after each run with the count of runs done in this pair.
+/// Runs every method on one in-memory pair; returns the input's scores and one row per method.
+/// `progress` is called as each run starts and after it ends.
 ///
 /// # Errors
 /// [`BenchError::Mismatch`] when the meshes do not correspond.
@@ -380,9 +411,9 @@ pub fn bench_pair(
     sigma: f64,
     noisy: &Mesh,
     clean: &Mesh,
-    denoisers: &[&dyn Denoiser],
+    methods: &[&dyn Method],
     opts: &BenchOptions,
-    progress: &mut dyn FnMut(usize, &str),
+    progress: &mut dyn FnMut(&PairProgress),
 ) -> Result<(PairInput, Vec<BenchRow>), BenchError> {
     check_pair(name, noisy, clean)?;
     let comparison = compare(noisy, clean).map_err(|e| BenchError::Mismatch {
@@ -398,21 +429,53 @@ pub fn bench_pair(
     };
     let mut done = 0;
     let mut rows = Vec::new();
-    for d in denoisers {
+    let request = Request::default();
+    for d in methods {
         let method = d.name();
-        let default = run_once(*d, noisy, clean, None);
+        let mut event = |done: usize, point: &str, starting: bool| {
+            progress(&PairProgress {
+                done,
+                method,
+                point,
+                starting,
+            })
+        };
+        event(done, "default", true);
+        let default = score(&d.run(noisy, &request, &mut |_| true), clean);
         done += 1;
-        progress(done, &method);
+        event(done, "default", false);
         let sweep = if opts.sweep {
+            let grid = d.sweep_grid();
+            let mut started: Vec<usize> = Vec::new();
+            let outputs = d.run_sweep(
+                noisy,
+                &request,
+                &grid,
+                &mut |idx| {
+                    if !started.is_empty() {
+                        done += started.len();
+                        event(done, &point_label(&grid, &started), false);
+                    }
+                    started = idx.to_vec();
+                    event(done, &point_label(&grid, idx), true);
+                },
+                &mut |_| true,
+            );
+            if !started.is_empty() {
+                done += started.len();
+                event(done, &point_label(&grid, &started), false);
+            }
             let mut points = Vec::new();
-            let mut best: Option<(f64, RunScore)> = None;
-            for s in d.strength_grid() {
-                let r = run_once(*d, noisy, clean, Some(s));
-                done += 1;
-                progress(done, &method);
+            let mut best: Option<(String, RunScore)> = None;
+            for (g, out) in grid.iter().zip(&outputs) {
+                let label = match out {
+                    Ok(o) => o.strength.clone(),
+                    Err(_) => point_label(std::slice::from_ref(g), &[0]),
+                };
+                let r = score(out, clean);
                 if let Ok(sc) = &r {
                     if best.as_ref().is_none_or(|(_, b)| better(sc, b)) {
-                        best = Some((s, sc.clone()));
+                        best = Some((label.clone(), sc.clone()));
                     }
                 }
                 let (score, error) = match r {
@@ -420,14 +483,15 @@ pub fn bench_pair(
                     Err(e) => (None, Some(e)),
                 };
                 points.push(SweepPoint {
-                    strength: s,
+                    options: g.clone(),
+                    strength: label,
                     score,
                     error,
                 });
             }
             Some(Sweep {
                 points,
-                best_strength: best.as_ref().map(|b| b.0),
+                best_strength: best.as_ref().map(|b| b.0.clone()),
                 best: best.map(|b| b.1),
             })
         } else {
@@ -440,8 +504,10 @@ pub fn bench_pair(
         rows.push(BenchRow {
             pair: name.to_string(),
             sigma,
-            method,
-            strength: d.default_strength_label(),
+            method: method.to_string(),
+            strength: d
+                .strength(&OptionMap::new())
+                .unwrap_or_else(|e| e.to_string()),
             score,
             error,
             sweep,
@@ -468,7 +534,8 @@ pub fn summarize(inputs: &[PairInput], rows: &[BenchRow]) -> Vec<SummaryRow> {
             keys.push((r.method.clone(), r.sigma));
         }
     }
-    keys.into_iter()
+    let mut out: Vec<SummaryRow> = keys
+        .into_iter()
         .map(|(method, sigma)| {
             if method == "input" {
                 let sel: Vec<&PairInput> = inputs.iter().filter(|i| i.sigma == sigma).collect();
@@ -504,21 +571,25 @@ pub fn summarize(inputs: &[PairInput], rows: &[BenchRow]) -> Vec<SummaryRow> {
                 }
             }
         })
-        .collect()
+        .collect();
+    // by noise level; within a level the input first, then the methods in order (stable sort)
+    out.sort_by(|a, b| a.sigma.total_cmp(&b.sigma));
+    out
 }
 
-/// Runs every denoiser on every pair (see the module docs). `progress` is called after every run.
+/// Runs every method on every pair (see the module docs). `progress` is called as every run
+/// starts and after it ends.
 ///
 /// # Errors
 /// [`BenchError`] when a pair's meshes cannot be read or do not correspond; a method that fails
 /// on a pair does not stop the benchmark (its row carries the error).
 pub fn run_bench(
     pairs: &[Pair],
-    denoisers: &[&dyn Denoiser],
+    methods: &[&dyn Method],
     opts: &BenchOptions,
     progress: &mut dyn FnMut(&BenchProgress),
 ) -> Result<BenchReport, BenchError> {
-    let per_pair = runs_per_pair(denoisers, opts);
+    let per_pair = runs_per_pair(methods, opts);
     let total = per_pair * pairs.len();
     let mut inputs = Vec::new();
     let mut rows = Vec::new();
@@ -529,14 +600,16 @@ pub fn run_bench(
             pair.sigma,
             &noisy,
             &clean,
-            denoisers,
+            methods,
             opts,
-            &mut |done, method| {
+            &mut |p| {
                 progress(&BenchProgress {
-                    done: k * per_pair + done,
+                    done: k * per_pair + p.done,
                     total,
                     pair: &pair.name,
-                    method,
+                    method: p.method,
+                    point: p.point,
+                    starting: p.starting,
                 })
             },
         )?;

@@ -6,7 +6,7 @@
 //! - [`metrics`]: [`metrics::compare`] and its [`metrics::Comparison`].
 //! - [`closest_point`], [`bvh`], [`nearest`]: nearest points on triangles, the bounding-volume
 //!   hierarchy and the vertex and surface indexes built on it.
-//! - [`denoiser`]: the [`denoiser::Denoiser`] trait and the mean-curvature-flow baseline.
+//! - [`denoiser`]: the registry of denoising methods ([`denoiser::Method`], [`denoiser::denoise`]).
 //! - [`bench`]: the pairs CSV and the benchmark runner.
 
 pub mod bench;
@@ -18,6 +18,6 @@ pub mod nearest;
 pub mod noise;
 
 pub use bench::{run_bench, BenchOptions, BenchReport, Pair};
-pub use denoiser::{CurvatureFlowDenoiser, Denoiser, McfDenoiser};
+pub use denoiser::{denoise, find, methods, DenoiseError, Method, OptionMap, Output, Request};
 pub use metrics::{compare, Comparison};
 pub use noise::{add_noise, NoiseDirection, NoiseOptions};

@@ -10,6 +10,12 @@
 //! With [`NoiseOptions::impulsive`] set to a fraction `f`, exactly `round(f · n)` vertices,
 //! chosen by the seed (partial Fisher–Yates shuffle), are displaced; the others stay.
 //!
+//! With [`NoiseOptions::correlation`] set to `k` rings, the displacement field is made spatially
+//! correlated, like a scanner's: `k` times, every vertex's displacement is replaced by the mean
+//! over itself and its one-ring (Jacobi sweeps, so the support is `k` rings), the amplitudes
+//! `z_i` for normal noise and the vectors `d_i` for random directions; then the field is
+//! rescaled to the RMS of the white field it came from, so its RMS is still `σ h̄`.
+//!
 //! # Conventions
 //! - σ is relative to the mean edge length, so noise does not depend on the mesh's units.
 //! - The random stream is [`StableRng`] (ChaCha8 with formulas owned by this crate): the same
@@ -51,6 +57,10 @@ pub struct NoiseOptions {
     /// Fraction in `(0, 1]` of the vertices to displace (impulsive noise); `None` (default)
     /// displaces every vertex.
     pub impulsive: Option<f64>,
+    /// Spatial correlation: rings the displacement field is smoothed over, keeping its RMS
+    /// (see the module docs). Default `0` (white noise). Not combined with `impulsive`.
+    #[serde(default)]
+    pub correlation: usize,
 }
 
 impl Default for NoiseOptions {
@@ -60,6 +70,7 @@ impl Default for NoiseOptions {
             seed: DEFAULT_SEED,
             direction: NoiseDirection::Normal,
             impulsive: None,
+            correlation: 0,
         }
     }
 }
@@ -88,12 +99,16 @@ pub enum NoiseError {
     /// The impulsive fraction is outside `(0, 1]`.
     #[error("the impulsive fraction must be in (0, 1], got {0}")]
     BadFraction(f64),
+    /// Correlated and impulsive noise were both asked for.
+    #[error("correlated noise cannot be impulsive (give one of correlation and impulsive)")]
+    CorrelatedImpulsive,
 }
 
 /// Adds seeded noise to a mesh (see the module docs). Vertex order and faces are kept.
 ///
 /// # Errors
-/// [`NoiseError`] for a negative or non-finite σ, or an impulsive fraction outside `(0, 1]`.
+/// [`NoiseError`] for a negative or non-finite σ, an impulsive fraction outside `(0, 1]`, or
+/// correlation together with impulsive noise.
 ///
 /// # Example
 /// ```
@@ -110,6 +125,9 @@ pub fn add_noise(mesh: &Mesh, opts: &NoiseOptions) -> Result<(Mesh, NoiseReport)
     if let Some(f) = opts.impulsive {
         if !(f > 0.0 && f <= 1.0) {
             return Err(NoiseError::BadFraction(f));
+        }
+        if opts.correlation > 0 {
+            return Err(NoiseError::CorrelatedImpulsive);
         }
     }
     let n = mesh.num_vertices();
@@ -135,17 +153,23 @@ pub fn add_noise(mesh: &Mesh, opts: &NoiseOptions) -> Result<(Mesh, NoiseReport)
         NoiseDirection::Normal => mesh.vertex_normals(),
         NoiseDirection::Random => Vec::new(),
     };
-    let mut out = mesh.clone();
-    let p = out.positions_mut();
-    let mut sum_sq = 0.0;
+    let mut disp = vec![DVec3::ZERO; n];
     for &v in &chosen {
         let dir = match opts.direction {
             NoiseDirection::Normal => normals[v],
             NoiseDirection::Random => rng.unit_vector(),
         };
-        let d: DVec3 = dir * (scale * rng.normal());
-        p[v] += d;
-        sum_sq += d.length_squared();
+        disp[v] = dir * (scale * rng.normal());
+    }
+    if opts.correlation > 0 {
+        correlate(mesh, &mut disp, &normals, opts.correlation);
+    }
+    let mut out = mesh.clone();
+    let p = out.positions_mut();
+    let mut sum_sq = 0.0;
+    for &v in &chosen {
+        p[v] += disp[v];
+        sum_sq += disp[v].length_squared();
     }
     let rms = if chosen.is_empty() {
         0.0
@@ -162,6 +186,43 @@ pub fn add_noise(mesh: &Mesh, opts: &NoiseOptions) -> Result<(Mesh, NoiseReport)
             seed: opts.seed,
         },
     ))
+}
+
+/// Smooths a displacement field over `rings` one-ring means and rescales it to its RMS before
+/// smoothing. With `normals` (normal noise) the amplitudes along them are smoothed, else the
+/// vectors.
+fn correlate(mesh: &Mesh, disp: &mut [DVec3], normals: &[DVec3], rings: usize) {
+    let topo = mesh.topology();
+    let rms = |d: &[DVec3]| d.iter().map(|x| x.length_squared()).sum::<f64>().sqrt();
+    let before = rms(disp);
+    if normals.is_empty() {
+        for _ in 0..rings {
+            let src = disp.to_vec();
+            for (v, d) in disp.iter_mut().enumerate() {
+                let r = topo.ring(v);
+                *d = r.iter().fold(src[v], |a, &u| a + src[u as usize]) / (1 + r.len()) as f64;
+            }
+        }
+    } else {
+        let mut a: Vec<f64> = disp.iter().zip(normals).map(|(d, n)| d.dot(*n)).collect();
+        for _ in 0..rings {
+            let src = a.clone();
+            for (v, x) in a.iter_mut().enumerate() {
+                let r = topo.ring(v);
+                *x = r.iter().fold(src[v], |s, &u| s + src[u as usize]) / (1 + r.len()) as f64;
+            }
+        }
+        for ((d, n), x) in disp.iter_mut().zip(normals).zip(&a) {
+            *d = *n * *x;
+        }
+    }
+    let after = rms(disp);
+    if after > 0.0 {
+        let k = before / after;
+        for d in disp.iter_mut() {
+            *d *= k;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -201,6 +262,65 @@ mod tests {
                 ..Default::default()
             };
             assert!(matches!(add_noise(&m, &o), Err(NoiseError::BadFraction(_))));
+        }
+        let o = NoiseOptions {
+            impulsive: Some(0.5),
+            correlation: 2,
+            ..Default::default()
+        };
+        assert!(matches!(
+            add_noise(&m, &o),
+            Err(NoiseError::CorrelatedImpulsive)
+        ));
+    }
+
+    /// Lag-one correlation of the normal amplitudes: mean over edges of `a_u a_v`, over the mean
+    /// of `a²`.
+    fn edge_correlation(clean: &Mesh, noisy: &Mesh) -> f64 {
+        let n = clean.vertex_normals();
+        let a: Vec<f64> = (0..clean.num_vertices())
+            .map(|v| (noisy.positions()[v] - clean.positions()[v]).dot(n[v]))
+            .collect();
+        let edges = &clean.topology().edges;
+        let cov = edges
+            .iter()
+            .map(|e| a[e[0] as usize] * a[e[1] as usize])
+            .sum::<f64>()
+            / edges.len() as f64;
+        cov / (a.iter().map(|x| x * x).sum::<f64>() / a.len() as f64)
+    }
+
+    #[test]
+    fn correlated_noise_keeps_the_rms_and_is_correlated() {
+        let m = shapes::icosphere(4);
+        let h = m.mean_edge_length();
+        for direction in [NoiseDirection::Normal, NoiseDirection::Random] {
+            for rings in [0, 1, 2, 4] {
+                let mut ratio = 0.0;
+                for seed in 1..=3 {
+                    let o = NoiseOptions {
+                        sigma: 0.3,
+                        seed,
+                        direction,
+                        correlation: rings,
+                        ..Default::default()
+                    };
+                    let (noisy, rep) = add_noise(&m, &o).unwrap();
+                    ratio += rep.rms_displacement / (0.3 * h) / 3.0;
+                    if direction == NoiseDirection::Normal {
+                        let c = edge_correlation(&m, &noisy);
+                        if rings == 0 {
+                            assert!(c.abs() < 0.1, "white noise correlated: {c}");
+                        } else {
+                            assert!(c > 0.4, "{rings} rings: edge correlation {c}");
+                        }
+                    }
+                }
+                assert!(
+                    (ratio - 1.0).abs() < 0.03,
+                    "{direction:?}, {rings} rings: rms / sigma = {ratio}"
+                );
+            }
         }
     }
 }

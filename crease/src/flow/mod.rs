@@ -2,6 +2,7 @@
 //! flow it is compared with, and their step control.
 
 pub mod areas;
+pub mod bnf;
 pub mod curvature_flow;
 pub mod gradient;
 pub mod laplacian;

@@ -1,0 +1,388 @@
+//! Bilateral normal filtering (Zheng, Fu, Au & Tai 2011, the local iterative scheme): filter the
+//! face normals with a bilateral kernel, then move the vertices to fit the filtered normals
+//! (Sun, Rosin, Martin & Langbein 2007).
+//!
+//! # Formula
+//! With face areas `A_j`, centroids `c_j` and unit normals `n_j` of the input, each normal
+//! iteration replaces every face normal by
+//!
+//! ```text
+//! n_i ← normalize( Σ_{j ∈ N(i)} A_j · W_c(‖c_i − c_j‖) · W_s(‖n_i − n_j‖) · n_j )
+//! W_c(d) = exp(−d² / 2σ_c²),   W_s(d) = exp(−d² / 2σ_s²)
+//! ```
+//!
+//! where `N(i)` is the set of faces sharing at least one vertex with face `i` (face `i`
+//! included), `σ_c` the mean distance between the centroids of edge-adjacent faces of the input
+//! and `σ_s` the range parameter ([`BnfOptions::sigma_s`], a distance between unit normals, so
+//! dimensionless). All normals of one iteration are computed from the previous iteration's
+//! (Jacobi); areas and centroids stay those of the input. Then each vertex iteration moves every
+//! free vertex by
+//!
+//! ```text
+//! x_v ← x_v + (1 / |F_v|) Σ_{f ∈ F_v} n_f (n_f · (c_f − x_v))
+//! ```
+//!
+//! (`F_v` the faces around `v`, `c_f` the current centroid of face `f`, `n_f` its filtered
+//! normal), the least-squares update of Sun et al. 2007 that makes each face orthogonal to its
+//! filtered normal. Vertices are updated from the previous iteration's positions (Jacobi).
+//!
+//! # Conventions
+//! - Scale invariant: `σ_c` follows the mesh, `σ_s` is dimensionless.
+//! - Boundary and non-manifold vertices are held fixed by default ([`BnfOptions::fix_boundary`]);
+//!   so are the vertices in [`BnfOptions::pins`]. Isolated vertices never move.
+//! - Zero-area faces have no weight in their neighbours' sums; a face whose sum vanishes keeps
+//!   its previous normal.
+//! - Deterministic: every iteration is a parallel map over faces or vertices with per-element
+//!   sums in a fixed order, so results are bit-identical for any thread count.
+
+use crate::mesh::{Mesh, VertexKind};
+use glam::DVec3;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Options of [`bilateral_normal_filter`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BnfOptions {
+    /// Range parameter `σ_s` of the normal-difference Gaussian (dimensionless: a distance between
+    /// unit normals). Default `0.35`: the best single setting over the shared benchmark pairs
+    /// (see the README's quality section).
+    pub sigma_s: f64,
+    /// Normal filtering iterations. Default `20`.
+    pub normal_iterations: usize,
+    /// Vertex update iterations. Default `10`.
+    pub vertex_iterations: usize,
+    /// Hold boundary and non-manifold vertices fixed. Default `true`.
+    pub fix_boundary: bool,
+    /// Further vertices held fixed (0-based). Default none.
+    pub pins: Vec<u32>,
+}
+
+impl Default for BnfOptions {
+    fn default() -> Self {
+        BnfOptions {
+            sigma_s: 0.35,
+            normal_iterations: 20,
+            vertex_iterations: 10,
+            fix_boundary: true,
+            pins: Vec::new(),
+        }
+    }
+}
+
+/// Why [`bilateral_normal_filter`] stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BnfStop {
+    /// All iterations were done.
+    Completed,
+    /// Nothing can move (every vertex fixed).
+    NothingToMove,
+    /// Stopped by the caller's progress callback (the result is the current iterate).
+    Cancelled,
+}
+
+/// What [`bilateral_normal_filter`] did.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BnfReport {
+    /// The options used.
+    pub options: BnfOptions,
+    /// Mean edge length of the input.
+    pub mean_edge_length: f64,
+    /// `σ_c`: mean distance between centroids of edge-adjacent faces, absolute.
+    pub sigma_c: f64,
+    /// Mean size of the neighbourhoods `N(i)` (faces).
+    pub mean_neighbourhood: f64,
+    /// Normal iterations done.
+    pub normal_iterations: usize,
+    /// Vertex iterations done.
+    pub vertex_iterations: usize,
+    /// Mean angle (degrees) by which the face normals turned over each normal iteration.
+    pub normal_change_deg: Vec<f64>,
+    /// RMS displacement of the free vertices from the input, relative to the mean edge length.
+    pub rms_displacement: f64,
+    /// Vertices held fixed.
+    pub fixed_vertices: usize,
+    /// Why it stopped.
+    pub stop: BnfStop,
+    /// Wall time, seconds.
+    pub seconds: f64,
+}
+
+/// Progress passed to the callback after every iteration (normal iterations first, then vertex
+/// iterations).
+#[derive(Debug, Clone, Copy)]
+pub struct BnfProgress<'a> {
+    /// Iterations done (normal and vertex together).
+    pub step: usize,
+    /// Total iterations (`normal_iterations + vertex_iterations`).
+    pub total: usize,
+    /// The current positions (those of the input during the normal stage).
+    pub positions: &'a [DVec3],
+}
+
+/// Errors of [`bilateral_normal_filter`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BnfError {
+    /// An option is out of range.
+    #[error("invalid option: {0}")]
+    InvalidOption(String),
+    /// The mesh has no edges, so there is no length scale.
+    #[error("the mesh has no edges")]
+    NoEdges,
+    /// A pinned vertex index is out of range.
+    #[error("pinned vertex {0} does not exist (the mesh has {1} vertices)")]
+    PinOutOfRange(u32, usize),
+}
+
+/// Faces sharing a vertex with each face (itself included), as CSR (sorted, distinct).
+fn vertex_neighbourhoods(mesh: &Mesh) -> (Vec<usize>, Vec<u32>) {
+    let topo = mesh.topology();
+    let lists: Vec<Vec<u32>> = mesh
+        .faces()
+        .par_iter()
+        .map(|f| {
+            let mut l: Vec<u32> = f
+                .iter()
+                .flat_map(|&v| topo.faces_of(v as usize).iter().copied())
+                .collect();
+            l.sort_unstable();
+            l.dedup();
+            l
+        })
+        .collect();
+    let mut offsets = Vec::with_capacity(lists.len() + 1);
+    offsets.push(0);
+    let mut flat = Vec::new();
+    for l in lists {
+        flat.extend_from_slice(&l);
+        offsets.push(flat.len());
+    }
+    (offsets, flat)
+}
+
+fn centroid(p: &[DVec3], f: &[u32; 3]) -> DVec3 {
+    (p[f[0] as usize] + p[f[1] as usize] + p[f[2] as usize]) / 3.0
+}
+
+/// Runs bilateral normal filtering (see the module docs) and returns the result with a report.
+/// `progress` is called after every iteration; returning `false` stops the run and returns the
+/// current iterate ([`BnfStop::Cancelled`]).
+///
+/// # Errors
+/// [`BnfError`] for an invalid option, a mesh without edges or an out-of-range pin.
+///
+/// # Example
+/// ```
+/// use crease::flow::bnf::{bilateral_normal_filter, BnfOptions};
+/// let cube = crease::shapes::cube(6);
+/// let noisy = crease::shapes::add_normal_noise(&cube, 0.2, 3);
+/// let (out, report) = bilateral_normal_filter(&noisy, &BnfOptions::default(), &mut |_| true).unwrap();
+/// assert_eq!(out.faces(), noisy.faces());
+/// assert_eq!(report.normal_iterations, 20);
+/// ```
+pub fn bilateral_normal_filter(
+    mesh: &Mesh,
+    opts: &BnfOptions,
+    progress: &mut dyn FnMut(&BnfProgress) -> bool,
+) -> Result<(Mesh, BnfReport), BnfError> {
+    if !(opts.sigma_s.is_finite() && opts.sigma_s > 0.0) {
+        return Err(BnfError::InvalidOption(format!(
+            "sigma_s must be finite and > 0, got {}",
+            opts.sigma_s
+        )));
+    }
+    let start = Instant::now();
+    let topo = mesh.topology();
+    let faces = mesh.faces();
+    let n = mesh.num_vertices();
+    let h = mesh.mean_edge_length();
+    if topo.edges.is_empty() || !(h > 0.0) {
+        return Err(BnfError::NoEdges);
+    }
+    let mut fixed: Vec<bool> = topo
+        .kind
+        .iter()
+        .map(|k| match k {
+            VertexKind::Interior => false,
+            VertexKind::Isolated => true,
+            _ => opts.fix_boundary,
+        })
+        .collect();
+    for &v in &opts.pins {
+        if v as usize >= n {
+            return Err(BnfError::PinOutOfRange(v, n));
+        }
+        fixed[v as usize] = true;
+    }
+    let fixed_count = fixed.iter().filter(|&&f| f).count();
+    let p0 = mesh.positions();
+    let area_vectors: Vec<DVec3> = (0..faces.len())
+        .into_par_iter()
+        .map(|f| mesh.face_area_vector(f))
+        .collect();
+    let areas: Vec<f64> = area_vectors.iter().map(|a| a.length()).collect();
+    let centroids: Vec<DVec3> = faces.par_iter().map(|f| centroid(p0, f)).collect();
+    // σ_c: mean centroid distance over edges with exactly two faces (sequential sum)
+    let (mut sum, mut count) = (0.0f64, 0usize);
+    for e in 0..topo.edges.len() {
+        if let [a, b] = topo.faces_of_edge(e) {
+            sum += (centroids[*a as usize] - centroids[*b as usize]).length();
+            count += 1;
+        }
+    }
+    let sigma_c = if count > 0 && sum > 0.0 {
+        sum / count as f64
+    } else {
+        h
+    };
+    let (offsets, neigh) = vertex_neighbourhoods(mesh);
+    // the fixed part of the weights: A_j W_c(‖c_i − c_j‖)
+    let inv_2c2 = 1.0 / (2.0 * sigma_c * sigma_c);
+    let (areas_r, centroids_r) = (&areas, &centroids);
+    let spatial: Vec<f64> = (0..faces.len())
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let ci = centroids_r[i];
+            neigh[offsets[i]..offsets[i + 1]].iter().map(move |&j| {
+                let j = j as usize;
+                areas_r[j] * (-(ci - centroids_r[j]).length_squared() * inv_2c2).exp()
+            })
+        })
+        .collect();
+    let mut report = BnfReport {
+        options: opts.clone(),
+        mean_edge_length: h,
+        sigma_c,
+        mean_neighbourhood: neigh.len() as f64 / faces.len().max(1) as f64,
+        normal_iterations: 0,
+        vertex_iterations: 0,
+        normal_change_deg: Vec::new(),
+        rms_displacement: 0.0,
+        fixed_vertices: fixed_count,
+        stop: BnfStop::Completed,
+        seconds: 0.0,
+    };
+    if fixed_count == n {
+        report.stop = BnfStop::NothingToMove;
+        report.seconds = start.elapsed().as_secs_f64();
+        return Ok((mesh.clone(), report));
+    }
+    let total = opts.normal_iterations + opts.vertex_iterations;
+    let mut normals: Vec<DVec3> = area_vectors.iter().map(|a| a.normalize_or_zero()).collect();
+    let inv_2s2 = 1.0 / (2.0 * opts.sigma_s * opts.sigma_s);
+    let mut x = p0.to_vec();
+    let mut cancelled = false;
+    for it in 0..opts.normal_iterations {
+        let next: Vec<DVec3> = (0..faces.len())
+            .into_par_iter()
+            .map(|i| {
+                let ni = normals[i];
+                let mut acc = DVec3::ZERO;
+                for k in offsets[i]..offsets[i + 1] {
+                    let nj = normals[neigh[k] as usize];
+                    let ws = (-(ni - nj).length_squared() * inv_2s2).exp();
+                    acc += nj * (spatial[k] * ws);
+                }
+                let l = acc.length();
+                if l > 0.0 && l.is_finite() {
+                    acc / l
+                } else {
+                    ni
+                }
+            })
+            .collect();
+        let change: Vec<f64> = normals
+            .par_iter()
+            .zip(&next)
+            .map(|(a, b)| a.dot(*b).clamp(-1.0, 1.0).acos())
+            .collect();
+        report
+            .normal_change_deg
+            .push(change.iter().sum::<f64>().to_degrees() / faces.len().max(1) as f64);
+        normals = next;
+        report.normal_iterations = it + 1;
+        if !progress(&BnfProgress {
+            step: it + 1,
+            total,
+            positions: &x,
+        }) {
+            cancelled = true;
+            break;
+        }
+    }
+    if !cancelled {
+        for it in 0..opts.vertex_iterations {
+            let c: Vec<DVec3> = faces.par_iter().map(|f| centroid(&x, f)).collect();
+            let next: Vec<DVec3> = (0..n)
+                .into_par_iter()
+                .map(|v| {
+                    let fv = topo.faces_of(v);
+                    if fixed[v] || fv.is_empty() {
+                        return x[v];
+                    }
+                    let mut d = DVec3::ZERO;
+                    for &f in fv {
+                        let nf = normals[f as usize];
+                        d += nf * nf.dot(c[f as usize] - x[v]);
+                    }
+                    x[v] + d / fv.len() as f64
+                })
+                .collect();
+            x = next;
+            report.vertex_iterations = it + 1;
+            if !progress(&BnfProgress {
+                step: opts.normal_iterations + it + 1,
+                total,
+                positions: &x,
+            }) {
+                cancelled = true;
+                break;
+            }
+        }
+    }
+    if cancelled {
+        report.stop = BnfStop::Cancelled;
+    }
+    let moving = (n - fixed_count) as f64;
+    report.rms_displacement = (x
+        .iter()
+        .zip(p0)
+        .map(|(a, b)| (*a - *b).length_squared())
+        .sum::<f64>()
+        / moving)
+        .sqrt()
+        / h;
+    report.seconds = start.elapsed().as_secs_f64();
+    let mut out = mesh.clone();
+    out.set_positions(x);
+    Ok((out, report))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+
+    #[test]
+    fn bad_options_are_errors() {
+        let m = shapes::cube(2);
+        for s in [0.0, -1.0, f64::NAN] {
+            let o = BnfOptions {
+                sigma_s: s,
+                ..Default::default()
+            };
+            assert!(matches!(
+                bilateral_normal_filter(&m, &o, &mut |_| true),
+                Err(BnfError::InvalidOption(_))
+            ));
+        }
+        let o = BnfOptions {
+            pins: vec![10_000],
+            ..Default::default()
+        };
+        assert!(matches!(
+            bilateral_normal_filter(&m, &o, &mut |_| true),
+            Err(BnfError::PinOutOfRange(10_000, _))
+        ));
+    }
+}

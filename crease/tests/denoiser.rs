@@ -1,0 +1,368 @@
+//! The registry of denoising methods and bilateral normal filtering: every registered method
+//! runs, option errors name the option and the method, pins and boundaries hold for every
+//! method, progress can cancel every method, the one-trajectory sweep gives the separate runs'
+//! iterates, and BNF's invariants (clean shapes stay, noise goes, threads do not matter).
+
+use crease::eval::denoiser::{
+    self, denoise, find, methods, option_map, DenoiseError, Method, OptionMap, Request,
+};
+use crease::eval::metrics::compare;
+use crease::flow::bnf::{bilateral_normal_filter, BnfOptions, BnfReport};
+use crease::flow::{FlowReport, StopReason};
+use crease::mesh::VertexKind;
+use crease::{shapes, Mesh};
+
+/// The cube without the triangles of its top face: an open box with a boundary loop.
+fn open_box(n: usize) -> Mesh {
+    let cube = shapes::cube(n);
+    let faces: Vec<[u32; 3]> = cube
+        .faces()
+        .iter()
+        .copied()
+        .filter(|f| !f.iter().all(|&v| cube.positions()[v as usize].z > 0.999))
+        .collect();
+    Mesh::new(cube.positions().to_vec(), faces).unwrap()
+}
+
+fn angle(a: &Mesh, b: &Mesh) -> f64 {
+    compare(a, b).unwrap().mean_angle_deg.unwrap()
+}
+
+fn run(name: &str, mesh: &Mesh, request: &Request) -> Result<denoiser::Output, DenoiseError> {
+    denoise(name, mesh, request, &mut |_| true)
+}
+
+#[test]
+fn every_registered_method_runs_and_reports() {
+    let clean = shapes::cube(8);
+    let noisy = shapes::add_normal_noise(&clean, 0.2, 7);
+    let before = angle(&noisy, &clean);
+    let names: Vec<&str> = methods().iter().map(|m| m.name()).collect();
+    assert_eq!(names, ["tagc", "naive", "mcf", "bnf"]);
+    for m in methods() {
+        let out = run(m.name(), &noisy, &Request::default()).unwrap();
+        assert_eq!(out.method, m.name());
+        assert_eq!(out.mesh.faces(), noisy.faces());
+        let after = angle(&out.mesh, &clean);
+        assert!(after < before, "{}: {after} vs input {before}", m.name());
+        let json = out.report_json();
+        assert_eq!(json["method"], m.name());
+        assert!(json.get("strength").is_some());
+        assert!(!out.report.summary().is_empty());
+        assert!(!out.report.cancelled());
+        // every option has a unit or a kind that needs none, and a documented default
+        for s in m.options() {
+            assert!(!s.default.is_empty() && !s.doc.is_empty(), "{}", s.name);
+        }
+        assert!(!m.sweep_grid().is_empty());
+    }
+    // the concrete reports are reachable
+    let tagc = run("tagc", &noisy, &Request::default()).unwrap();
+    let r: &FlowReport = tagc.report_as().unwrap();
+    assert_eq!(r.stop_reason, StopReason::Discrepancy);
+    let bnf = run("bnf", &noisy, &Request::default()).unwrap();
+    assert!(bnf.report_as::<BnfReport>().is_some());
+    assert!(bnf.report_as::<FlowReport>().is_none());
+}
+
+#[test]
+fn unknown_methods_options_and_bad_values_are_errors_naming_them() {
+    let m = shapes::cube(3);
+    let e = run("taubin", &m, &Request::default()).unwrap_err();
+    assert!(matches!(e, DenoiseError::UnknownMethod { .. }));
+    assert!(e.to_string().contains("taubin") && e.to_string().contains("bnf"), "{e}");
+    let cases = [
+        ("tagc", "restore_area", true.into()),
+        ("mcf", "max_steps", 20usize.into()),
+        ("mcf", "move_boundary", true.into()),
+        ("bnf", "time", 1.0.into()),
+        ("naive", "sigma_s", 0.3.into()),
+    ];
+    for (method, option, value) in cases {
+        let req = Request {
+            options: [(option.to_string(), value)].into_iter().collect(),
+            pins: vec![],
+        };
+        let e = run(method, &m, &req).unwrap_err();
+        assert!(
+            matches!(&e, DenoiseError::UnknownOption { option: o, method: me, .. } if o == option && me == method),
+            "{e}"
+        );
+        let msg = e.to_string();
+        assert!(msg.contains(option) && msg.contains(method), "{msg}");
+    }
+    let bad = [
+        ("bnf", option_map([("normal_iterations", 2.5)])),
+        ("bnf", option_map([("sigma_s", "wide")])),
+        ("tagc", option_map([("descent", "newton")])),
+        ("mcf", option_map([("restore_area", 1.0)])),
+    ];
+    for (method, options) in bad {
+        let e = run(method, &m, &Request { options, pins: vec![] }).unwrap_err();
+        assert!(matches!(e, DenoiseError::BadValue { .. }), "{e}");
+        assert!(e.to_string().contains(method), "{e}");
+    }
+    // text values are coerced to the option's kind (the command line's `--option NAME=VALUE`)
+    let noisy = shapes::add_normal_noise(&shapes::cube(4), 0.2, 1);
+    let out = run(
+        "bnf",
+        &noisy,
+        &Request {
+            options: option_map([("sigma_s", "0.5"), ("normal_iterations", "3")]),
+            pins: vec![],
+        },
+    )
+    .unwrap();
+    let r: &BnfReport = out.report_as().unwrap();
+    assert_eq!((r.options.sigma_s, r.normal_iterations), (0.5, 3));
+    let e = run(
+        "tagc",
+        &noisy,
+        &Request {
+            options: option_map([("time", 1.0), ("lambda", 1.0)]),
+            pins: vec![],
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(e, DenoiseError::Conflict { .. }), "{e}");
+}
+
+#[test]
+fn pins_and_boundaries_hold_for_every_method() {
+    let clean = open_box(6);
+    let noisy = shapes::add_normal_noise(&clean, 0.3, 3);
+    let topo = noisy.topology();
+    let interior: Vec<u32> = (0..noisy.num_vertices() as u32)
+        .filter(|&v| topo.kind[v as usize] == VertexKind::Interior)
+        .collect();
+    let pins: Vec<u32> = interior.iter().copied().step_by(7).collect();
+    assert!(pins.len() > 5 && topo.num_boundary_vertices() > 0);
+    for m in methods() {
+        let req = Request {
+            options: OptionMap::new(),
+            pins: pins.clone(),
+        };
+        match run(m.name(), &noisy, &req) {
+            Ok(out) => {
+                let mut moved = 0;
+                for v in 0..noisy.num_vertices() {
+                    let same = out.mesh.positions()[v] == noisy.positions()[v];
+                    if pins.contains(&(v as u32)) || topo.kind[v] != VertexKind::Interior {
+                        assert!(same, "{}: fixed vertex {v} moved", m.name());
+                    } else {
+                        moved += !same as usize;
+                    }
+                }
+                assert!(moved > 0, "{}: nothing moved", m.name());
+            }
+            // a method that cannot hold pins must refuse them, never ignore them
+            Err(e) => {
+                assert_eq!(m.name(), "mcf", "{e}");
+                assert!(matches!(e, DenoiseError::Unsupported { .. }), "{e}");
+            }
+        }
+        // without pins, boundaries still hold
+        let out = run(m.name(), &noisy, &Request::default()).unwrap();
+        for v in 0..noisy.num_vertices() {
+            if topo.kind[v] != VertexKind::Interior {
+                assert_eq!(out.mesh.positions()[v], noisy.positions()[v], "{}", m.name());
+            }
+        }
+    }
+    // an out-of-range pin is an error for every method
+    for m in methods() {
+        let req = Request {
+            options: OptionMap::new(),
+            pins: vec![1_000_000],
+        };
+        assert!(run(m.name(), &noisy, &req).is_err(), "{}", m.name());
+    }
+}
+
+#[test]
+fn progress_reports_the_iterate_and_cancels_every_method() {
+    let clean = shapes::cube(6);
+    let noisy = shapes::add_normal_noise(&clean, 0.3, 5);
+    for m in methods() {
+        let mut calls = 0;
+        let mut last = Vec::new();
+        let out = m
+            .run(&noisy, &Request::default(), &mut |p| {
+                calls += 1;
+                assert_eq!(p.positions.len(), noisy.num_vertices());
+                assert!(p.step <= p.max_steps);
+                last = p.positions.to_vec();
+                calls < 2
+            })
+            .unwrap();
+        assert_eq!(calls, 2, "{}", m.name());
+        assert!(out.report.cancelled(), "{}", m.name());
+        assert_eq!(out.mesh.positions(), &last[..], "{}", m.name());
+    }
+}
+
+#[test]
+fn an_impossible_noise_estimate_is_an_error_not_an_echo() {
+    // four vertices: no noise estimate, so the discrepancy rule has no target
+    let tet = shapes::tetrahedron();
+    for name in ["tagc", "naive"] {
+        let e = run(name, &tet, &Request::default()).unwrap_err();
+        assert!(matches!(e, DenoiseError::NoNoiseEstimate { .. }), "{e}");
+        assert!(e.to_string().contains(name), "{e}");
+    }
+    // an explicit time does not need the estimate
+    let req = Request {
+        options: option_map([("time", 1e-3)]),
+        pins: vec![],
+    };
+    assert!(run("tagc", &tet, &req).is_ok());
+}
+
+#[test]
+fn the_one_trajectory_sweep_gives_the_separate_runs_iterates() {
+    let clean = shapes::cube(7);
+    let noisy = shapes::add_normal_noise(&clean, 0.3, 11);
+    let tagc = find("tagc").unwrap();
+    let grid = tagc.sweep_grid();
+    let mut starts = Vec::new();
+    let swept = tagc.run_sweep(
+        &noisy,
+        &Request::default(),
+        &grid,
+        &mut |idx| starts.push(idx.to_vec()),
+        &mut |_| true,
+    );
+    assert_eq!(starts, vec![(0..grid.len()).collect::<Vec<_>>()], "one run");
+    assert_eq!(swept.len(), grid.len());
+    let mut steps = Vec::new();
+    for (g, s) in grid.iter().zip(&swept) {
+        let s = s.as_ref().unwrap();
+        let alone = tagc
+            .run(
+                &noisy,
+                &Request {
+                    options: g.clone(),
+                    pins: vec![],
+                },
+                &mut |_| true,
+            )
+            .unwrap();
+        assert_eq!(s.mesh.positions(), alone.mesh.positions(), "{g:?}");
+        let (a, b): (&FlowReport, &FlowReport) =
+            (s.report_as().unwrap(), alone.report_as().unwrap());
+        assert_eq!(a.steps_taken, b.steps_taken);
+        assert_eq!(a.stop_reason, b.stop_reason);
+        assert_eq!(a.discrepancy_target, b.discrepancy_target);
+        assert_eq!(a.energy_final, b.energy_final);
+        assert_eq!(a.steps.len(), b.steps.len());
+        assert_eq!(s.strength, alone.strength);
+        steps.push(a.steps_taken);
+    }
+    assert!(steps.windows(2).all(|w| w[0] <= w[1]) && steps[0] < steps[steps.len() - 1]);
+    // the default sweep of another method runs point by point
+    let bnf = find("bnf").unwrap();
+    let grid = bnf.sweep_grid();
+    let mut starts = 0;
+    let out = bnf.run_sweep(
+        &noisy,
+        &Request::default(),
+        &grid,
+        &mut |_| starts += 1,
+        &mut |_| true,
+    );
+    assert_eq!((starts, out.len()), (9, 9));
+}
+
+// ---------------------------------------------------------------- bilateral normal filtering
+
+fn bnf(mesh: &Mesh, opts: &BnfOptions) -> (Mesh, BnfReport) {
+    bilateral_normal_filter(mesh, opts, &mut |_| true).unwrap()
+}
+
+#[test]
+fn bnf_leaves_clean_shapes_in_place() {
+    for (name, clean, tol) in [
+        ("cube", shapes::cube(8), 1e-3),
+        ("icosphere", shapes::icosphere(3), 1e-2),
+    ] {
+        let h = clean.mean_edge_length();
+        let (out, report) = bnf(&clean, &BnfOptions::default());
+        let max = out
+            .positions()
+            .iter()
+            .zip(clean.positions())
+            .map(|(a, b)| (*a - *b).length())
+            .fold(0.0, f64::max);
+        assert!(max < tol * h, "{name}: moved {} h", max / h);
+        assert!(angle(&out, &clean) < 0.1, "{name}");
+        assert!((report.sigma_c / h - 0.6).abs() < 0.3, "{name}: σ_c {}", report.sigma_c / h);
+    }
+    // a small σ_s keeps the cube's creases exactly: normals across them have no weight
+    let cube = shapes::cube(8);
+    let (out, _) = bnf(
+        &cube,
+        &BnfOptions {
+            sigma_s: 0.1,
+            ..Default::default()
+        },
+    );
+    for (a, b) in out.positions().iter().zip(cube.positions()) {
+        assert!((*a - *b).length() < 1e-12);
+    }
+}
+
+#[test]
+fn bnf_removes_noise_and_keeps_the_boundary() {
+    let clean = shapes::cube(10);
+    let noisy = shapes::add_normal_noise(&clean, 0.3, 21);
+    let (out, report) = bnf(&noisy, &BnfOptions::default());
+    let (before, after) = (angle(&noisy, &clean), angle(&out, &clean));
+    assert!(after < 0.2 * before, "{after} vs {before}");
+    assert_eq!(report.normal_iterations, 20);
+    assert_eq!(report.vertex_iterations, 10);
+    assert!(report.normal_change_deg[0] > report.normal_change_deg[19]);
+    // open box: the boundary loop stays, the rest moves
+    let open = open_box(8);
+    let noisy = shapes::add_normal_noise(&open, 0.3, 2);
+    let (out, report) = bnf(&noisy, &BnfOptions::default());
+    let topo = noisy.topology();
+    assert!(report.fixed_vertices == topo.num_boundary_vertices());
+    for v in 0..noisy.num_vertices() {
+        if topo.kind[v] == VertexKind::Boundary {
+            assert_eq!(out.positions()[v], noisy.positions()[v]);
+        }
+    }
+    assert!(angle(&out, &open) < 0.3 * angle(&noisy, &open));
+    // with fix_boundary off the boundary moves too
+    let (free, _) = bnf(
+        &noisy,
+        &BnfOptions {
+            fix_boundary: false,
+            ..Default::default()
+        },
+    );
+    assert!((0..noisy.num_vertices())
+        .any(|v| topo.kind[v] == VertexKind::Boundary && free.positions()[v] != noisy.positions()[v]));
+}
+
+#[test]
+fn bnf_is_bit_identical_for_any_thread_count_and_scale_invariant() {
+    let noisy = shapes::add_normal_noise(&shapes::icosphere(4), 0.25, 8);
+    let pool = |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+    };
+    let a = pool(1).install(|| bnf(&noisy, &BnfOptions::default()).0);
+    let b = pool(3).install(|| bnf(&noisy, &BnfOptions::default()).0);
+    assert_eq!(a.positions(), b.positions());
+    let mut big = noisy.clone();
+    big.transform(1000.0, glam::DVec3::new(5.0, -2.0, 1.0));
+    let c = bnf(&big, &BnfOptions::default()).0;
+    let h = noisy.mean_edge_length();
+    for (p, q) in a.positions().iter().zip(c.positions()) {
+        let back = (*q - glam::DVec3::new(5.0, -2.0, 1.0)) / 1000.0;
+        assert!((*p - back).length() < 1e-9 * h);
+    }
+}
