@@ -11,8 +11,8 @@
 //! W_c(d) = exp(−d² / 2σ_c²),   W_s(d) = exp(−d² / 2σ_s²)
 //! ```
 //!
-//! where `N(i)` is the set of faces sharing at least one vertex with face `i` (face `i`
-//! included), `σ_c` the mean distance between the centroids of edge-adjacent faces of the input
+//! where `N(i)` is the set of the other faces sharing at least one vertex with face `i` (face
+//! `i` itself is not in it: its own normal enters only through the range weights), `σ_c` the mean distance between the centroids of edge-adjacent faces of the input
 //! and `σ_s` the range parameter ([`BnfOptions::sigma_s`], a distance between unit normals, so
 //! dimensionless). All normals of one iteration are computed from the previous iteration's
 //! (Jacobi); areas and centroids stay those of the input. Then each vertex iteration moves every
@@ -134,19 +134,21 @@ pub enum BnfError {
     PinOutOfRange(u32, usize),
 }
 
-/// Faces sharing a vertex with each face (itself included), as CSR (sorted, distinct).
+/// Faces sharing a vertex with each face (itself excluded), as CSR (sorted, distinct).
 fn vertex_neighbourhoods(mesh: &Mesh) -> (Vec<usize>, Vec<u32>) {
     let topo = mesh.topology();
     let lists: Vec<Vec<u32>> = mesh
         .faces()
         .par_iter()
-        .map(|f| {
+        .enumerate()
+        .map(|(fi, f)| {
             let mut l: Vec<u32> = f
                 .iter()
                 .flat_map(|&v| topo.faces_of(v as usize).iter().copied())
                 .collect();
             l.sort_unstable();
             l.dedup();
+            l.retain(|&x| x as usize != fi);
             l
         })
         .collect();
