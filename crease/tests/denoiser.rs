@@ -90,7 +90,10 @@ fn unknown_methods_options_and_bad_values_are_errors_naming_them() {
     let m = shapes::cube(3);
     let e = run("taubin", &m, &Request::default()).unwrap_err();
     assert!(matches!(e, DenoiseError::UnknownMethod { .. }));
-    assert!(e.to_string().contains("taubin") && e.to_string().contains("bnf"), "{e}");
+    assert!(
+        e.to_string().contains("taubin") && e.to_string().contains("bnf"),
+        "{e}"
+    );
     let cases = [
         ("tagc", "restore_area", true.into()),
         ("mcf", "max_steps", 20usize.into()),
@@ -118,7 +121,15 @@ fn unknown_methods_options_and_bad_values_are_errors_naming_them() {
         ("mcf", option_map([("restore_area", 1.0)])),
     ];
     for (method, options) in bad {
-        let e = run(method, &m, &Request { options, pins: vec![] }).unwrap_err();
+        let e = run(
+            method,
+            &m,
+            &Request {
+                options,
+                pins: vec![],
+            },
+        )
+        .unwrap_err();
         assert!(matches!(e, DenoiseError::BadValue { .. }), "{e}");
         assert!(e.to_string().contains(method), "{e}");
     }
@@ -181,7 +192,12 @@ fn pins_and_boundaries_hold_for_every_method() {
         let out = run(m.name(), &noisy, &quick(*m, vec![])).unwrap();
         for v in 0..noisy.num_vertices() {
             if topo.kind[v] != VertexKind::Interior {
-                assert_eq!(out.mesh.positions()[v], noisy.positions()[v], "{}", m.name());
+                assert_eq!(
+                    out.mesh.positions()[v],
+                    noisy.positions()[v],
+                    "{}",
+                    m.name()
+                );
             }
         }
     }
@@ -314,7 +330,11 @@ fn bnf_leaves_clean_shapes_in_place() {
             .fold(0.0, f64::max);
         assert!(max < tol * h, "{name}: moved {} h", max / h);
         assert!(angle(&out, &clean) < tol_deg, "{name}");
-        assert!((report.sigma_c / h - 0.6).abs() < 0.3, "{name}: σ_c {}", report.sigma_c / h);
+        assert!(
+            (report.sigma_c / h - 0.6).abs() < 0.3,
+            "{name}: σ_c {}",
+            report.sigma_c / h
+        );
     }
     // a small σ_s keeps the cube's creases exactly: normals across them have no weight
     let cube = shapes::cube(8);
@@ -364,8 +384,9 @@ fn bnf_removes_noise_and_keeps_the_boundary() {
             ..Default::default()
         },
     );
-    assert!((0..noisy.num_vertices())
-        .any(|v| topo.kind[v] == VertexKind::Boundary && free.positions()[v] != noisy.positions()[v]));
+    assert!((0..noisy.num_vertices()).any(
+        |v| topo.kind[v] == VertexKind::Boundary && free.positions()[v] != noisy.positions()[v]
+    ));
 }
 
 #[test]

@@ -180,7 +180,8 @@ fn side_by_side(r: &BenchReport) -> String {
             if r.sweep {
                 let sw = row.and_then(|x| x.sweep.as_ref());
                 l.push(fmt_opt(
-                    sw.and_then(|s| s.best.as_ref()).and_then(|b| b.mean_angle_deg),
+                    sw.and_then(|s| s.best.as_ref())
+                        .and_then(|b| b.mean_angle_deg),
                     2,
                 ));
                 l.push(

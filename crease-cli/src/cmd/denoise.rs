@@ -159,8 +159,16 @@ impl Args {
         let counts = [
             ("mcf-steps", "steps", self.mcf_steps),
             ("max-steps", "max_steps", self.max_steps),
-            ("normal-iterations", "normal_iterations", self.normal_iterations),
-            ("vertex-iterations", "vertex_iterations", self.vertex_iterations),
+            (
+                "normal-iterations",
+                "normal_iterations",
+                self.normal_iterations,
+            ),
+            (
+                "vertex-iterations",
+                "vertex_iterations",
+                self.vertex_iterations,
+            ),
         ];
         for (flag, name, v) in counts {
             if let Some(x) = v {
@@ -200,7 +208,11 @@ impl Args {
             if let Some((flag, _, _)) = o.iter().find(|(_, n, _)| *n == k) {
                 bail!("option `{k}` is given twice (by {flag} and by --option)");
             }
-            o.push((format!("--option {kv}"), k, OptionValue::Text(v.trim().into())));
+            o.push((
+                format!("--option {kv}"),
+                k,
+                OptionValue::Text(v.trim().into()),
+            ));
         }
         Ok(o)
     }

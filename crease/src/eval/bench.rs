@@ -339,7 +339,10 @@ fn check_pair(name: &str, noisy: &Mesh, clean: &Mesh) -> Result<(), BenchError> 
     Ok(())
 }
 
-fn score(out: &Result<Output, super::denoiser::DenoiseError>, clean: &Mesh) -> Result<RunScore, String> {
+fn score(
+    out: &Result<Output, super::denoiser::DenoiseError>,
+    clean: &Mesh,
+) -> Result<RunScore, String> {
     let out = out.as_ref().map_err(|e| e.to_string())?;
     let result = &out.mesh;
     if result.num_vertices() != clean.num_vertices() || result.faces() != clean.faces() {
@@ -391,13 +394,7 @@ fn better(a: &RunScore, b: &RunScore) -> bool {
 pub fn runs_per_pair(methods: &[&dyn Method], opts: &BenchOptions) -> usize {
     methods
         .iter()
-        .map(|d| {
-            1 + if opts.sweep {
-                d.sweep_grid().len()
-            } else {
-                0
-            }
-        })
+        .map(|d| 1 + if opts.sweep { d.sweep_grid().len() } else { 0 })
         .sum()
 }
 

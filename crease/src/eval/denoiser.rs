@@ -34,8 +34,8 @@
 use crate::flow::bnf::{bilateral_normal_filter, BnfOptions, BnfReport, BnfStop};
 use crate::flow::mcf::{mean_curvature_flow, McfOptions, McfReport};
 use crate::flow::{
-    curvature_flow, estimate_noise, AreaKind, Descent, Energy, FlowOptions, FlowReport,
-    Projection, StopReason, Strength,
+    curvature_flow, estimate_noise, AreaKind, Descent, Energy, FlowOptions, FlowReport, Projection,
+    StopReason, Strength,
 };
 use crate::mesh::Mesh;
 use glam::DVec3;
@@ -90,7 +90,9 @@ impl std::fmt::Display for OptionValue {
 pub type OptionMap = BTreeMap<String, OptionValue>;
 
 /// Builds an [`OptionMap`] from `(name, value)` pairs.
-pub fn option_map<V: Into<OptionValue>>(pairs: impl IntoIterator<Item = (&'static str, V)>) -> OptionMap {
+pub fn option_map<V: Into<OptionValue>>(
+    pairs: impl IntoIterator<Item = (&'static str, V)>,
+) -> OptionMap {
     pairs
         .into_iter()
         .map(|(k, v)| (k.to_string(), v.into()))
@@ -380,7 +382,10 @@ pub fn find(name: &str) -> Result<&'static dyn Method, DenoiseError> {
 ///
 /// # Errors
 /// [`DenoiseError::UnknownOption`] or [`DenoiseError::BadValue`], naming option and method.
-pub fn check_options<M: Method + ?Sized>(method: &M, options: &OptionMap) -> Result<(), DenoiseError> {
+pub fn check_options<M: Method + ?Sized>(
+    method: &M,
+    options: &OptionMap,
+) -> Result<(), DenoiseError> {
     let specs = method.options();
     for (name, value) in options {
         let Some(spec) = specs.iter().find(|s| s.name == name) else {
@@ -442,9 +447,7 @@ fn coerce<'a>(
         },
         OptionKind::Count => match number(value) {
             Some(x) if x >= 0.0 && x.fract() == 0.0 && x < 1e15 => Ok(Typed::Count(x as usize)),
-            _ => Err(bad(format!(
-                "needs a non-negative integer, got `{value}`"
-            ))),
+            _ => Err(bad(format!("needs a non-negative integer, got `{value}`"))),
         },
         OptionKind::Flag => match value {
             OptionValue::Bool(b) => Ok(Typed::Flag(*b)),
@@ -666,23 +669,84 @@ impl Method for CurvatureFlowMethod {
         use OptionKind::*;
         let d = FlowOptions::default();
         vec![
-            spec("discrepancy", Number, "× σ̂ (noise level estimated from the mesh)",
+            spec(
+                "discrepancy",
+                Number,
+                "× σ̂ (noise level estimated from the mesh)",
                 crate::flow::curvature_flow::DEFAULT_DISCREPANCY,
-                "stop when the RMS displacement reaches this multiple of σ̂ (the default rule)"),
-            spec("time", Number, "t / h⁴", "-", "stop at this flow time (no fidelity)"),
-            spec("lambda", Number, "λ h⁴", "-", "fidelity weight; descend to a stationary state"),
-            spec("max_steps", Count, "steps", d.max_steps, "at most this many accepted steps"),
-            spec("step", Number, "× local edge length", d.max_displacement,
-                "largest vertex displacement per step"),
-            spec("tolerance", Number, "relative energy change", d.tolerance,
-                "stop when the energy falls by less than this over 50 steps"),
+                "stop when the RMS displacement reaches this multiple of σ̂ (the default rule)",
+            ),
+            spec(
+                "time",
+                Number,
+                "t / h⁴",
+                "-",
+                "stop at this flow time (no fidelity)",
+            ),
+            spec(
+                "lambda",
+                Number,
+                "λ h⁴",
+                "-",
+                "fidelity weight; descend to a stationary state",
+            ),
+            spec(
+                "max_steps",
+                Count,
+                "steps",
+                d.max_steps,
+                "at most this many accepted steps",
+            ),
+            spec(
+                "step",
+                Number,
+                "× local edge length",
+                d.max_displacement,
+                "largest vertex displacement per step",
+            ),
+            spec(
+                "tolerance",
+                Number,
+                "relative energy change",
+                d.tolerance,
+                "stop when the energy falls by less than this over 50 steps",
+            ),
             spec("wall_clock", Number, "seconds", "none", "wall-clock limit"),
-            spec("area", Choice(&["barycentric", "mixed-voronoi"]), "", "barycentric", "vertex areas"),
-            spec("unprojected", Flag, "", false, "move along the full gradient, not its normal part"),
-            spec("relax", Number, "fraction of the way to the ring centroid", d.relaxation,
-                "tangential relaxation per step"),
-            spec("descent", Choice(&["hybrid", "explicit", "sweeps"]), "", "hybrid", "step scheme"),
-            spec("move_boundary", Flag, "", false, "let boundary and non-manifold vertices move"),
+            spec(
+                "area",
+                Choice(&["barycentric", "mixed-voronoi"]),
+                "",
+                "barycentric",
+                "vertex areas",
+            ),
+            spec(
+                "unprojected",
+                Flag,
+                "",
+                false,
+                "move along the full gradient, not its normal part",
+            ),
+            spec(
+                "relax",
+                Number,
+                "fraction of the way to the ring centroid",
+                d.relaxation,
+                "tangential relaxation per step",
+            ),
+            spec(
+                "descent",
+                Choice(&["hybrid", "explicit", "sweeps"]),
+                "",
+                "hybrid",
+                "step scheme",
+            ),
+            spec(
+                "move_boundary",
+                Flag,
+                "",
+                false,
+                "let boundary and non-manifold vertices move",
+            ),
         ]
     }
     fn strength(&self, options: &OptionMap) -> Result<String, DenoiseError> {
@@ -928,10 +992,27 @@ impl Method for McfMethod {
         let d = McfOptions::default();
         vec![
             spec("time", Number, "t / h²", d.time, "total flow time"),
-            spec("steps", Count, "implicit steps", d.steps, "steps the time is divided into"),
-            spec("restore_area", Flag, "", d.restore_area,
-                "rescale to the input's area after each step (closed meshes only)"),
-            spec("mass", Choice(&["voronoi", "barycentric"]), "", "voronoi", "lumped mass matrix"),
+            spec(
+                "steps",
+                Count,
+                "implicit steps",
+                d.steps,
+                "steps the time is divided into",
+            ),
+            spec(
+                "restore_area",
+                Flag,
+                "",
+                d.restore_area,
+                "rescale to the input's area after each step (closed meshes only)",
+            ),
+            spec(
+                "mass",
+                Choice(&["voronoi", "barycentric"]),
+                "",
+                "voronoi",
+                "lumped mass matrix",
+            ),
         ]
     }
     fn strength(&self, options: &OptionMap) -> Result<String, DenoiseError> {
@@ -1114,13 +1195,34 @@ impl Method for BnfMethod {
         use OptionKind::*;
         let d = BnfOptions::default();
         vec![
-            spec("sigma_s", Number, "distance between unit normals", d.sigma_s,
-                "range parameter of the normal-difference Gaussian"),
-            spec("normal_iterations", Count, "iterations", d.normal_iterations,
-                "normal filtering iterations"),
-            spec("vertex_iterations", Count, "iterations", d.vertex_iterations,
-                "vertex update iterations"),
-            spec("move_boundary", Flag, "", false, "let boundary and non-manifold vertices move"),
+            spec(
+                "sigma_s",
+                Number,
+                "distance between unit normals",
+                d.sigma_s,
+                "range parameter of the normal-difference Gaussian",
+            ),
+            spec(
+                "normal_iterations",
+                Count,
+                "iterations",
+                d.normal_iterations,
+                "normal filtering iterations",
+            ),
+            spec(
+                "vertex_iterations",
+                Count,
+                "iterations",
+                d.vertex_iterations,
+                "vertex update iterations",
+            ),
+            spec(
+                "move_boundary",
+                Flag,
+                "",
+                false,
+                "let boundary and non-manifold vertices move",
+            ),
         ]
     }
     fn strength(&self, options: &OptionMap) -> Result<String, DenoiseError> {

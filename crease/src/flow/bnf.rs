@@ -44,10 +44,12 @@ use std::time::Instant;
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BnfOptions {
     /// Range parameter `σ_s` of the normal-difference Gaussian (dimensionless: a distance between
-    /// unit normals). Default `0.35`: the best single setting over the shared benchmark pairs
-    /// (see the README's quality section).
+    /// unit normals). Default `0.35`: with 20 normal iterations, the best single setting of the
+    /// grid σ_s ∈ {0.2, 0.35, 0.5} × {10, 20, 40} iterations over the 31 shared benchmark pairs
+    /// (mean normal angle 2.21° / 2.89° / 3.94° at noise 0.1 / 0.2 / 0.3, against 1.82° / 2.58°
+    /// / 3.51° with the best setting chosen per pair).
     pub sigma_s: f64,
-    /// Normal filtering iterations. Default `20`.
+    /// Normal filtering iterations. Default `20` (see `sigma_s`).
     pub normal_iterations: usize,
     /// Vertex update iterations. Default `10`.
     pub vertex_iterations: usize,
