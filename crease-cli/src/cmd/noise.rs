@@ -40,6 +40,10 @@ pub struct Args {
     /// Print nothing on success.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Spatially correlated noise: smooth the displacement field over this many rings (one-ring
+    /// means, repeated), keeping its RMS at sigma.
+    #[arg(long, value_name = "RINGS", default_value_t = 0)]
+    pub correlation: usize,
 }
 
 /// Runs `crease noise`.
@@ -64,6 +68,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             Direction::Random => NoiseDirection::Random,
         },
         impulsive: args.impulsive,
+        correlation: args.correlation,
     };
     let (noisy, report) = add_noise(&mesh, &opts).context("invalid noise options")?;
     let warnings = crease::mesh::io::write_mesh(&args.output, &noisy)?;
