@@ -4,10 +4,9 @@
 use crease::flow::{curvature_flow, FlowOptions};
 use crease::shapes;
 
-// Needs the curvature flow to run on `Mesh::pow2_normalised` (its velocity norms square 1/ℓ³
-// quantities, which under/overflow far from unit scale); enable once it does.
+// The flow runs on `Mesh::pow2_normalised` (its velocity norms square 1/ℓ³ quantities, which
+// would under- or overflow far from unit scale).
 #[test]
-#[ignore = "needs the curvature flow to run on the power-of-two normalised mesh"]
 fn noisy_cube_denoises_the_same_at_any_power_of_two_scale() {
     let noisy = shapes::add_normal_noise(&shapes::cube(4), 0.2, 5);
     let opts = FlowOptions {

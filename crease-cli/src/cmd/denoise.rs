@@ -437,7 +437,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             b.set_position((frac * 1000.0) as u64);
             b.set_message(format!("step {} of at most {}", p.step, p.max_steps));
         } else if mode == progress::Mode::Lines && last_line.elapsed().as_secs_f64() > 1.0 {
-            eprintln!("step {} of at most {} ({:.0}%)", p.step, p.max_steps, frac * 100.0);
+            eprintln!(
+                "step {} of at most {} ({:.0}%)",
+                p.step,
+                p.max_steps,
+                frac * 100.0
+            );
             last_line = std::time::Instant::now();
         }
         !cancel::requested()

@@ -300,6 +300,44 @@ pub fn curvature_flow(
     progress: &mut dyn FnMut(&Progress) -> bool,
 ) -> Result<(Mesh, FlowReport), FlowError> {
     validate(opts)?;
+    // Run on the input scaled by 2^-k into a unit box ([`Mesh::pow2_normalised`]): every
+    // quantity of the flow is relative to the mean edge length, so the result is the unscaled
+    // run's, scaled back exactly, and no velocity (∝ 1/ℓ³) under- or overflows at any scale.
+    let (unit, k) = mesh.pow2_normalised();
+    if k == 0 {
+        return flow_on(mesh, opts, progress);
+    }
+    let scaled = |p: &[DVec3]| -> Vec<DVec3> {
+        p.iter()
+            .map(|q| {
+                DVec3::new(
+                    crate::mesh::scale_pow2(q.x, k),
+                    crate::mesh::scale_pow2(q.y, k),
+                    crate::mesh::scale_pow2(q.z, k),
+                )
+            })
+            .collect()
+    };
+    let mut cb = |p: &Progress| {
+        let positions = scaled(p.positions);
+        progress(&Progress {
+            positions: &positions,
+            ..*p
+        })
+    };
+    let (out, mut report) = flow_on(&unit, opts, &mut cb)?;
+    report.mean_edge_length = crate::mesh::scale_pow2(report.mean_edge_length, k);
+    let mut result = mesh.clone();
+    result.set_positions(scaled(out.positions()));
+    Ok((result, report))
+}
+
+/// [`curvature_flow`] on coordinates of moderate size.
+fn flow_on(
+    mesh: &Mesh,
+    opts: &FlowOptions,
+    progress: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<(Mesh, FlowReport), FlowError> {
     let start = Instant::now();
     let topo = mesh.topology();
     let faces = mesh.faces();
