@@ -1425,7 +1425,10 @@ mod tests {
         );
         b.extend_from_slice(b"0 0 0 1\n1 0 0 2\n1 1 0 3\n0 1 0 4\n4 0 1 2 3 9\n3 0 2\n 3 1\n0.5\n");
         let m = read_mesh_from_bytes(&b, Format::Ply, "t.ply").unwrap();
-        assert_eq!(m.mesh.faces(), &[[0, 1, 2], [0, 2, 3], [0, 2, 3]]);
+        // the file's faces are kept as read; the duplicate is turned round internally, since its
+        // two edges with exactly two faces are traversed the same way by both copies
+        assert_eq!(m.mesh.faces_as_read(), vec![[0, 1, 2], [0, 2, 3], [0, 2, 3]]);
+        assert_eq!(m.mesh.faces(), &[[0, 1, 2], [0, 2, 3], [0, 3, 2]]);
         assert_eq!(m.report.polygons_triangulated, 1);
         assert_eq!(m.report.duplicate_faces, 1);
     }
