@@ -597,6 +597,8 @@ fn load_warnings_say_what_the_command_does_with_boundaries() {
             "-o",
             s(&out),
             "--move-boundary",
+            "--time",
+            "1",
             "--max-steps",
             "2",
         ],

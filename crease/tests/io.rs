@@ -231,9 +231,11 @@ fn obj_negative_indices_and_extra_vertex_values() {
 fn polygons_are_fan_triangulated_and_counted() {
     let s = "v 0 0 0\nv 1 0 0\nv 2 1 0\nv 1 2 0\nv 0 1 0\nf 1 2 3 4 5\nf 1 2 3\n";
     let m = read_mesh_from_bytes(s.as_bytes(), Format::Obj, "p.obj").unwrap();
+    // the file's faces as read (the duplicate is turned round internally: it runs the same way
+    // as its twin over their shared two-face edges)
     assert_eq!(
-        m.mesh.faces(),
-        &[[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 1, 2]]
+        m.mesh.faces_as_read(),
+        vec![[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 1, 2]]
     );
     assert_eq!(m.report.polygons_triangulated, 1);
     assert_eq!(m.report.duplicate_faces, 1);

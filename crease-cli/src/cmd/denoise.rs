@@ -22,11 +22,11 @@ pub struct Args {
     #[arg(long, default_value = "tagc")]
     pub method: String,
     /// tagc, naive: fidelity weight, in units of h⁻⁴ (h the mean edge length); descent to a
-    /// stationary state.
+    /// stationary state [default: none; the discrepancy rule applies].
     #[arg(long, conflicts_with_all = ["time", "discrepancy"], value_parser = opts::positive)]
     pub lambda: Option<f64>,
     /// Stopping time in the method's unit: t / h⁴ for tagc and naive (no fidelity), t / h² for
-    /// mcf (default 0.5).
+    /// mcf [default: none for tagc and naive, 0.5 for mcf].
     #[arg(long, conflicts_with = "discrepancy", value_parser = opts::non_negative)]
     pub time: Option<f64>,
     /// mcf: number of implicit steps the time is divided into [default: 4].
@@ -35,8 +35,9 @@ pub struct Args {
     /// mcf: rescale to the input's area after each step.
     #[arg(long)]
     pub restore_area: bool,
-    /// tagc, naive: the automatic rule (their default, factor 1): stop when the RMS displacement
-    /// reaches this multiple of the noise level estimated from the mesh.
+    /// tagc, naive: the automatic rule: stop when the RMS displacement reaches this multiple of
+    /// the noise level estimated from the mesh [default: 1 when neither --lambda nor --time is
+    /// given].
     #[arg(long, value_parser = opts::positive)]
     pub discrepancy: Option<f64>,
     /// tagc, naive: maximum number of steps [default: 1000].
@@ -87,7 +88,7 @@ pub struct Args {
     #[arg(long)]
     pub move_boundary: bool,
     /// Write a JSON report (parameters, per-step energy, step size, displacement, time, stop
-    /// reason).
+    /// reason) [default: none].
     #[arg(long)]
     pub report: Option<PathBuf>,
     /// Allow the output to be the input file (it is replaced only once the result is complete).

@@ -1427,7 +1427,10 @@ mod tests {
         let m = read_mesh_from_bytes(&b, Format::Ply, "t.ply").unwrap();
         // the file's faces are kept as read; the duplicate is turned round internally, since its
         // two edges with exactly two faces are traversed the same way by both copies
-        assert_eq!(m.mesh.faces_as_read(), vec![[0, 1, 2], [0, 2, 3], [0, 2, 3]]);
+        assert_eq!(
+            m.mesh.faces_as_read(),
+            vec![[0, 1, 2], [0, 2, 3], [0, 2, 3]]
+        );
         assert_eq!(m.mesh.faces(), &[[0, 1, 2], [0, 2, 3], [0, 3, 2]]);
         assert_eq!(m.report.polygons_triangulated, 1);
         assert_eq!(m.report.duplicate_faces, 1);
