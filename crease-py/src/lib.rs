@@ -285,6 +285,7 @@ fn noise<'py>(
         seed,
         direction,
         impulsive,
+        correlation: 0,
     };
     let (noisy, report) = detached(py, || add_noise(&mesh, &opts))?
         .map_err(|e| value_error(format!("invalid noise options: {e}")))?;
@@ -343,7 +344,9 @@ fn write(
     faces: &Bound<'_, PyAny>,
 ) -> PyResult<()> {
     let mesh = mesh_from(vertices, faces)?;
-    detached(py, || crease::mesh::io::write_mesh(&path, &mesh))?.map_err(io_error)
+    detached(py, || crease::mesh::io::write_mesh(&path, &mesh))?
+        .map(|_| ())
+        .map_err(io_error)
 }
 
 /// Denoises planar polygons; see `crease.curve`. Returns `(polygons, report_json, warning)`.
