@@ -82,7 +82,7 @@ impl Unit {
         match strength {
             crease::flow::Strength::Discrepancy(_) => Unit::NoiseLevel,
             crease::flow::Strength::Time(_) => Unit::Time,
-            crease::flow::Strength::Lambda(_) => Unit::Steps,
+            crease::flow::Strength::Lambda(_) | crease::flow::Strength::Settle(_) => Unit::Steps,
         }
     }
 }

@@ -12,7 +12,7 @@ pub fn flow_fraction(r: &FlowReport) -> Option<f64> {
             (target > 0.0).then(|| (rms / target).clamp(0.0, 1.0))
         }
         Strength::Time(t) => (t > 0.0).then(|| (r.time / t).clamp(0.0, 1.0)),
-        Strength::Lambda(_) => None,
+        Strength::Lambda(_) | Strength::Settle(_) => None,
     }
 }
 
@@ -25,10 +25,16 @@ pub fn flow_reason(r: &FlowReport) -> String {
             _ => "reached the stopping time".into(),
         },
         StopReason::MaxSteps => format!("step limit ({}) reached", o.max_steps),
-        StopReason::Converged => format!(
-            "converged (energy fell by less than {} over {} steps)",
-            o.tolerance, o.window
-        ),
+        StopReason::Converged => match o.strength {
+            Strength::Settle(f) => format!(
+                "settled (energy fell by less than {f} over {} steps)",
+                crease::flow::curvature_flow::SETTLE_WINDOW
+            ),
+            _ => format!(
+                "converged (energy fell by less than {} over {} steps)",
+                o.tolerance, o.window
+            ),
+        },
         StopReason::WallClock => match o.wall_clock {
             Some(s) => format!("wall-clock limit ({s} s) reached"),
             None => "wall-clock limit reached".into(),
@@ -52,6 +58,7 @@ fn target_words(r: &FlowReport) -> String {
         },
         Strength::Time(t) => format!("the stopping time {t} h⁴"),
         Strength::Lambda(_) => "a stationary state".into(),
+        Strength::Settle(_) => "a settled energy".into(),
     }
 }
 
@@ -107,7 +114,7 @@ mod tests {
         let m = crease::shapes::add_normal_noise(&crease::shapes::cube(3), 0.2, 1);
         let opts = crease::flow::FlowOptions {
             max_steps: 2,
-            ..Default::default()
+            ..crease::flow::FlowOptions::paper()
         };
         let (_, r) = crease::flow::curvature_flow(&m, &opts, &mut |_| true).unwrap();
         assert_eq!(r.stop_reason, StopReason::MaxSteps);

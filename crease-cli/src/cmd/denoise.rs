@@ -21,8 +21,17 @@ pub struct Args {
     /// applies to the methods it names; giving one to another method is an error.
     #[arg(long, default_value = "tagc")]
     pub method: String,
+    /// tagc, naive: where the descent starts: `bnf` (the result of bilateral normal filtering,
+    /// when it lowers the energy) or `none` (the input: the paper's flow, with the discrepancy
+    /// rule and hybrid steps unless given) [default: bnf for tagc, none for naive].
+    #[arg(long, value_enum)]
+    pub init: Option<InitArg>,
+    /// tagc, naive: stop when the energy fell by less than this fraction over the last 5 steps
+    /// [default: 0.01 for tagc with --init bnf, when no other strength is given].
+    #[arg(long, conflicts_with_all = ["time", "discrepancy", "lambda"], value_parser = opts::positive)]
+    pub settle: Option<f64>,
     /// tagc, naive: fidelity weight, in units of h⁻⁴ (h the mean edge length); descent to a
-    /// stationary state [default: none; the discrepancy rule applies].
+    /// stationary state [default: none].
     #[arg(long, conflicts_with_all = ["time", "discrepancy"], value_parser = opts::positive)]
     pub lambda: Option<f64>,
     /// Stopping time in the method's unit: t / h⁴ for tagc and naive (no fidelity), t / h² for
@@ -35,9 +44,9 @@ pub struct Args {
     /// mcf: rescale to the input's area after each step.
     #[arg(long)]
     pub restore_area: bool,
-    /// tagc, naive: the automatic rule: stop when the RMS displacement reaches this multiple of
-    /// the noise level estimated from the mesh [default: 1 when neither --lambda nor --time is
-    /// given].
+    /// tagc, naive: stop when the RMS displacement from the input reaches this multiple of the
+    /// noise level estimated from the mesh [default: 1 with --init none or naive, when neither
+    /// --lambda nor --time is given].
     #[arg(long, value_parser = opts::positive)]
     pub discrepancy: Option<f64>,
     /// tagc, naive: maximum number of steps [default: 1000].
@@ -64,7 +73,8 @@ pub struct Args {
     /// [default: 0].
     #[arg(long, value_parser = opts::unit_interval)]
     pub relax: Option<f64>,
-    /// tagc, naive: step scheme [default: hybrid].
+    /// tagc, naive: step scheme [default: explicit for tagc, hybrid with --init none and for
+    /// naive].
     #[arg(long, value_enum)]
     pub descent: Option<DescentArg>,
     /// bnf: range parameter σ_s of the normal-difference Gaussian [default: 0.35].
@@ -109,6 +119,15 @@ pub enum AreaArg {
     Barycentric,
     /// Mixed Voronoi areas (Meyer et al. 2003).
     MixedVoronoi,
+}
+
+/// Starting point choice.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InitArg {
+    /// The result of bilateral normal filtering.
+    Bnf,
+    /// The input.
+    None,
 }
 
 /// Step scheme choice.
@@ -156,6 +175,7 @@ impl Args {
         num("lambda", "lambda", self.lambda);
         num("time", "time", self.time);
         num("discrepancy", "discrepancy", self.discrepancy);
+        num("settle", "settle", self.settle);
         num("step", "step", self.step);
         num("tolerance", "tolerance", self.tolerance);
         num("wall-clock", "wall_clock", self.wall_clock);
@@ -196,6 +216,13 @@ impl Args {
                 AreaArg::MixedVoronoi => "mixed-voronoi",
             };
             o.push(("--area".into(), "area".into(), v.into()));
+        }
+        if let Some(i) = self.init {
+            let v = match i {
+                InitArg::Bnf => "bnf",
+                InitArg::None => "none",
+            };
+            o.push(("--init".into(), "init".into(), v.into()));
         }
         if let Some(d) = self.descent {
             let v = match d {

@@ -34,8 +34,8 @@
 use crate::flow::bnf::{bilateral_normal_filter, BnfOptions, BnfReport, BnfStop};
 use crate::flow::mcf::{mean_curvature_flow, McfOptions, McfReport};
 use crate::flow::{
-    curvature_flow, estimate_noise, AreaKind, Descent, Energy, FlowOptions, FlowReport, Projection,
-    StopReason, Strength,
+    curvature_flow, estimate_noise, AreaKind, Descent, Energy, FlowOptions, FlowReport, Init,
+    Projection, StopReason, Strength,
 };
 use crate::mesh::Mesh;
 use glam::DVec3;
@@ -585,18 +585,35 @@ impl CurvatureFlowMethod {
         r.conflict("discrepancy", "time")?;
         r.conflict("discrepancy", "lambda")?;
         r.conflict("time", "lambda")?;
-        let d = FlowOptions::default();
+        for other in ["discrepancy", "time", "lambda"] {
+            r.conflict("settle", other)?;
+        }
+        // tagc starts from bilateral normal filtering and settles; naive and `init = none` are
+        // the paper's flow from the input with the discrepancy rule
+        let init = match r.choice("init") {
+            Some("none") => Init::None,
+            Some(_) => Init::Bnf,
+            None if self.0 == Energy::Naive => Init::None,
+            None => Init::Bnf,
+        };
+        let d = match init {
+            Init::Bnf => FlowOptions::default(),
+            Init::None => FlowOptions::paper(),
+        };
         let strength = if let Some(f) = r.number("discrepancy") {
             Strength::Discrepancy(f)
         } else if let Some(t) = r.number("time") {
             Strength::Time(t)
         } else if let Some(l) = r.number("lambda") {
             Strength::Lambda(l)
+        } else if let Some(f) = r.number("settle") {
+            Strength::Settle(f)
         } else {
             d.strength
         };
         Ok(FlowOptions {
             energy: self.0,
+            init,
             strength,
             max_displacement: r.number("step").unwrap_or(d.max_displacement),
             descent: match r.choice("descent") {
@@ -647,6 +664,7 @@ fn strength_label(s: Strength) -> String {
         Strength::Discrepancy(f) => format!("discrepancy {f} × σ̂"),
         Strength::Time(t) => format!("time {t} h⁴"),
         Strength::Lambda(l) => format!("lambda {l} h⁻⁴"),
+        Strength::Settle(f) => format!("settle {f}"),
     }
 }
 
@@ -668,13 +686,42 @@ impl Method for CurvatureFlowMethod {
     fn options(&self) -> Vec<OptionSpec> {
         use OptionKind::*;
         let d = FlowOptions::default();
+        let (init_default, strength_default) = match self.0 {
+            Energy::Tagc => ("bnf", "settle"),
+            Energy::Naive => ("none", "discrepancy"),
+        };
         vec![
+            spec(
+                "init",
+                Choice(&["bnf", "none"]),
+                "",
+                init_default,
+                "start from bilateral normal filtering (bnf) or from the input (none: the \
+                 paper's flow, with the discrepancy rule and hybrid steps by default)",
+            ),
+            spec(
+                "settle",
+                Number,
+                "relative energy decrease",
+                if strength_default == "settle" {
+                    crate::flow::curvature_flow::DEFAULT_SETTLE.to_string()
+                } else {
+                    "-".to_string()
+                },
+                "stop when the energy fell by less than this fraction over the last 5 steps \
+                 (the default rule after init = bnf)",
+            ),
             spec(
                 "discrepancy",
                 Number,
                 "× σ̂ (noise level estimated from the mesh)",
-                crate::flow::curvature_flow::DEFAULT_DISCREPANCY,
-                "stop when the RMS displacement reaches this multiple of σ̂ (the default rule)",
+                if strength_default == "discrepancy" {
+                    crate::flow::curvature_flow::DEFAULT_DISCREPANCY.to_string()
+                } else {
+                    "-".to_string()
+                },
+                "stop when the RMS displacement from the input reaches this multiple of σ̂ \
+                 (the default rule after init = none)",
             ),
             spec(
                 "time",
@@ -737,7 +784,10 @@ impl Method for CurvatureFlowMethod {
                 "descent",
                 Choice(&["hybrid", "explicit", "sweeps"]),
                 "",
-                "hybrid",
+                match self.0 {
+                    Energy::Tagc => "explicit (hybrid with init = none)",
+                    Energy::Naive => "hybrid",
+                },
                 "step scheme",
             ),
             spec(

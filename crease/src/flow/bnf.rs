@@ -106,6 +106,13 @@ pub struct BnfReport {
     pub fixed_vertices: usize,
     /// Why it stopped.
     pub stop: BnfStop,
+    /// The target displacement of [`bilateral_normal_filter_to_noise_level`], relative to the
+    /// mean edge length (`None` for plain filtering).
+    pub target: Option<f64>,
+    /// Its checks: (normal iterations, RMS displacement relative to the mean edge length).
+    pub checks: Vec<(usize, f64)>,
+    /// Whether a check reached the target.
+    pub reached_target: bool,
     /// Wall time, seconds.
     pub seconds: f64,
 }
@@ -168,6 +175,76 @@ fn centroid(p: &[DVec3], f: &[u32; 3]) -> DVec3 {
     (p[f[0] as usize] + p[f[1] as usize] + p[f[2] as usize]) / 3.0
 }
 
+/// The bilateral kernel of one normal iteration: neighbourhoods (CSR), their fixed weights
+/// `A_j W_c(‖c_i − c_j‖)` and `1 / 2σ_s²`.
+struct Kernel<'a> {
+    offsets: &'a [usize],
+    neigh: &'a [u32],
+    spatial: &'a [f64],
+    inv_2s2: f64,
+}
+
+impl Kernel<'_> {
+    /// One normal iteration (Jacobi, see the module docs).
+    fn filter(&self, normals: &[DVec3]) -> Vec<DVec3> {
+        (0..normals.len())
+            .into_par_iter()
+            .map(|i| {
+                let ni = normals[i];
+                let mut acc = DVec3::ZERO;
+                for k in self.offsets[i]..self.offsets[i + 1] {
+                    let nj = normals[self.neigh[k] as usize];
+                    let ws = (-(ni - nj).length_squared() * self.inv_2s2).exp();
+                    acc += nj * (self.spatial[k] * ws);
+                }
+                let l = acc.length();
+                if l > 0.0 && l.is_finite() {
+                    acc / l
+                } else {
+                    ni
+                }
+            })
+            .collect()
+    }
+}
+
+/// One vertex iteration of Sun et al. 2007 towards the face normals `normals` (Jacobi).
+fn vertex_update(mesh: &Mesh, fixed: &[bool], normals: &[DVec3], x: &[DVec3]) -> Vec<DVec3> {
+    let topo = mesh.topology();
+    let c: Vec<DVec3> = mesh.faces().par_iter().map(|f| centroid(x, f)).collect();
+    (0..x.len())
+        .into_par_iter()
+        .map(|v| {
+            let fv = topo.faces_of(v);
+            if fixed[v] || fv.is_empty() {
+                return x[v];
+            }
+            let mut d = DVec3::ZERO;
+            for &f in fv {
+                let nf = normals[f as usize];
+                d += nf * nf.dot(c[f as usize] - x[v]);
+            }
+            x[v] + d / fv.len() as f64
+        })
+        .collect()
+}
+
+/// RMS displacement of the free vertices between `a` and `b` (absolute; sequential sum).
+fn rms_free(a: &[DVec3], b: &[DVec3], fixed: &[bool]) -> f64 {
+    let (mut sum, mut count) = (0.0f64, 0usize);
+    for i in 0..a.len() {
+        if !fixed[i] {
+            sum += (a[i] - b[i]).length_squared();
+            count += 1;
+        }
+    }
+    if count == 0 {
+        0.0
+    } else {
+        (sum / count as f64).sqrt()
+    }
+}
+
 /// Runs bilateral normal filtering (see the module docs) and returns the result with a report.
 /// `progress` is called after every iteration; returning `false` stops the run and returns the
 /// current iterate ([`BnfStop::Cancelled`]).
@@ -187,6 +264,62 @@ fn centroid(p: &[DVec3], f: &[u32; 3]) -> DVec3 {
 pub fn bilateral_normal_filter(
     mesh: &Mesh,
     opts: &BnfOptions,
+    progress: &mut dyn FnMut(&BnfProgress) -> bool,
+) -> Result<(Mesh, BnfReport), BnfError> {
+    filter(mesh, opts, None, progress)
+}
+
+/// Bilateral normal filtering whose number of normal iterations is set by the discrepancy
+/// principle: after normal iteration `k` of a schedule (every iteration up to 8, then ×1.2,
+/// and `opts.normal_iterations`, the most it may take), the vertices are fitted to the current
+/// normals (`opts.vertex_iterations` vertex iterations from the input) and the filter stops at
+/// the first `k` whose RMS displacement of the free vertices reaches `target` (absolute
+/// length), keeping whichever of that `k` and the previous one checked has its displacement
+/// closer to `target`. If no `k` reaches it, the result is that of `opts.normal_iterations`.
+///
+/// Why: on a part made of smooth or flat pieces the displacement levels off below the noise
+/// level as the normals converge (more iterations only sharpen), while on a part with fine
+/// detail it keeps growing past the noise level as the filter starts to remove the detail; the
+/// noise level tells the two apart without knowing the shape.
+///
+/// # Errors
+/// As [`bilateral_normal_filter`]; also [`BnfError::InvalidOption`] for a target that is not
+/// finite and positive.
+pub fn bilateral_normal_filter_to_noise_level(
+    mesh: &Mesh,
+    opts: &BnfOptions,
+    target: f64,
+    progress: &mut dyn FnMut(&BnfProgress) -> bool,
+) -> Result<(Mesh, BnfReport), BnfError> {
+    if !(target.is_finite() && target > 0.0) {
+        return Err(BnfError::InvalidOption(format!(
+            "the target displacement must be finite and > 0, got {target}"
+        )));
+    }
+    filter(mesh, opts, Some(target), progress)
+}
+
+/// The normal iterations after which [`bilateral_normal_filter_to_noise_level`] checks the
+/// displacement: 1, 2, …, 8, then ×1.2 (rounded), and `max`.
+fn check_schedule(max: usize) -> Vec<usize> {
+    let mut ks = Vec::new();
+    let mut k = 1usize;
+    while k < max {
+        ks.push(k);
+        k = if k < 8 {
+            k + 1
+        } else {
+            ((k as f64 * 1.2).round() as usize).max(k + 1)
+        };
+    }
+    ks.push(max);
+    ks
+}
+
+fn filter(
+    mesh: &Mesh,
+    opts: &BnfOptions,
+    target: Option<f64>,
     progress: &mut dyn FnMut(&BnfProgress) -> bool,
 ) -> Result<(Mesh, BnfReport), BnfError> {
     if !(opts.sigma_s.is_finite() && opts.sigma_s > 0.0) {
@@ -264,6 +397,9 @@ pub fn bilateral_normal_filter(
         rms_displacement: 0.0,
         fixed_vertices: fixed_count,
         stop: BnfStop::Completed,
+        target: target.map(|t| t / h),
+        checks: Vec::new(),
+        reached_target: false,
         seconds: 0.0,
     };
     if fixed_count == n {
@@ -276,25 +412,21 @@ pub fn bilateral_normal_filter(
     let inv_2s2 = 1.0 / (2.0 * opts.sigma_s * opts.sigma_s);
     let mut x = p0.to_vec();
     let mut cancelled = false;
+    let kernel = Kernel {
+        offsets: &offsets,
+        neigh: &neigh,
+        spatial: &spatial,
+        inv_2s2,
+    };
+    let schedule = match target {
+        Some(_) if opts.normal_iterations > 0 => check_schedule(opts.normal_iterations),
+        _ => Vec::new(),
+    };
+    // the last check: (iterations, normals, fitted positions, displacement)
+    let mut previous: Option<(usize, Vec<DVec3>, Vec<DVec3>, f64)> = None;
+    let mut fitted: Option<Vec<DVec3>> = None;
     for it in 0..opts.normal_iterations {
-        let next: Vec<DVec3> = (0..faces.len())
-            .into_par_iter()
-            .map(|i| {
-                let ni = normals[i];
-                let mut acc = DVec3::ZERO;
-                for k in offsets[i]..offsets[i + 1] {
-                    let nj = normals[neigh[k] as usize];
-                    let ws = (-(ni - nj).length_squared() * inv_2s2).exp();
-                    acc += nj * (spatial[k] * ws);
-                }
-                let l = acc.length();
-                if l > 0.0 && l.is_finite() {
-                    acc / l
-                } else {
-                    ni
-                }
-            })
-            .collect();
+        let next = kernel.filter(&normals);
         let change: Vec<f64> = normals
             .par_iter()
             .zip(&next)
@@ -305,6 +437,34 @@ pub fn bilateral_normal_filter(
             .push(change.iter().sum::<f64>().to_degrees() / faces.len().max(1) as f64);
         normals = next;
         report.normal_iterations = it + 1;
+        if let (Some(t), true) = (target, schedule.contains(&(it + 1))) {
+            let mut xk = p0.to_vec();
+            for _ in 0..opts.vertex_iterations {
+                xk = vertex_update(mesh, &fixed, &normals, &xk);
+            }
+            let r = rms_free(&xk, p0, &fixed);
+            report.checks.push((it + 1, r / h));
+            if r >= t {
+                match previous.take() {
+                    Some((k, nk, xp, rp)) if t - rp < r - t => {
+                        report.normal_iterations = k;
+                        report.normal_change_deg.truncate(k);
+                        normals = nk;
+                        fitted = Some(xp);
+                    }
+                    _ => fitted = Some(xk),
+                }
+                report.vertex_iterations = opts.vertex_iterations;
+                report.reached_target = true;
+                break;
+            }
+            if it + 1 == opts.normal_iterations {
+                report.vertex_iterations = opts.vertex_iterations;
+                fitted = Some(xk);
+                break;
+            }
+            previous = Some((it + 1, normals.clone(), xk, r));
+        }
         if !progress(&BnfProgress {
             step: it + 1,
             total,
@@ -314,25 +474,11 @@ pub fn bilateral_normal_filter(
             break;
         }
     }
-    if !cancelled {
+    if let Some(xf) = fitted {
+        x = xf;
+    } else if !cancelled {
         for it in 0..opts.vertex_iterations {
-            let c: Vec<DVec3> = faces.par_iter().map(|f| centroid(&x, f)).collect();
-            let next: Vec<DVec3> = (0..n)
-                .into_par_iter()
-                .map(|v| {
-                    let fv = topo.faces_of(v);
-                    if fixed[v] || fv.is_empty() {
-                        return x[v];
-                    }
-                    let mut d = DVec3::ZERO;
-                    for &f in fv {
-                        let nf = normals[f as usize];
-                        d += nf * nf.dot(c[f as usize] - x[v]);
-                    }
-                    x[v] + d / fv.len() as f64
-                })
-                .collect();
-            x = next;
+            x = vertex_update(mesh, &fixed, &normals, &x);
             report.vertex_iterations = it + 1;
             if !progress(&BnfProgress {
                 step: opts.normal_iterations + it + 1,
@@ -347,15 +493,7 @@ pub fn bilateral_normal_filter(
     if cancelled {
         report.stop = BnfStop::Cancelled;
     }
-    let moving = (n - fixed_count) as f64;
-    report.rms_displacement = (x
-        .iter()
-        .zip(p0)
-        .map(|(a, b)| (*a - *b).length_squared())
-        .sum::<f64>()
-        / moving)
-        .sqrt()
-        / h;
+    report.rms_displacement = rms_free(&x, p0, &fixed) / h;
     report.seconds = start.elapsed().as_secs_f64();
     let mut out = mesh.clone();
     out.set_positions(x);

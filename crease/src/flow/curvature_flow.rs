@@ -37,6 +37,7 @@
 //! vertices listed in `pins`, and vertices of degenerate (zero-area) triangles.
 
 use super::areas::{local_edge_lengths, vertex_areas, vertex_normals, AreaKind};
+use super::bnf::{bilateral_normal_filter_to_noise_level, BnfOptions, BnfReport, BnfStop};
 use super::gradient::{energy_and_gradient, energy_of, Energy, GradientWorkspace};
 use super::local_descent::{sweep, Coloring, Fidelity};
 use super::noise_estimate::estimate_noise;
@@ -73,10 +74,30 @@ pub enum Descent {
     Sweeps,
 }
 
+/// Where the descent starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Init {
+    /// At the input (the paper's flow).
+    None,
+    /// At the result of bilateral normal filtering ([`crate::flow::bnf`], `σ_s` 0.35, 10
+    /// vertex iterations, the flow's fixed vertices held) with as many normal iterations, up to
+    /// [`INIT_MAX_NORMAL_ITERATIONS`], as the discrepancy principle allows: it stops once the
+    /// RMS displacement from the input reaches the estimated noise level σ̂
+    /// ([`crate::flow::bnf::bilateral_normal_filter_to_noise_level`]). Used when it lowers
+    /// E20; otherwise the descent starts at the input (default).
+    #[default]
+    Bnf,
+}
+
 /// How the strength of the flow is set.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase", tag = "rule", content = "value")]
 pub enum Strength {
+    /// Descend until the energy settles: stop when it fell by less than this fraction over the
+    /// last [`SETTLE_WINDOW`] steps. The default with [`Init::Bnf`], where the initialisation
+    /// has removed the noise and the descent only has to reach the nearby minimum of E20.
+    Settle(f64),
     /// Run until `τ` (relative time `t / h⁴`), no fidelity.
     Time(f64),
     /// Fidelity weight `λ_user` (`λ = λ_user / h⁴`) and descent to a stationary state.
@@ -91,12 +112,16 @@ pub enum Strength {
 pub struct FlowOptions {
     /// Energy to descend. Default: [`Energy::Tagc`] (E20).
     pub energy: Energy,
-    /// Strength. Default: `Strength::Discrepancy(DEFAULT_DISCREPANCY)`.
+    /// Where the descent starts. Default [`Init::Bnf`]. Fidelity, RMS displacement and the
+    /// discrepancy rule are always measured from the input, not from the starting point.
+    pub init: Init,
+    /// Strength. Default: `Strength::Settle(DEFAULT_SETTLE)`; the paper's flow from the input
+    /// ([`FlowOptions::paper`]) uses `Strength::Discrepancy(DEFAULT_DISCREPANCY)`.
     pub strength: Strength,
     /// Largest displacement of a vertex in one step, as a fraction of its local mean edge length.
     /// Default 0.02.
     pub max_displacement: f64,
-    /// How steps are taken. Default [`Descent::Hybrid`].
+    /// How steps are taken. Default [`Descent::Explicit`].
     pub descent: Descent,
     /// Which vertex sets the step: `dt` is chosen so that the vertex at this quantile of
     /// `|velocity| / ℓ_i` moves `max_displacement × ℓ_i`, and faster vertices are clipped to
@@ -130,13 +155,36 @@ pub struct FlowOptions {
 /// Default factor of the discrepancy rule.
 pub const DEFAULT_DISCREPANCY: f64 = 1.0;
 
+/// Default relative energy decrease of [`Strength::Settle`].
+pub const DEFAULT_SETTLE: f64 = 1e-2;
+
+/// Most normal iterations of the [`Init::Bnf`] initialisation.
+pub const INIT_MAX_NORMAL_ITERATIONS: usize = 40;
+
+/// Window (steps) of [`Strength::Settle`].
+pub const SETTLE_WINDOW: usize = 5;
+
+impl FlowOptions {
+    /// The paper's flow: from the input, stopped by the discrepancy rule, with the hybrid
+    /// explicit-and-sweeps steps (the default before the initialisation existed).
+    pub fn paper() -> Self {
+        FlowOptions {
+            init: Init::None,
+            strength: Strength::Discrepancy(DEFAULT_DISCREPANCY),
+            descent: Descent::Hybrid,
+            ..Default::default()
+        }
+    }
+}
+
 impl Default for FlowOptions {
     fn default() -> Self {
         FlowOptions {
             energy: Energy::Tagc,
-            strength: Strength::Discrepancy(DEFAULT_DISCREPANCY),
+            init: Init::Bnf,
+            strength: Strength::Settle(DEFAULT_SETTLE),
             max_displacement: 0.02,
-            descent: Descent::Hybrid,
+            descent: Descent::Explicit,
             step_quantile: 0.7,
             max_steps: 1000,
             tolerance: 1e-6,
@@ -160,7 +208,8 @@ pub enum StopReason {
     TimeReached,
     /// `max_steps` accepted steps were taken.
     MaxSteps,
-    /// The relative energy change over the window fell below the tolerance.
+    /// The relative energy change over the window fell below the tolerance (or, with
+    /// [`Strength::Settle`], below its fraction over its window).
     Converged,
     /// The wall-clock limit was reached.
     WallClock,
@@ -210,6 +259,15 @@ pub struct FlowReport {
     pub discrepancy_target: Option<f64>,
     /// Curvature energy of the input.
     pub energy_initial: f64,
+    /// The initialisation used (`None` also when [`Init::Bnf`] was asked for but did not lower
+    /// the energy).
+    pub init_used: Init,
+    /// Curvature energy where the descent started (after the initialisation).
+    pub energy_start: f64,
+    /// Wall time of the initialisation, seconds.
+    pub init_seconds: f64,
+    /// The initialisation's report (normal iterations chosen, displacement at each check).
+    pub init_report: Option<BnfReport>,
     /// Curvature energy of the output.
     pub energy_final: f64,
     /// Accepted steps.
@@ -273,6 +331,9 @@ fn validate(o: &FlowOptions) -> Result<(), FlowError> {
         Strength::Lambda(l) if !(l.is_finite() && l > 0.0) => return bad("lambda must be > 0"),
         Strength::Discrepancy(f) if !(f.is_finite() && f > 0.0) => {
             return bad("discrepancy factor must be > 0")
+        }
+        Strength::Settle(f) if !(f.is_finite() && f > 0.0 && f < 1.0) => {
+            return bad("settle fraction must be in (0, 1)")
         }
         _ => {}
     }
@@ -379,6 +440,11 @@ fn flow_on(
         Strength::Time(t) => (0.0, Some(t * h4), None),
         Strength::Lambda(l) => (l / h4, None, None),
         Strength::Discrepancy(f) => (0.0, None, Some(f * noise)),
+        Strength::Settle(_) => (0.0, None, None),
+    };
+    let settle = match opts.strength {
+        Strength::Settle(f) => Some(f),
+        _ => None,
     };
     let mut areas0 = Vec::new();
     vertex_areas(&f0, faces, opts.area, &mut areas0);
@@ -386,7 +452,6 @@ fn flow_on(
     let energy = opts.energy;
     let mut ws = GradientWorkspace::new(topo);
     let mut grad = Vec::new();
-    let mut x = f0.clone();
     let fidelity = |p: &[DVec3]| -> f64 {
         if lambda == 0.0 {
             return 0.0;
@@ -398,15 +463,17 @@ fn flow_on(
                 .map(|((a, b), w)| w * (*a - *b).length_squared())
                 .sum::<f64>()
     };
-    let e_curv0 = energy_and_gradient(&x, topo, faces, energy, &mut ws, &mut grad);
-    let mut e_curv = e_curv0;
-    let mut e_total = e_curv + fidelity(&x);
+    let e_curv0 = energy_of(&f0, topo, faces, energy);
     let mut report = FlowReport {
         options: opts.clone(),
         mean_edge_length: h,
         noise_estimate: noise,
         discrepancy_target: disc_target,
         energy_initial: e_curv0,
+        init_used: Init::None,
+        energy_start: e_curv0,
+        init_seconds: 0.0,
+        init_report: None,
         energy_final: e_curv0,
         steps_taken: 0,
         time: 0.0,
@@ -420,7 +487,53 @@ fn flow_on(
         report.seconds = start.elapsed().as_secs_f64();
         return Ok((mesh.clone(), report));
     }
-    if disc_target == Some(0.0) || t_end == Some(0.0) {
+    let nothing_to_do = disc_target == Some(0.0) || t_end == Some(0.0);
+    // the starting point
+    let mut x = f0.clone();
+    if opts.init == Init::Bnf && !nothing_to_do {
+        let t0 = Instant::now();
+        let mut cancelled = false;
+        let (start_point, init_report) = initialise(
+            mesh,
+            &fixed,
+            noise * h,
+            e_curv0,
+            energy,
+            &mut |pos: &[DVec3]| {
+                let go = progress(&Progress {
+                    step: 0,
+                    positions: pos,
+                    rms_displacement: 0.0,
+                    time: 0.0,
+                    max_steps: opts.max_steps,
+                    energy: e_curv0,
+                    fraction: None,
+                });
+                cancelled |= !go;
+                go
+            },
+        );
+        report.init_report = init_report;
+        match start_point {
+            Some(start) => {
+                x = start;
+                report.init_used = Init::Bnf;
+            }
+            None if cancelled => {
+                report.stop_reason = StopReason::Cancelled;
+                report.seconds = start.elapsed().as_secs_f64();
+                return Ok((mesh.clone(), report));
+            }
+            None => {}
+        }
+        report.init_seconds = t0.elapsed().as_secs_f64();
+    }
+    let e_curv_start = energy_and_gradient(&x, topo, faces, energy, &mut ws, &mut grad);
+    report.energy_start = e_curv_start;
+    report.energy_final = e_curv_start;
+    let mut e_curv = e_curv_start;
+    let mut e_total = e_curv + fidelity(&x);
+    if nothing_to_do {
         report.stop_reason = if t_end.is_some() {
             StopReason::TimeReached
         } else {
@@ -688,6 +801,15 @@ fn flow_on(
                 break;
             }
         }
+        if let Some(f) = settle {
+            if history.len() > SETTLE_WINDOW {
+                let old = history[history.len() - 1 - SETTLE_WINDOW];
+                if old - e_total <= f * old.abs().max(1e-300) {
+                    report.stop_reason = StopReason::Converged;
+                    break;
+                }
+            }
+        }
         // gradient for the next step
         energy_and_gradient(&x, topo, faces, energy, &mut ws, &mut grad);
     }
@@ -698,6 +820,66 @@ fn flow_on(
     let mut out = mesh.clone();
     out.set_positions(x);
     Ok((out, report))
+}
+
+/// The [`Init::Bnf`] starting point: bilateral normal filtering of `mesh` with its default
+/// options and the flow's fixed vertices held, kept only if every coordinate is finite, no
+/// triangle of positive area has collapsed to (near) zero area, and E20 is lower than the
+/// input's `e_input` (so the energy never increases from the input to the output). `None`
+/// otherwise, or when `go` cancels. A triangle may turn over relative to the input: on noisy
+/// scans many input triangles are themselves folded, and the filter unfolds them.
+fn initialise(
+    mesh: &Mesh,
+    fixed: &[bool],
+    noise: f64,
+    e_input: f64,
+    energy: Energy,
+    go: &mut dyn FnMut(&[DVec3]) -> bool,
+) -> (Option<Vec<DVec3>>, Option<BnfReport>) {
+    let pins: Vec<u32> = (0..fixed.len())
+        .filter(|&i| fixed[i])
+        .map(|i| i as u32)
+        .collect();
+    let bnf_opts = BnfOptions {
+        pins,
+        normal_iterations: INIT_MAX_NORMAL_ITERATIONS,
+        ..BnfOptions::default()
+    };
+    let Ok((out, report)) =
+        bilateral_normal_filter_to_noise_level(mesh, &bnf_opts, noise, &mut |p| go(p.positions))
+    else {
+        return (None, None);
+    };
+    let start = accept_start(mesh, &out, &report, e_input, energy);
+    (start, Some(report))
+}
+
+/// The checks of [`initialise`] on its result.
+fn accept_start(
+    mesh: &Mesh,
+    out: &Mesh,
+    report: &BnfReport,
+    e_input: f64,
+    energy: Energy,
+) -> Option<Vec<DVec3>> {
+    if report.stop != BnfStop::Completed {
+        return None;
+    }
+    let start = out.positions();
+    let h = mesh.mean_edge_length();
+    let collapsed = mesh.faces().par_iter().any(|f| {
+        let [a, b, c] = [f[0] as usize, f[1] as usize, f[2] as usize];
+        let p = mesh.positions();
+        let before = (p[b] - p[a]).cross(p[c] - p[a]).length();
+        let after = (start[b] - start[a]).cross(start[c] - start[a]).length();
+        before > 0.0 && after <= 1e-8 * h * h
+    });
+    if collapsed || start.iter().any(|p| !p.is_finite()) {
+        return None;
+    }
+    let e = energy_of(start, mesh.topology(), mesh.faces(), energy);
+    let round_off = 1e-12 * e_input.abs().max(1.0);
+    (e.is_finite() && e < e_input - round_off).then(|| start.to_vec())
 }
 
 /// Rejects steps that flip a triangle (normal turning by more than 90°) or shrink its area

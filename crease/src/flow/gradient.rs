@@ -15,8 +15,20 @@
 //! `∂θ/∂a = −(ê_b − c ê_a)/(|a − v| sin θ)`, likewise for `b`, and `∂θ/∂v = −(∂θ/∂a + ∂θ/∂b)`.
 //!
 //! For E20 the Θ part needs no angle of an interior vertex: the angles of every triangle sum to
-//! π, so `Σ_{i∈I} Θ_i = mπ − Σ_{j∉I} Θ_j` and `∇ Σ_{i∈I} Θ_i = −Σ_{j∉I} ∇Θ_j` (on a closed mesh
-//! the gradient of E20 comes only from the hull angles). The hull faces of each star are decided
+//! π, so `Σ_{i∈I} Θ_i = mπ − Σ_{j∉I} Θ_j − Σ_f D_f` (`m` faces, `D_f = π − (angle sum of f)`,
+//! zero except for a face with two coincident corners, whose angles are taken as 0) and
+//! `∇ Σ_{i∈I} Θ_i = −Σ_{j∉I} ∇Θ_j` (on a closed mesh the gradient of E20 comes only from the
+//! hull angles). The energy is evaluated the same way, without the `Θ_i` of interior stars:
+//!
+//! ```text
+//! E20 = Σ_{i∈I} 2(2π − Φ_i)  −  Σ_{j∉I} Θ_j  +  π (m − 2|I|)  −  Σ_f D_f
+//! ```
+//!
+//! Each star's term `2(2π − Φ_i) = 2κ⁺_i` is 0 for a saddle or flat star (no hull angle to
+//! compute) and small elsewhere, and `π (m − 2|I|)` is exact (on a closed mesh it is `−2πχ`),
+//! so the sum has far less cancellation than `Σ (2π + Θ_i − 2Φ_i)` and half the `atan2` calls.
+//! A non-interior vertex's term is `−Θ_j`, so the energy of the stars around a moved vertex
+//! still gives the whole change of E20 ([`crate::flow::local_descent`]). The hull faces of each star are decided
 //! exactly ([`crate::curvature::star_hull`]); the energy is not differentiable where a star
 //! changes type, and there the gradient of the current type is used, as in the paper.
 //!
@@ -172,11 +184,9 @@ pub(crate) fn star_term<P: Positions + ?Sized>(
             buf.ring.clear();
             buf.ring.extend(ring.iter().map(|&u| p.at(u as usize)));
             let pointed = star_hull(c, &buf.ring, &mut buf.hull, &mut buf.scratch);
-            // Θ_v for the energy value.
-            let k = ring.len();
-            let mut theta = 0.0;
-            for j in 0..k {
-                theta += angle_between(buf.ring[j] - c, buf.ring[(j + 1) % k] - c);
+            if !pointed {
+                // saddle or flat star: Φ = 2π, no term and no gradient
+                return 0.0;
             }
             let phi = hull_angle(c, &buf.ring, &buf.hull, pointed);
             if let (Some(s), true) = (slots, pointed) {
@@ -192,28 +202,33 @@ pub(crate) fn star_term<P: Positions + ?Sized>(
                     s[1 + b] += gb * w;
                 }
             }
-            TAU + theta - 2.0 * phi
+            2.0 * (TAU - phi)
         }
         (Energy::Tagc, _) => {
-            // Boundary / non-manifold vertex: contributes −∇Θ_v (see module docs), no energy.
-            if let Some(s) = slots {
-                for &f in topo.faces_of(v) {
-                    let face = faces[f as usize];
-                    let kpos = face.iter().position(|&x| x as usize == v).unwrap_or(0);
-                    let a = face[(kpos + 1) % 3];
-                    let b = face[(kpos + 2) % 3];
-                    if a as usize == v || b as usize == v {
-                        continue;
-                    }
-                    let (_, gv, ga, gb) = angle_gradient(c, p.at(a as usize), p.at(b as usize));
+            // Boundary / non-manifold vertex: contributes −Θ_v and −∇Θ_v (see module docs).
+            let mut theta = 0.0;
+            for &f in topo.faces_of(v) {
+                let face = faces[f as usize];
+                let kpos = face.iter().position(|&x| x as usize == v).unwrap_or(0);
+                let a = face[(kpos + 1) % 3];
+                let b = face[(kpos + 2) % 3];
+                if a as usize == v || b as usize == v {
+                    continue;
+                }
+                let (pa, pb) = (p.at(a as usize), p.at(b as usize));
+                if let Some(s) = slots.as_deref_mut() {
+                    let (th, gv, ga, gb) = angle_gradient(c, pa, pb);
+                    theta += th;
                     let ia = ring.iter().position(|&x| x == a).unwrap_or(0);
                     let ib = ring.iter().position(|&x| x == b).unwrap_or(0);
                     s[0] -= gv;
                     s[1 + ia] -= ga;
                     s[1 + ib] -= gb;
+                } else {
+                    theta += angle_between(pa - c, pb - c);
                 }
             }
-            0.0
+            -theta
         }
         (Energy::Naive, VertexKind::Interior) => {
             let k = ring.len();
@@ -260,7 +275,35 @@ pub fn energy_of(p: &[DVec3], topo: &Topology, faces: &[[u32; 3]], energy: Energ
                 .sum::<f64>()
         })
         .collect();
-    sums.iter().sum()
+    sums.iter().sum::<f64>() + global_term(p, topo, faces, energy)
+}
+
+/// The part of the energy that no star carries: for E20, `π (m − 2|I|) − Σ_f D_f` (module
+/// docs); 0 for E19.
+fn global_term(p: &[DVec3], topo: &Topology, faces: &[[u32; 3]], energy: Energy) -> f64 {
+    if energy != Energy::Tagc {
+        return 0.0;
+    }
+    let interior = topo
+        .kind
+        .iter()
+        .filter(|k| **k == VertexKind::Interior)
+        .count() as i64;
+    let exact = PI * (faces.len() as i64 - 2 * interior) as f64;
+    // faces with two coincident corners: their angles (0 by `angle_between`) do not sum to π
+    // (collected in face order and summed sequentially: the same bits for any thread count)
+    let deficits: Vec<f64> = faces
+        .par_iter()
+        .filter_map(|f| {
+            let [a, b, c] = [p[f[0] as usize], p[f[1] as usize], p[f[2] as usize]];
+            (a == b || b == c || c == a).then(|| {
+                PI - angle_between(b - a, c - a)
+                    - angle_between(c - b, a - b)
+                    - angle_between(a - c, b - c)
+            })
+        })
+        .collect();
+    exact - deficits.iter().sum::<f64>()
 }
 
 /// Energy and gradient (`grad` is resized to the vertex count), deterministic for any thread
@@ -309,7 +352,7 @@ pub fn energy_and_gradient(
         }
         *g = acc;
     });
-    sums.iter().sum()
+    sums.iter().sum::<f64>() + global_term(p, topo, faces, energy)
 }
 
 /// E20 or E19 of a mesh and its gradient (one evaluation; the flows reuse a workspace instead).

@@ -12,8 +12,8 @@ pub mod noise_estimate;
 
 pub use areas::AreaKind;
 pub use curvature_flow::{
-    curvature_flow, Descent, FlowError, FlowOptions, FlowReport, Progress, Projection, StepRecord,
-    StopReason, Strength,
+    curvature_flow, Descent, FlowError, FlowOptions, FlowReport, Init, Progress, Projection,
+    StepRecord, StopReason, Strength,
 };
 pub use gradient::{mesh_energy, mesh_energy_gradient, Energy};
 pub use noise_estimate::estimate_noise;
