@@ -83,11 +83,12 @@ fn convex_shapes_and_the_tight_torus_are_stationary() {
 fn the_papers_contrast_naive_stalls_banchoff_kuehnel_gets_to_the_cube() {
     let clean = shapes::cube(8);
     let noisy = shapes::add_normal_noise(&clean, 0.3, 1);
+    // the paper's flows, both from the noisy input
     let opts = |energy| FlowOptions {
         energy,
         strength: Strength::Time(1e12),
         max_steps: 400,
-        ..Default::default()
+        ..FlowOptions::paper()
     };
     let (tagc, _) = run(&noisy, &opts(Energy::Tagc));
     let (naive, naive_rep) = run(&noisy, &opts(Energy::Naive));

@@ -1,0 +1,205 @@
+//! The default minimiser: bilateral normal filtering stopped at the noise level as the starting
+//! point, then explicit E20 descent until the energy settles. Checked against the paper's
+//! explicit scheme from the input, and for the invariants every scheme must keep.
+
+use crease::flow::bnf::{bilateral_normal_filter, bilateral_normal_filter_to_noise_level, BnfOptions};
+use crease::flow::{
+    curvature_flow, estimate_noise, mesh_energy, Descent, Energy, FlowOptions, FlowReport, Init,
+    StopReason, Strength,
+};
+use crease::shapes;
+use crease::Mesh;
+use std::f64::consts::PI;
+
+fn run(mesh: &Mesh, opts: &FlowOptions) -> (Mesh, FlowReport) {
+    curvature_flow(mesh, opts, &mut |_| true).expect("flow runs")
+}
+
+fn mean_angle_deg(a: &Mesh, b: &Mesh) -> f64 {
+    let na = a.face_normals();
+    let nb = b.face_normals();
+    na.iter()
+        .zip(&nb)
+        .map(|(x, y)| x.dot(*y).clamp(-1.0, 1.0).acos().to_degrees())
+        .sum::<f64>()
+        / na.len() as f64
+}
+
+/// The paper's explicit scheme from the input, stopped by the discrepancy rule.
+fn explicit() -> FlowOptions {
+    FlowOptions {
+        descent: Descent::Explicit,
+        ..FlowOptions::paper()
+    }
+}
+
+#[test]
+fn on_a_noisy_cube_the_default_gets_as_close_to_four_pi_as_the_explicit_scheme_or_closer() {
+    let clean = shapes::cube(8);
+    for (sigma, seed) in [(0.2, 1), (0.3, 2)] {
+        let noisy = shapes::add_normal_noise(&clean, sigma, seed);
+        let (d, rd) = run(&noisy, &FlowOptions::default());
+        let (e, re) = run(&noisy, &explicit());
+        assert_eq!(rd.init_used, Init::Bnf);
+        let (ed, ee) = (mesh_energy(&d, Energy::Tagc), mesh_energy(&e, Energy::Tagc));
+        assert!(
+            ed - 4.0 * PI <= ee - 4.0 * PI,
+            "σ {sigma}: E20 default {ed} vs explicit {ee}"
+        );
+        let (ad, ae) = (mean_angle_deg(&d, &clean), mean_angle_deg(&e, &clean));
+        assert!(ad <= ae, "σ {sigma}: mean angle default {ad}° vs explicit {ae}°");
+        // and in far fewer energy evaluations: steps of the descent stage against the scheme's
+        assert!(
+            rd.steps_taken < re.steps_taken,
+            "steps {} vs {}",
+            rd.steps_taken,
+            re.steps_taken
+        );
+    }
+}
+
+#[test]
+fn the_energy_never_increases_from_the_input_through_the_start_to_every_step() {
+    let cases = [
+        shapes::add_normal_noise(&shapes::cube(6), 0.3, 1),
+        shapes::add_normal_noise(&shapes::cube(6), 0.1, 2),
+        shapes::add_normal_noise(&shapes::icosphere(3), 0.2, 3),
+        shapes::add_normal_noise(&shapes::torus(2.0, 0.7, 40, 20), 0.2, 4),
+        shapes::add_normal_noise(&shapes::cad_part(0.1), 0.25, 5),
+    ];
+    for (k, noisy) in cases.iter().enumerate() {
+        let (out, r) = run(noisy, &FlowOptions::default());
+        assert_eq!(r.init_used, Init::Bnf, "case {k}");
+        assert!(r.energy_start < r.energy_initial, "case {k}");
+        let mut prev = r.energy_start;
+        for s in &r.steps {
+            assert!(s.energy <= prev, "case {k} step {}: {} > {prev}", s.step, s.energy);
+            prev = s.energy;
+        }
+        assert_eq!(r.stop_reason, StopReason::Converged, "case {k}");
+        assert!(r.energy_final <= r.energy_start);
+        let h = noisy.mean_edge_length();
+        assert!(out.positions().iter().all(|p| p.is_finite()));
+        for f in 0..out.faces().len() {
+            assert!(out.face_area_vector(f).length() > 1e-6 * h * h, "case {k} face {f}");
+        }
+        // consistent with a fresh evaluation
+        let e = mesh_energy(&out, Energy::Tagc);
+        assert!((e - r.energy_final).abs() < 1e-9 * e, "{e} vs {}", r.energy_final);
+    }
+}
+
+#[test]
+fn clean_convex_shapes_and_the_tight_torus_stay_put_under_the_default() {
+    for mesh in [
+        shapes::icosphere(3),
+        shapes::cube(5),
+        shapes::dodecahedron(),
+        shapes::torus(2.0, 0.7, 48, 24),
+    ] {
+        let (out, r) = run(&mesh, &FlowOptions::default());
+        assert_eq!(r.init_used, Init::None, "{:?}", r.init_report.map(|b| b.checks));
+        let h = mesh.mean_edge_length();
+        for (p, q) in out.positions().iter().zip(mesh.positions()) {
+            assert!((*p - *q).length() <= 1e-6 * h);
+        }
+    }
+}
+
+#[test]
+fn the_noise_level_filter_is_plain_filtering_at_the_count_it_chose() {
+    let noisy = shapes::add_normal_noise(&shapes::cad_part(0.1), 0.3, 6);
+    let h = noisy.mean_edge_length();
+    let target = estimate_noise(&noisy);
+    let opts = BnfOptions {
+        normal_iterations: 40,
+        ..Default::default()
+    };
+    let (auto, r) =
+        bilateral_normal_filter_to_noise_level(&noisy, &opts, target, &mut |_| true).unwrap();
+    let k = r.normal_iterations;
+    assert!(k >= 1 && k <= 40);
+    let plain = BnfOptions {
+        normal_iterations: k,
+        ..Default::default()
+    };
+    let (same, _) = bilateral_normal_filter(&noisy, &plain, &mut |_| true).unwrap();
+    assert_eq!(auto.positions(), same.positions(), "k = {k}");
+    // the displacement grows with the iterations, and the choice is the check nearest the
+    // target among the last two
+    let checks = &r.checks;
+    assert!(checks.windows(2).all(|w| w[0].1 <= w[1].1 + 1e-12), "{checks:?}");
+    if r.reached_target {
+        let t = target / h;
+        let last = checks[checks.len() - 1];
+        let closest = if checks.len() > 1 {
+            let prev = checks[checks.len() - 2];
+            if t - prev.1 < last.1 - t {
+                prev.0
+            } else {
+                last.0
+            }
+        } else {
+            last.0
+        };
+        assert_eq!(k, closest, "{checks:?}, target {t}");
+    } else {
+        assert_eq!(k, 40);
+    }
+    // an unreachable target runs the most iterations
+    let (_, far) =
+        bilateral_normal_filter_to_noise_level(&noisy, &opts, 100.0 * h, &mut |_| true).unwrap();
+    assert_eq!(far.normal_iterations, 40);
+    assert!(!far.reached_target);
+    assert!(bilateral_normal_filter_to_noise_level(&noisy, &opts, 0.0, &mut |_| true).is_err());
+}
+
+#[test]
+fn fine_detail_stops_the_filter_before_flat_faces_do() {
+    // the displacement of a flat-faced part levels off below the noise level; a finely
+    // detailed surface (a torus of 8 mesh rings around the tube) passes it early
+    let flat = shapes::add_normal_noise(&shapes::cube(10), 0.2, 7);
+    let fine = shapes::add_normal_noise(&shapes::torus(2.0, 0.5, 90, 8), 0.2, 7);
+    let opts = BnfOptions {
+        normal_iterations: 40,
+        ..Default::default()
+    };
+    let k = |m: &Mesh| {
+        bilateral_normal_filter_to_noise_level(m, &opts, estimate_noise(m), &mut |_| true)
+            .unwrap()
+            .1
+            .normal_iterations
+    };
+    let (kf, kd) = (k(&flat), k(&fine));
+    assert!(kd < kf, "fine {kd} vs flat {kf}");
+}
+
+#[test]
+fn cancelling_during_the_initialisation_returns_the_input() {
+    let noisy = shapes::add_normal_noise(&shapes::cube(6), 0.3, 1);
+    let mut calls = 0;
+    let (out, r) = curvature_flow(&noisy, &FlowOptions::default(), &mut |p| {
+        calls += 1;
+        assert_eq!(p.step, 0);
+        calls < 3
+    })
+    .unwrap();
+    assert_eq!(r.stop_reason, StopReason::Cancelled);
+    assert_eq!(out.positions(), noisy.positions());
+}
+
+#[test]
+fn init_none_is_the_papers_flow() {
+    let noisy = shapes::add_normal_noise(&shapes::cube(5), 0.2, 3);
+    let opts = FlowOptions {
+        init: Init::None,
+        strength: Strength::Discrepancy(1.0),
+        descent: Descent::Hybrid,
+        ..Default::default()
+    };
+    let (a, ra) = run(&noisy, &opts);
+    let (b, _) = run(&noisy, &FlowOptions::paper());
+    assert_eq!(ra.init_used, Init::None);
+    assert_eq!(ra.energy_start, ra.energy_initial);
+    assert_eq!(a.positions(), b.positions());
+}
