@@ -7,15 +7,20 @@
 //!   the library's [`Mesh`]. The Python layer converts other dtypes first (with a copy).
 //! - Bad arrays raise `ValueError`, files `OSError` (`FileNotFoundError` for a missing file), with
 //!   the library's messages (the ones the command line prints); invalid options `ValueError`.
-//! - Long calls run with the GIL released. The flow's per-step callback re-acquires it to run the
-//!   Python `progress(step, energy)` callable and to check for signals: a `KeyboardInterrupt`
-//!   (or `progress` returning `False`) stops the flow, which returns its current iterate with
-//!   stop reason `cancelled`; the Python layer then returns it or re-raises, as asked.
+//! - `denoise` runs any method of the library's registry ([`crease::eval::denoiser`]) with the
+//!   options given as a dict of registry names to values, checked by the registry as for
+//!   `crease denoise`; nothing here is specific to a method ([`methods::run`]).
+//! - Long calls run with the GIL released. The method's per-iteration callback re-acquires it
+//!   to run the Python `progress(step, energy)` callable and to check for signals: a
+//!   `KeyboardInterrupt` (or `progress` returning `False`) stops the run, which returns its
+//!   current iterate with a report saying cancelled; the Python layer then returns it or
+//!   re-raises, as asked.
 //! - A panic never crosses into Python: every call into the library is wrapped in
 //!   [`std::panic::catch_unwind`] and a panic becomes a `RuntimeError`.
 
 mod methods;
 
+use crease::eval::denoiser;
 use crease::mesh::{Mesh, VertexKind};
 use glam::{DVec2, DVec3};
 use numpy::ndarray::{Array2, ArrayView2};
@@ -24,6 +29,7 @@ use pyo3::exceptions::{
     PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError,
 };
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
@@ -147,25 +153,64 @@ struct Interruption {
     error: Option<PyErr>,
 }
 
-/// Denoises a mesh; see `crease.denoise`. Returns `(vertices, report_json, interrupted)`.
+/// A method option's value from Python: a `bool` (or `numpy.bool_`) is a flag, a `str` a word,
+/// anything with `__float__` or `__index__` (`int`, `float`, numpy scalars) a number; the
+/// registry then checks it against the option's kind.
+fn option_value(
+    method: &str,
+    name: &str,
+    value: &Bound<'_, PyAny>,
+) -> PyResult<denoiser::OptionValue> {
+    use denoiser::OptionValue;
+    if let Ok(b) = value.cast::<pyo3::types::PyBool>() {
+        return Ok(OptionValue::Bool(b.is_true()));
+    }
+    if value.is_instance_of::<pyo3::types::PyString>() {
+        return Ok(OptionValue::Text(value.extract()?));
+    }
+    // numpy.bool_ is not a Python bool, and has no `__index__`; pyo3 reads it as a bool
+    if let Ok(b) = value.extract::<bool>() {
+        return Ok(OptionValue::Bool(b));
+    }
+    if let Ok(x) = value.extract::<f64>() {
+        return Ok(OptionValue::Number(x));
+    }
+    Err(value_error(format!(
+        "method `{method}`: option `{name}` needs a number, a flag or a word, got a {}",
+        value.get_type().name()?
+    )))
+}
+
+/// Denoises a mesh with a method of the library's registry; see `crease.denoise`. `options`
+/// maps registry option names to values; `pins` are the vertices held fixed. Returns
+/// `(vertices, report_json, interrupted)`, `interrupted` true when a `KeyboardInterrupt`
+/// stopped the run.
 #[pyfunction]
-#[pyo3(signature = (vertices, faces, method, options_json, progress=None))]
+#[pyo3(signature = (vertices, faces, method, options, pins, progress=None))]
 fn denoise<'py>(
     py: Python<'py>,
     vertices: &Bound<'py, PyAny>,
     faces: &Bound<'py, PyAny>,
     method: &str,
-    options_json: &str,
+    options: &Bound<'py, PyDict>,
+    pins: Vec<u32>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<(F64Array<'py>, String, bool)> {
     let mesh = mesh_from(vertices, faces)?;
-    let options: methods::DenoiseOptions =
-        serde_json::from_str(options_json).map_err(|e| value_error(format!("options: {e}")))?;
+    let mut request = denoiser::Request {
+        options: Default::default(),
+        pins,
+    };
+    for (k, v) in options.iter() {
+        let name: String = k.extract()?;
+        let value = option_value(method, &name, &v)?;
+        request.options.insert(name, value);
+    }
     let mut stop = Interruption::default();
     let outcome = {
         let stop = &mut stop;
         let progress = &progress;
-        let mut callback = move |step: usize, energy: f64| -> bool {
+        let mut callback = move |step: usize, energy: Option<f64>| -> bool {
             Python::attach(|py| {
                 if let Err(e) = py.check_signals() {
                     if e.is_instance_of::<PyKeyboardInterrupt>(py) {
@@ -189,13 +234,19 @@ fn denoise<'py>(
                 }
             })
         };
-        detached(py, || methods::run(&mesh, method, &options, &mut callback))?
+        detached(py, || methods::run(&mesh, method, &request, &mut callback))?
     };
     if let Some(e) = stop.error {
         return Err(e);
     }
-    let (out, report) = outcome.map_err(value_error)?;
-    Ok((positions_to_py(py, &out), report, stop.keyboard))
+    let out = outcome.map_err(value_error)?;
+    Ok((positions_to_py(py, &out.mesh), out.report, stop.keyboard))
+}
+
+/// The registry of denoising methods as JSON; see `crease.methods`.
+#[pyfunction]
+fn methods_json() -> String {
+    methods::describe()
 }
 
 /// Per-vertex curvatures and the report of `crease curvature --json`; see `crease.curvature`.
@@ -389,6 +440,7 @@ fn curve<'py>(
 #[pymodule]
 fn _crease(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(denoise, m)?)?;
+    m.add_function(wrap_pyfunction!(methods_json, m)?)?;
     m.add_function(wrap_pyfunction!(curvature, m)?)?;
     m.add_function(wrap_pyfunction!(energy_and_gradient, m)?)?;
     m.add_function(wrap_pyfunction!(noise, m)?)?;

@@ -1,76 +1,19 @@
-//! The denoising methods behind `crease.denoise` and `crease.curve`, with the command line's
-//! options and defaults (`crease denoise`, `crease curve`), and the one function, [`run`], that
-//! maps a method name to the library's entry points.
+//! The denoising methods behind `crease.denoise` and the curve models behind `crease.curve`.
+//!
+//! `crease.denoise` dispatches through the library's registry of methods
+//! ([`crease::eval::denoiser`]), as `crease denoise` does: [`run`] is the one entry point, with
+//! no code of its own for any method, so every method the library registers (with its options,
+//! defaults and checks) is available from Python as soon as it is registered. [`describe`]
+//! lists the registry (names, descriptions, options with kind, unit and default) for the Python
+//! layer's docstring and `crease.methods()`.
 
 use crease::curve::{
     level_set_from_shape, polygon_flow, subdivide, LevelSetOptions, PolygonFlowOptions, Shape,
 };
-use crease::flow::mcf::{mean_curvature_flow, McfOptions};
-use crease::flow::{
-    curvature_flow, AreaKind, Descent, Energy, FlowOptions, Progress, Projection, Strength,
-};
+use crease::eval::denoiser::{self, MethodProgress, OptionKind, Request};
+use crease::flow::Energy;
 use crease::mesh::Mesh;
 use glam::DVec2;
-
-/// The options of `crease denoise`, named as there (`--max-steps` is `max_steps`); every field
-/// defaults to the command line's default.
-#[derive(Debug, Clone, serde::Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct DenoiseOptions {
-    /// Fidelity weight, relative (`λ / h⁴`); descent to a stationary state.
-    pub lambda: Option<f64>,
-    /// Stopping time, relative (`t / h⁴`; `t / h²` for mcf, default 0.5).
-    pub time: Option<f64>,
-    /// Factor of the discrepancy rule (the default rule, factor 1).
-    pub discrepancy: Option<f64>,
-    /// Maximum number of steps.
-    pub max_steps: usize,
-    /// Largest vertex displacement per step, as a fraction of the local edge length.
-    pub step: f64,
-    /// Relative energy decrease over 50 steps below which the flow stops.
-    pub tolerance: f64,
-    /// Wall-clock limit in seconds.
-    pub wall_clock: Option<f64>,
-    /// `barycentric` or `mixed-voronoi`.
-    pub area: String,
-    /// Move along the full gradient instead of its normal component.
-    pub unprojected: bool,
-    /// Tangential relaxation per step.
-    pub relax: f64,
-    /// `hybrid`, `explicit` or `sweeps`.
-    pub descent: String,
-    /// Vertices held fixed (0-based).
-    pub pins: Vec<u32>,
-    /// Let boundary and non-manifold vertices move.
-    pub move_boundary: bool,
-    /// mcf: number of implicit steps.
-    pub mcf_steps: usize,
-    /// mcf: rescale to the input's area after each step.
-    pub restore_area: bool,
-}
-
-impl Default for DenoiseOptions {
-    fn default() -> Self {
-        let d = FlowOptions::default();
-        DenoiseOptions {
-            lambda: None,
-            time: None,
-            discrepancy: None,
-            max_steps: d.max_steps,
-            step: d.max_displacement,
-            tolerance: d.tolerance,
-            wall_clock: None,
-            area: "barycentric".into(),
-            unprojected: false,
-            relax: 0.0,
-            descent: "hybrid".into(),
-            pins: Vec::new(),
-            move_boundary: false,
-            mcf_steps: McfOptions::default().steps,
-            restore_area: false,
-        }
-    }
-}
 
 /// The energy named `name` (`tagc` or `naive`).
 pub fn energy(name: &str) -> Result<Energy, String> {
@@ -83,103 +26,89 @@ pub fn energy(name: &str) -> Result<Energy, String> {
     }
 }
 
-impl DenoiseOptions {
-    /// The flow options, as `crease denoise` builds them.
-    fn flow_options(&self, energy: Energy) -> Result<FlowOptions, String> {
-        let d = FlowOptions::default();
-        let strength = match (self.lambda, self.time, self.discrepancy) {
-            (Some(_), Some(_), _) => return Err("lambda cannot be used with time".into()),
-            (Some(_), _, Some(_)) => return Err("lambda cannot be used with discrepancy".into()),
-            (_, Some(_), Some(_)) => return Err("time cannot be used with discrepancy".into()),
-            (Some(l), _, _) => Strength::Lambda(l),
-            (_, Some(t), _) => Strength::Time(t),
-            (_, _, Some(f)) => Strength::Discrepancy(f),
-            _ => d.strength,
-        };
-        let area = match self.area.as_str() {
-            "barycentric" => AreaKind::Barycentric,
-            "mixed-voronoi" => AreaKind::MixedVoronoi,
-            other => {
-                return Err(format!(
-                    "invalid area '{other}' (expected 'barycentric' or 'mixed-voronoi')"
-                ))
-            }
-        };
-        let descent = match self.descent.as_str() {
-            "hybrid" => Descent::Hybrid,
-            "explicit" => Descent::Explicit,
-            "sweeps" => Descent::Sweeps,
-            other => {
-                return Err(format!(
-                    "invalid descent '{other}' (expected 'hybrid', 'explicit' or 'sweeps')"
-                ))
-            }
-        };
-        Ok(FlowOptions {
-            energy,
-            strength,
-            max_displacement: self.step,
-            max_steps: self.max_steps,
-            tolerance: self.tolerance,
-            wall_clock: self.wall_clock,
-            area,
-            projection: if self.unprojected {
-                Projection::None
-            } else {
-                Projection::Normal
-            },
-            relaxation: self.relax,
-            descent,
-            fix_boundary: !self.move_boundary,
-            pins: self.pins.clone(),
-            ..d
-        })
-    }
+/// What a denoising run returns to the Python layer.
+pub struct Denoised {
+    /// The result (input's vertex order and faces).
+    pub mesh: Mesh,
+    /// The JSON text of the method's report, as [`denoiser::Output::report_json`] gives it.
+    pub report: String,
 }
 
-/// Runs denoising method `method` (`tagc`, `naive` or `mcf`) on `mesh` with the command line's
-/// semantics; `progress(step, energy)` is called after every step of the curvature flows and
-/// stops the run (keeping the current iterate) by returning `false`. Returns the result and the
-/// JSON text of the report `crease denoise --report` writes.
+/// Runs the registry's method `method` on `mesh` with `request` (options by their registry
+/// names, pins); `progress(step, energy)` is called after every iteration (`energy` is `None`
+/// for methods without one) and stops the run, which then returns its current iterate, by
+/// returning `false`.
 ///
 /// # Errors
-/// The message the command line prints after the input's name.
+/// The registry's message: an unknown method (listing the known ones), an option the method
+/// does not have or a value that does not fit it (naming option and method), conflicting
+/// options, a request the method cannot honour (pins for mcf), or the method's failure.
 pub fn run(
     mesh: &Mesh,
     method: &str,
-    opts: &DenoiseOptions,
-    progress: &mut dyn FnMut(usize, f64) -> bool,
-) -> Result<(Mesh, String), String> {
-    match method {
-        "tagc" | "naive" => {
-            let flow = opts.flow_options(energy(method)?)?;
-            let mut cb = |p: &Progress| progress(p.step, p.energy);
-            let (out, report) = curvature_flow(mesh, &flow, &mut cb)
-                .map_err(|e| format!("the flow failed: {e}"))?;
-            Ok((out, json(&report)))
-        }
-        "mcf" => {
-            if opts.lambda.is_some() || opts.discrepancy.is_some() {
-                return Err(
-                    "lambda and discrepancy apply to the curvature flows, not to mcf (use time)"
-                        .into(),
-                );
-            }
-            let d = McfOptions::default();
-            let mcf = McfOptions {
-                time: opts.time.unwrap_or(d.time),
-                steps: opts.mcf_steps,
-                restore_area: opts.restore_area,
-                ..d
-            };
-            let (out, report) = mean_curvature_flow(mesh, &mcf)
-                .map_err(|e| format!("mean curvature motion failed: {e}"))?;
-            Ok((out, json(&report)))
-        }
-        other => Err(format!(
-            "invalid method '{other}' (expected 'tagc', 'naive' or 'mcf')"
-        )),
-    }
+    request: &Request,
+    progress: &mut dyn FnMut(usize, Option<f64>) -> bool,
+) -> Result<Denoised, String> {
+    let mut cb = |p: &MethodProgress| progress(p.step, p.energy);
+    let out = denoiser::denoise(method, mesh, request, &mut cb).map_err(|e| e.to_string())?;
+    Ok(Denoised {
+        report: json(&out.report_json()),
+        mesh: out.mesh,
+    })
+}
+
+/// One option of a method, for Python.
+#[derive(serde::Serialize)]
+struct OptionInfo {
+    name: &'static str,
+    /// `number`, `count`, `flag` or `choice`.
+    kind: &'static str,
+    /// The words of a choice (empty otherwise).
+    choices: &'static [&'static str],
+    unit: &'static str,
+    default: String,
+    doc: &'static str,
+}
+
+/// One method of the registry, for Python.
+#[derive(serde::Serialize)]
+struct MethodInfo {
+    name: &'static str,
+    description: &'static str,
+    options: Vec<OptionInfo>,
+}
+
+/// The registry as JSON: a list of `{name, description, options: [{name, kind, choices, unit,
+/// default, doc}]}`, in registry order.
+pub fn describe() -> String {
+    let methods: Vec<MethodInfo> = denoiser::methods()
+        .iter()
+        .map(|m| MethodInfo {
+            name: m.name(),
+            description: m.description(),
+            options: m
+                .options()
+                .into_iter()
+                .map(|o| {
+                    let (kind, choices): (&'static str, &'static [&'static str]) = match o.kind {
+                        OptionKind::Number => ("number", &[]),
+                        OptionKind::Count => ("count", &[]),
+                        OptionKind::Flag => ("flag", &[]),
+                        OptionKind::Choice(words) => ("choice", words),
+                    };
+                    OptionInfo {
+                        name: o.name,
+                        kind,
+                        choices,
+                        unit: o.unit,
+                        default: o.default,
+                        doc: o.doc,
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+    json(&methods)
 }
 
 /// The JSON text of a report (field names as in the command line's `--report` file).
@@ -206,6 +135,26 @@ pub struct CurveOptions {
     pub cell: Option<f64>,
 }
 
+impl CurveOptions {
+    /// Lays the options both models share over a model's defaults.
+    fn apply(
+        &self,
+        epsilon: &mut f64,
+        lambda: &mut f64,
+        time: &mut Option<f64>,
+        max_steps: &mut usize,
+    ) {
+        *lambda = self.lambda;
+        *time = self.time;
+        if let Some(e) = self.epsilon {
+            *epsilon = e;
+        }
+        if let Some(m) = self.max_steps {
+            *max_steps = m;
+        }
+    }
+}
+
 /// Runs the curve model `model` (`polygon` or `levelset`) as `crease curve` does on polygon
 /// input. Returns the result, the report's JSON text and the command line's warning, if any.
 ///
@@ -219,17 +168,8 @@ pub fn run_curve(
     let input = Shape::new(polygons).map_err(|e| format!("invalid shape: {e}"))?;
     match model {
         "polygon" => {
-            let mut o = PolygonFlowOptions {
-                lambda: opts.lambda,
-                time: opts.time,
-                ..Default::default()
-            };
-            if let Some(e) = opts.epsilon {
-                o.epsilon = e;
-            }
-            if let Some(m) = opts.max_steps {
-                o.max_steps = m;
-            }
+            let mut o = PolygonFlowOptions::default();
+            opts.apply(&mut o.epsilon, &mut o.lambda, &mut o.time, &mut o.max_steps);
             let shape = match opts.spacing {
                 Some(s) => subdivide(&input, s),
                 None => input,
@@ -246,17 +186,8 @@ pub fn run_curve(
             Ok((result, json(&report), warning))
         }
         "levelset" => {
-            let mut o = LevelSetOptions {
-                lambda: opts.lambda,
-                time: opts.time,
-                ..Default::default()
-            };
-            if let Some(e) = opts.epsilon {
-                o.epsilon = e;
-            }
-            if let Some(m) = opts.max_steps {
-                o.max_steps = m;
-            }
+            let mut o = LevelSetOptions::default();
+            opts.apply(&mut o.epsilon, &mut o.lambda, &mut o.time, &mut o.max_steps);
             let dx = opts.cell.unwrap_or(0.5 * input.mean_edge_length());
             let (result, report) =
                 level_set_from_shape(&input, dx, 4, &o).map_err(|e| e.to_string())?;

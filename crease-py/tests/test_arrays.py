@@ -132,21 +132,25 @@ def test_index_message_is_the_librarys():
 def test_bad_options_raise_value_error(noisy_box):
     v, f = noisy_box
     for kwargs, message in [
-        ({"method": "nope"}, "invalid method 'nope'"),
+        ({"method": "nope"}, "unknown method `nope`"),
         ({"step": 0.9}, "invalid option: max_displacement must be in (0, 0.5]"),
-        ({"lambda_": 1.0, "time": 1.0}, "lambda cannot be used with time"),
-        ({"area": "voronoi"}, "invalid area"),
-        ({"descent": "fast"}, "invalid descent"),
+        ({"lambda_": 1.0, "time": 1.0}, "options `time` and `lambda` exclude each other"),
+        ({"area": "voronoi"}, "option `area` needs one of barycentric, mixed-voronoi"),
+        ({"descent": "fast"}, "option `descent` needs one of hybrid, explicit, sweeps"),
+        ({"max_steps": -3}, "option `max_steps` needs a non-negative integer"),
+        ({"tolerance": float("nan")}, "option `tolerance` needs a finite number"),
         ({"pins": [len(v)]}, f"pinned vertex {len(v)} does not exist"),
         ({"pins": [-1]}, "pinned vertex -1 does not exist"),
-        ({"method": "mcf", "lambda_": 1.0}, "not to mcf"),
+        ({"pins": [2**40]}, f"pinned vertex {2**40} does not exist"),
+        ({"pins": [0.5]}, "pins must be integer vertex indices"),
+        ({"method": "bnf", "pins": [len(v)]}, f"pinned vertex {len(v)} does not exist"),
+        ({"method": "mcf", "lambda_": 1.0}, "option `lambda` does not apply to method `mcf`"),
+        ({"no_such_option": 1}, "option `no_such_option` does not apply to method `tagc`"),
         ({"interrupt": "ignore"}, "invalid interrupt"),
     ]:
         with pytest.raises(ValueError, match=None) as e:
             crease.denoise(v, f, **kwargs)
         assert message in str(e.value), kwargs
-    with pytest.raises(TypeError):
-        crease.denoise(v, f, no_such_option=1)
     with pytest.raises(ValueError, match="invalid energy"):
         crease.energy_and_gradient(v, f, energy="e21")
     with pytest.raises(ValueError, match="sigma must be finite"):
@@ -179,7 +183,23 @@ def test_reader_warnings_are_python_warnings(tmp_path):
 
 
 def test_help_shows_the_options():
-    doc = crease.denoise.__doc__
-    for word in ["lambda_", "discrepancy", "max_steps", "mcf_steps", "progress", "KeyboardInterrupt"]:
+    doc = " ".join(crease.denoise.__doc__.split())  # the docstring is wrapped
+    for word in ["lambda_", "mcf_steps", "pins", "progress", "KeyboardInterrupt", "crease.methods()"]:
         assert word in doc, word
+    for name, method in crease.methods().items():
+        assert f'``"{name}"``: {method["description"]}' in doc, name
+        for option, spec in method["options"].items():
+            keyword = "lambda_" if option == "lambda" else option
+            assert f" {keyword} (" in doc and spec["doc"] in doc, (name, option)
     assert "e20" in crease.Curvature.__doc__ or "totals" in crease.Curvature.__doc__
+
+
+def test_the_registry_lists_every_method_with_its_options():
+    registry = crease.methods()
+    assert {"tagc", "naive", "mcf", "bnf"} <= set(registry)
+    assert set(registry["bnf"]["options"]) >= {"sigma_s", "normal_iterations", "vertex_iterations"}
+    for name, method in registry.items():
+        assert method["description"]
+        for option, spec in method["options"].items():
+            assert spec["kind"] in ("number", "count", "flag", "choice"), (name, option)
+            assert bool(spec["choices"]) == (spec["kind"] == "choice"), (name, option)

@@ -44,6 +44,30 @@ def test_progress_returning_false_cancels_and_returns_the_iterate(noisy_box):
     assert np.array_equal(bits(out), bits(ref))
 
 
+def test_bnf_progress_and_cancellation(noisy_box):
+    v, f = noisy_box
+    calls = []
+    out, report = crease.denoise(
+        v, f, "bnf", normal_iterations=5, vertex_iterations=4, progress=lambda s, e: calls.append((s, e))
+    )
+    assert calls == [(s, None) for s in range(1, 10)], "every iteration, no energy"
+    assert report["stop"] == "completed"
+    # stopped at the third vertex iteration: the iterate of a run with three
+    out, report = crease.denoise(v, f, "bnf", normal_iterations=5, vertex_iterations=4, progress=lambda s, e: s < 8)
+    assert report["stop"] == "cancelled"
+    ref, _ = crease.denoise(v, f, "bnf", normal_iterations=5, vertex_iterations=3)
+    assert np.array_equal(bits(out), bits(ref))
+
+
+def test_mcf_is_cancelled_between_implicit_steps(noisy_box):
+    v, f = noisy_box
+    out, report = crease.denoise(v, f, "mcf", steps=4, progress=lambda s, e: s < 2)
+    assert report["cancelled"] is True and len(report["steps"]) == 2
+    full, full_report = crease.denoise(v, f, "mcf", steps=4)
+    assert full_report["cancelled"] is False and len(full_report["steps"]) == 4
+    assert not np.array_equal(bits(out), bits(full)) and not np.array_equal(bits(out), bits(v))
+
+
 def test_an_exception_in_progress_propagates(noisy_box):
     v, f = noisy_box
 

@@ -15,14 +15,18 @@ Conventions:
 * Every time, step and weight is relative to the mean edge length ``h``, as on the command
   line; the keyword arguments and their defaults are the command line's.
 * Bad arrays raise ``ValueError``; files ``OSError``; messages are the command line's.
+* ``denoise`` runs any method of the library's registry (``methods()`` lists them and their
+  options): the same methods, options, defaults and checks as ``crease denoise``.
 * Long calls release the GIL. ``denoise`` calls ``progress(step, energy)`` after every step and
-  stops on ``KeyboardInterrupt`` (Ctrl-C): by default it returns the current iterate with
-  ``report["stop_reason"] == "cancelled"``; with ``interrupt="raise"`` it re-raises.
+  stops on ``KeyboardInterrupt`` (Ctrl-C): by default it returns the current iterate with a
+  report saying cancelled; with ``interrupt="raise"`` it re-raises.
 """
 
 from __future__ import annotations
 
 import json as _json
+import keyword as _keyword
+import textwrap as _textwrap
 import warnings as _warnings
 from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
@@ -40,6 +44,7 @@ __all__ = [
     "curve",
     "denoise",
     "energy_and_gradient",
+    "methods",
     "noise",
     "read",
     "with_vertices",
@@ -132,110 +137,142 @@ def with_vertices(mesh: Any, vertices: np.ndarray) -> Any:
     return out
 
 
+def methods() -> Dict[str, Dict[str, Any]]:
+    """The denoising methods of the library's registry, by name, in registry order.
+
+    Each entry is ``{"description": str, "options": {name: {"kind", "choices", "unit",
+    "default", "doc"}}}``: ``kind`` is ``"number"``, ``"count"``, ``"flag"`` or ``"choice"``
+    (with its words in ``choices``), ``default`` the default as text (``"-"`` or ``"none"``
+    when there is none). These are exactly the methods and options ``denoise`` accepts and
+    ``crease denoise --method NAME`` runs.
+    """
+    return {
+        m["name"]: {
+            "description": m["description"],
+            "options": {o["name"]: {k: o[k] for k in o if k != "name"} for o in m["options"]},
+        }
+        for m in _json.loads(_crease.methods_json())
+    }
+
+
+# Keyword arguments whose option has another name in the registry: a trailing underscore for a
+# Python keyword (``lambda_``), and the command line's flag ``--mcf-steps`` for mcf's ``steps``.
+_ALIASES = {"mcf_steps": "steps"}
+
+
+def _option_name(keyword_name: str) -> str:
+    if keyword_name.endswith("_") and _keyword.iskeyword(keyword_name[:-1]):
+        return keyword_name[:-1]
+    return _ALIASES.get(keyword_name, keyword_name)
+
+
+def _pin_list(pins: Any) -> List[int]:
+    if pins is None:
+        return []
+    p = np.asarray(pins)
+    if p.size and p.dtype.kind not in "iu":
+        raise ValueError(f"pins must be integer vertex indices, got dtype {p.dtype}")
+    p = p.reshape(-1)
+    if p.size and int(p.min()) < 0:
+        raise ValueError(f"pinned vertex {int(p.min())} does not exist")
+    if p.size and int(p.max()) > np.iinfo(np.uint32).max:
+        raise ValueError(f"pinned vertex {int(p.max())} does not exist")
+    return [int(i) for i in p]
+
+
 def denoise(
     vertices: Any,
     faces: Any = None,
     method: str = "tagc",
     *,
-    lambda_: Optional[float] = None,
-    time: Optional[float] = None,
-    discrepancy: Optional[float] = None,
-    max_steps: int = 1000,
-    step: float = 0.02,
-    tolerance: float = 1e-6,
-    wall_clock: Optional[float] = None,
-    area: str = "barycentric",
-    unprojected: bool = False,
-    relax: float = 0.0,
-    descent: str = "hybrid",
     pins: Optional[Sequence[int]] = None,
-    move_boundary: bool = False,
-    mcf_steps: int = 4,
-    restore_area: bool = False,
-    progress: Optional[Callable[[int, float], Any]] = None,
+    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
     interrupt: str = "return",
+    **options: Any,
 ) -> Tuple[np.ndarray, Dict[str, Any]]:
     """Denoise a triangle mesh, as ``crease denoise`` does; returns ``(vertices, report)``.
 
     ``vertices`` is a new ``float64 (n, 3)`` array (vertex order and faces are kept) and
-    ``report`` a dict with the fields of ``crease denoise --report``. Pass ``vertices, faces``
-    or one object with ``.vertices`` and ``.faces``; :func:`with_vertices` makes the result an
-    object of the same type.
+    ``report`` a dict with the fields of ``crease denoise --report`` for the same method and
+    options, less those that describe the command line's invocation (``crease_version``,
+    ``command``, ``inputs``, ``outputs``, ``options_given``) and, for the curvature flows, the
+    command line's rendering of the report (``stop_reason_text``, ``lengths``); it names the
+    ``method`` and its ``strength``. Pass ``vertices, faces`` or one object with ``.vertices``
+    and ``.faces``; :func:`with_vertices` makes the result an object of the same type.
 
-    Methods: ``"tagc"`` (default) the total absolute Gaussian curvature flow (E20), which keeps
-    creases and corners; ``"naive"`` the flow of the naive energy (E19); ``"mcf"`` mean
-    curvature motion (implicit, cotangent Laplacian), the baseline that rounds creases.
+    Every method of the library's registry is available (``crease.methods()`` lists them with
+    their options), each with its own keyword options, named as the registry names them (the
+    command line's flags with ``_`` for ``-``). An option left out, or given as ``None``, takes
+    the method's default; an option the method does not have, or a value that does not fit
+    it, raises ``ValueError`` naming the option and the method. ``lambda_`` stands for
+    ``lambda``, and ``mcf_steps`` (the command line's ``--mcf-steps``) for mcf's ``steps``.
+    Every time, step and weight is relative to the mean edge length ``h``.
 
-    Strength (at most one of the three; default: the discrepancy rule with factor 1, which
-    stops when the RMS displacement reaches the noise level estimated from the mesh):
-      lambda_: fidelity weight, relative (λ / h⁴); descent to a stationary state.
-      time: stopping time, relative (t / h⁴ for the curvature flows; t / h² for mcf, default 0.5).
-      discrepancy: factor of the discrepancy rule.
+    Methods and their options (kind, unit, default):
 
-    Curvature flows:
-      max_steps: maximum number of steps (1000).
-      step: largest vertex displacement per step, fraction of the local edge length (0.02).
-      tolerance: stop when the energy falls by less than this fraction over 50 steps (1e-6).
-      wall_clock: wall-clock limit in seconds (none).
-      area: vertex areas, ``"barycentric"`` or ``"mixed-voronoi"``.
-      unprojected: move along the full gradient instead of its normal component.
-      relax: tangential relaxation per step, fraction of the way to the ring centroid (0).
-      descent: ``"hybrid"`` (explicit steps, sweeps where they stall), ``"explicit"``,
-        ``"sweeps"``.
-      pins: 0-based indices of vertices held fixed.
-      move_boundary: let boundary and non-manifold vertices move (held fixed by default).
-
-    mcf:
-      mcf_steps: number of implicit steps the time is divided into (4).
-      restore_area: rescale to the input's area after each step.
-
-    Control:
-      progress: ``progress(step, energy)`` is called after every step of the curvature flows,
-        with the GIL held; returning ``False`` stops the run (the current iterate is returned,
-        stop reason ``"cancelled"``); an exception it raises stops the run and propagates.
-      interrupt: on ``KeyboardInterrupt`` during the run, ``"return"`` (default) returns the
-        current iterate with ``report["stop_reason"] == "cancelled"``; ``"raise"`` stops the
-        run and re-raises ``KeyboardInterrupt``. (mcf runs a few implicit steps and is not
-        interrupted midway.)
+    @METHODS@
+    Every method:
+      pins: 0-based indices of vertices held fixed (their output positions are their input
+        positions, bit for bit); a method that cannot hold them (mcf) raises ``ValueError``
+        rather than ignore them. Boundary and non-manifold vertices are held fixed too unless
+        the method's ``move_boundary`` is true.
+      progress: ``progress(step, energy)`` is called after every iteration, with the GIL held
+        (``energy`` is ``None`` for methods without one: mcf, bnf); returning ``False`` stops
+        the run and returns the current iterate, its report saying so (``stop_reason`` /
+        ``stop`` ``"cancelled"``, mcf ``cancelled: True``); an exception it raises stops the
+        run and propagates.
+      interrupt: on ``KeyboardInterrupt`` (Ctrl-C) during the run, ``"return"`` (default)
+        returns the current iterate with a report saying cancelled; ``"raise"`` stops the run
+        and re-raises ``KeyboardInterrupt``.
 
     Raises:
-      ValueError: bad arrays (shape, dtype, index out of range, NaN) or options.
+      ValueError: bad arrays (shape, dtype, index out of range, NaN), an unknown method, an
+        unknown or bad option, or a run that cannot be done (e.g. no noise estimate for the
+        discrepancy rule).
     """
     if interrupt not in ("return", "raise"):
         raise ValueError(f"invalid interrupt '{interrupt}' (expected 'return' or 'raise')")
     v, f = _mesh(vertices, faces)
-    pin_list: List[int] = []
-    if pins is not None:
-        p = np.asarray(pins)
-        if p.size and p.dtype.kind not in "iu":
-            raise ValueError(f"pins must be integer vertex indices, got dtype {p.dtype}")
-        p = p.reshape(-1)
-        if p.size and int(p.min()) < 0:
-            raise ValueError(f"pinned vertex {int(p.min())} does not exist")
-        pin_list = [int(i) for i in p]
-    options = {
-        "lambda": lambda_,
-        "time": time,
-        "discrepancy": discrepancy,
-        "max_steps": int(max_steps),
-        "step": float(step),
-        "tolerance": float(tolerance),
-        "wall_clock": wall_clock,
-        "area": area,
-        "unprojected": bool(unprojected),
-        "relax": float(relax),
-        "descent": descent,
-        "pins": pin_list,
-        "move_boundary": bool(move_boundary),
-        "mcf_steps": int(mcf_steps),
-        "restore_area": bool(restore_area),
-    }
+    given: Dict[str, Any] = {}
+    given_as: Dict[str, str] = {}
+    for key, value in options.items():
+        if value is None:
+            continue
+        name = _option_name(key)
+        if name in given:
+            raise ValueError(
+                f"method `{method}`: option `{name}` is given twice (as `{given_as[name]}` "
+                f"and as `{key}`)"
+            )
+        given[name] = value
+        given_as[name] = key
     out, report_json, interrupted = _crease.denoise(
-        v, f, method, _json.dumps(options), progress
+        v, f, method, given, _pin_list(pins), progress
     )
     if interrupted and interrupt == "raise":
         raise KeyboardInterrupt
     return out, _json.loads(report_json)
+
+
+def _methods_doc() -> str:
+    """The registry's methods and options, for ``denoise``'s docstring."""
+    lines = []
+    for name, m in methods().items():
+        lines += _textwrap.wrap(f'``"{name}"``: {m["description"]}.', 96)
+        for opt, spec in m["options"].items():
+            kw = opt + "_" if _keyword.iskeyword(opt) else opt
+            kind = spec["kind"]
+            if spec["choices"]:
+                kind = " | ".join(f'``"{c}"``' for c in spec["choices"])
+            unit = f", {spec['unit']}" if spec["unit"] else ""
+            text = f"{kw} ({kind}{unit}; default {spec['default']}): {spec['doc']}."
+            lines += _textwrap.wrap(text, 92, initial_indent="  ", subsequent_indent="    ")
+        lines.append("")
+    return "\n    ".join(lines)
+
+
+if denoise.__doc__:  # not under python -OO
+    denoise.__doc__ = denoise.__doc__.replace("@METHODS@", _methods_doc())
 
 
 @dataclass(frozen=True)

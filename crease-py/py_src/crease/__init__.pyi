@@ -1,6 +1,18 @@
 """Type stubs of the crease package (see ``help(crease)`` for the conventions)."""
 
-from typing import Any, Callable, Dict, List, Literal, Optional, Sequence, Tuple, TypeVar
+from typing import (
+    Any,
+    Callable,
+    Dict,
+    List,
+    Literal,
+    Optional,
+    Sequence,
+    Tuple,
+    TypedDict,
+    TypeVar,
+    overload,
+)
 
 import numpy as np
 import numpy.typing as npt
@@ -8,7 +20,6 @@ import numpy.typing as npt
 __version__: str
 DEFAULT_SEED: int
 
-Method = Literal["tagc", "naive", "mcf"]
 EnergyName = Literal["tagc", "naive"]
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.integer[Any]]
@@ -20,30 +31,89 @@ class CreaseWarning(UserWarning): ...
 def with_vertices(mesh: M, vertices: npt.ArrayLike) -> M:
     """A copy of ``mesh`` (``.vertices``/``.faces`` object or pair) with new vertices."""
 
+@overload
 def denoise(
     vertices: npt.ArrayLike | MeshLike,
     faces: Optional[npt.ArrayLike] = None,
-    method: Method = "tagc",
+    method: Literal["tagc", "naive"] = "tagc",
     *,
-    lambda_: Optional[float] = None,
-    time: Optional[float] = None,
     discrepancy: Optional[float] = None,
-    max_steps: int = 1000,
-    step: float = 0.02,
-    tolerance: float = 1e-6,
+    time: Optional[float] = None,
+    lambda_: Optional[float] = None,
+    max_steps: Optional[int] = None,
+    step: Optional[float] = None,
+    tolerance: Optional[float] = None,
     wall_clock: Optional[float] = None,
-    area: Literal["barycentric", "mixed-voronoi"] = "barycentric",
-    unprojected: bool = False,
-    relax: float = 0.0,
-    descent: Literal["hybrid", "explicit", "sweeps"] = "hybrid",
+    area: Optional[Literal["barycentric", "mixed-voronoi"]] = None,
+    unprojected: Optional[bool] = None,
+    relax: Optional[float] = None,
+    descent: Optional[Literal["hybrid", "explicit", "sweeps"]] = None,
+    move_boundary: Optional[bool] = None,
     pins: Optional[Sequence[int]] = None,
-    move_boundary: bool = False,
-    mcf_steps: int = 4,
-    restore_area: bool = False,
-    progress: Optional[Callable[[int, float], Any]] = None,
+    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
     interrupt: Literal["return", "raise"] = "return",
 ) -> Tuple[FloatArray, Dict[str, Any]]:
-    """Denoise a triangle mesh as ``crease denoise`` does; returns ``(vertices, report)``."""
+    """Curvature flow (tagc: E20, naive: E19); strength: discrepancy (× σ̂, default 1), time (t / h⁴) or lambda_ (λ h⁴)."""
+
+@overload
+def denoise(
+    vertices: npt.ArrayLike | MeshLike,
+    faces: Optional[npt.ArrayLike] = None,
+    method: Literal["mcf"],
+    *,
+    time: Optional[float] = None,
+    steps: Optional[int] = None,
+    mcf_steps: Optional[int] = None,
+    restore_area: Optional[bool] = None,
+    mass: Optional[Literal["voronoi", "barycentric"]] = None,
+    pins: Optional[Sequence[int]] = None,
+    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
+    interrupt: Literal["return", "raise"] = "return",
+) -> Tuple[FloatArray, Dict[str, Any]]:
+    """Mean curvature motion; time t / h² (default 0.5), steps (mcf_steps) implicit steps (4)."""
+
+@overload
+def denoise(
+    vertices: npt.ArrayLike | MeshLike,
+    faces: Optional[npt.ArrayLike] = None,
+    method: Literal["bnf"],
+    *,
+    sigma_s: Optional[float] = None,
+    normal_iterations: Optional[int] = None,
+    vertex_iterations: Optional[int] = None,
+    move_boundary: Optional[bool] = None,
+    pins: Optional[Sequence[int]] = None,
+    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
+    interrupt: Literal["return", "raise"] = "return",
+) -> Tuple[FloatArray, Dict[str, Any]]:
+    """Bilateral normal filtering; sigma_s (0.35), normal_iterations (20), vertex_iterations (10)."""
+
+@overload
+def denoise(
+    vertices: npt.ArrayLike | MeshLike,
+    faces: Optional[npt.ArrayLike] = None,
+    method: str,
+    *,
+    pins: Optional[Sequence[int]] = None,
+    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
+    interrupt: Literal["return", "raise"] = "return",
+    **options: Any,
+) -> Tuple[FloatArray, Dict[str, Any]]:
+    """Any method of the registry (``crease.methods()``) with its options as keywords."""
+
+class MethodOption(TypedDict):
+    kind: Literal["number", "count", "flag", "choice"]
+    choices: List[str]
+    unit: str
+    default: str
+    doc: str
+
+class MethodInfo(TypedDict):
+    description: str
+    options: Dict[str, MethodOption]
+
+def methods() -> Dict[str, MethodInfo]:
+    """The denoising methods of the library's registry and their options."""
 
 class Curvature:
     """Per-vertex discrete curvatures (radians) and their totals."""

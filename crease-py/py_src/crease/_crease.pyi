@@ -1,6 +1,6 @@
 """Stubs of the native module; use the wrappers in ``crease`` instead."""
 
-from typing import Any, Callable, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -12,9 +12,11 @@ def denoise(
     vertices: npt.NDArray[np.float64],
     faces: npt.NDArray[Any],
     method: str,
-    options_json: str,
-    progress: Optional[Callable[[int, float], Any]] = None,
+    options: Dict[str, Any],
+    pins: List[int],
+    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
 ) -> Tuple[npt.NDArray[np.float64], str, bool]: ...
+def methods_json() -> str: ...
 def curvature(
     vertices: npt.NDArray[np.float64], faces: npt.NDArray[Any]
 ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8], str]: ...
