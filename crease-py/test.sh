@@ -4,8 +4,10 @@
 # Run from anywhere, after `cargo test --workspace` (which builds target/debug/crease, the
 # command line the tests compare against). The environment is target/py-venv (or $CREASE_VENV):
 # created on first use, with maturin, numpy, pytest and trimesh from PyPI. The extension is built
-# in the dev profile into the workspace's target directory, so the crease library and its
-# dependencies compiled by cargo are reused rather than rebuilt in release.
+# in the dev profile into the workspace's target directory, so the dependencies cargo compiled
+# are reused rather than rebuilt in release (the crease library itself is compiled once more,
+# without the command line's Cargo features). The cross-checks need the command line: with
+# CREASE_REQUIRE_CLI set, a missing target/debug/crease fails them instead of skipping them.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -22,7 +24,7 @@ cargo build --quiet -p crease-cli
 VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" \
     "$venv/bin/maturin" develop --quiet --manifest-path crease-py/Cargo.toml
 status=0
-"$py" -m pytest crease-py/tests -q -p no:cacheprovider || status=$?
+CREASE_REQUIRE_CLI=1 "$py" -m pytest crease-py/tests -q -p no:cacheprovider || status=$?
 echo "python tests: $(( $(date +%s) - start )) s"
 # pytest exits 5 when it collected no test: that is a failure here, not a pass.
 if [ "$status" -eq 5 ]; then

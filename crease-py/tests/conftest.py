@@ -80,5 +80,8 @@ def cli():
         target = REPO / target
     exe = target / "debug" / ("crease.exe" if os.name == "nt" else "crease")
     if not exe.exists():
-        pytest.skip(f"the crease command line is not built ({exe} is absent; run cargo build)")
+        message = f"the crease command line is not built ({exe} is absent; run cargo build)"
+        if os.environ.get("CREASE_REQUIRE_CLI"):  # set by test.sh: the cross-checks must run
+            pytest.fail(message)
+        pytest.skip(message)
     return str(exe)
