@@ -59,7 +59,7 @@ def denoise(
 def denoise(
     vertices: npt.ArrayLike | MeshLike,
     faces: Optional[npt.ArrayLike] = None,
-    method: Literal["mcf"],
+    method: Literal["mcf"] = ...,
     *,
     time: Optional[float] = None,
     steps: Optional[int] = None,
@@ -76,7 +76,7 @@ def denoise(
 def denoise(
     vertices: npt.ArrayLike | MeshLike,
     faces: Optional[npt.ArrayLike] = None,
-    method: Literal["bnf"],
+    method: Literal["bnf"] = ...,
     *,
     sigma_s: Optional[float] = None,
     normal_iterations: Optional[int] = None,
@@ -92,7 +92,7 @@ def denoise(
 def denoise(
     vertices: npt.ArrayLike | MeshLike,
     faces: Optional[npt.ArrayLike] = None,
-    method: str,
+    method: str = ...,
     *,
     pins: Optional[Sequence[int]] = None,
     progress: Optional[Callable[[int, Optional[float]], Any]] = None,
