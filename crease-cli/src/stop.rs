@@ -91,6 +91,7 @@ pub fn curve_reason(reason: crease::curve::StopReason, max_steps: Option<usize>)
     match reason {
         S::TimeReached => "reached the stopping time".into(),
         S::Stationary => "stationary (the energy stopped changing)".into(),
+        S::Discrepancy => "the RMS displacement from the input reached the noise estimate".into(),
         S::MaxSteps => match max_steps {
             Some(m) => format!("step limit ({m}) reached"),
             None => "step limit reached".into(),

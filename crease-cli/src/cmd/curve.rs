@@ -39,7 +39,9 @@ pub struct Args {
     #[arg(long, default_value_t = 0.0, value_parser = opts::non_negative)]
     pub lambda: f64,
     /// Stopping time in units of h³, h the mean edge length (polygon) or the cell size (level
-    /// set) [default: 2 (polygon) or 10 (level set) when λ = 0, else until stationary].
+    /// set) [default with λ = 0: 2 (polygon); level set: the discrepancy rule, stop when the RMS
+    /// displacement from the input reaches the noise estimated from the input's contour (capped
+    /// at 300 h³); with λ > 0: until stationary].
     #[arg(long, value_parser = opts::non_negative)]
     pub time: Option<f64>,
     /// Step limit [default: 1000000 (polygon), 100000 (level set)].
@@ -212,6 +214,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if report.stop_reason == crease::curve::StopReason::MaxSteps && !args.quiet {
         eprintln!("crease: warning: the flow stopped before its target (the stopping time, or a stationary state with --lambda): {reason}; a larger --max-steps lets it go on");
+    }
+    if let (false, Some(sigma), Some(goal)) = (
+        args.quiet,
+        report.noise_estimate,
+        report.target_displacement,
+    ) {
+        println!(
+            "levelset strength: discrepancy rule, noise estimate σ̂ = {sigma:.4} h, target RMS displacement {goal:.4} h, reached {:.4} h",
+            report.displacement.unwrap_or(f64::NAN)
+        );
+        if report.stop_reason == crease::curve::StopReason::TimeReached {
+            eprintln!(
+                "crease: warning: the displacement stayed below its target until the rule's time cap; --time sets the strength explicitly"
+            );
+        }
     }
     if !args.quiet {
         println!(

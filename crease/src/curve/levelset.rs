@@ -43,6 +43,9 @@
 use super::error::CurveError;
 use super::grid::{Grid, Mask};
 use super::marching::marching_squares;
+use super::noise::{
+    bilinear, estimate_contour_noise, rms_displacement, rms_over_contour, NOISE_WINDOW,
+};
 use super::reinit::{reinitialise, signed_distance_to_shape};
 use super::report::{CurveReport, StepRecord, StopReason};
 use super::shape::Shape;
@@ -57,11 +60,22 @@ pub struct LevelSetOptions {
     /// ε of `Ψ_ε`, in units of 1/dx². Default `1e-4` (larger values round corners, as for the
     /// polygon model).
     pub epsilon: f64,
-    /// Fidelity weight λ, in units of 1/dx². Default 0 (strength set by `time`).
+    /// Fidelity weight λ, in units of 1/dx². Default 0 (strength set by `time`, or by the
+    /// discrepancy rule when no time is given).
     pub lambda: f64,
-    /// Stopping time in units of dx³. Default `None`: 10 when λ = 0, otherwise run until
-    /// stationary.
+    /// Stopping time in units of dx³. Default `None`: with λ = 0 the discrepancy rule (stop when
+    /// the RMS displacement from the input reaches `discrepancy × σ̂`, see the module doc);
+    /// with λ > 0 run until stationary.
     pub time: Option<f64>,
+    /// Factor on σ̂ of the discrepancy rule (dimensionless). Default 1.
+    pub discrepancy: f64,
+    /// Noise level σ of the discrepancy rule in cells (dx), instead of the estimate σ̂ from the
+    /// input contour. Default `None` (estimated, [`super::estimate_contour_noise`]).
+    pub noise: Option<f64>,
+    /// Time cap of the discrepancy rule, in dx³: the flow stops there
+    /// ([`StopReason::TimeReached`]) if the displacement has not reached its target.
+    /// Default [`DISCREPANCY_MAX_TIME`].
+    pub max_time: f64,
     /// Time step in units of dx³. Default 0.1.
     pub dt: f64,
     /// Stabiliser factor (C = stabiliser/√ε_physical). Default 1.
@@ -89,6 +103,9 @@ impl Default for LevelSetOptions {
             epsilon: 1e-4,
             lambda: 0.0,
             time: None,
+            discrepancy: 1.0,
+            noise: None,
+            max_time: DISCREPANCY_MAX_TIME,
             dt: 0.1,
             stabiliser: 1.0,
             reinit_every: 5,
@@ -102,8 +119,23 @@ impl Default for LevelSetOptions {
     }
 }
 
-/// Default stopping time (dx³) when λ = 0 and no time is given.
+/// The fixed stopping time (dx³) that was the default before the discrepancy rule; kept as a
+/// reference point for comparisons (`--time 10`).
 pub const DEFAULT_LEVEL_SET_TIME: f64 = 10.0;
+
+/// Default time cap (dx³) of the discrepancy rule.
+pub const DISCREPANCY_MAX_TIME: f64 = 300.0;
+
+/// Steps between two evaluations of the discrepancy rule's displacement.
+pub const DISCREPANCY_CHECK_EVERY: usize = 5;
+
+/// The discrepancy rule's plateau test: from this time on (dx³), the flow also stops
+/// ([`StopReason::Stationary`]) when the displacement grew by less than
+/// [`PLATEAU_FRACTION`] of its target since half the current time.
+pub const PLATEAU_MIN_TIME: f64 = 20.0;
+
+/// See [`PLATEAU_MIN_TIME`].
+pub const PLATEAU_FRACTION: f64 = 0.05;
 
 /// The outcome of a level-set flow: the final φ and its zero contour.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -419,6 +451,17 @@ pub fn level_set_flow(
             return bad("time must be ≥ 0");
         }
     }
+    if !(opts.discrepancy > 0.0 && opts.discrepancy.is_finite()) {
+        return bad("the discrepancy factor must be > 0");
+    }
+    if let Some(n) = opts.noise {
+        if !(n >= 0.0 && n.is_finite()) {
+            return bad("the noise level must be ≥ 0");
+        }
+    }
+    if !(opts.max_time > 0.0 && opts.max_time.is_finite()) {
+        return bad("the discrepancy rule's time cap must be > 0");
+    }
     if !phi0.values.iter().any(|&v| v > 0.0) {
         return Err(CurveError::EmptyMask);
     }
@@ -428,11 +471,27 @@ pub fn level_set_flow(
     let c = opts.stabiliser / solver.eps.sqrt();
     let dtp = opts.dt * dx * dx * dx;
     let mut stab = Stabiliser::new(nx, ny, dx, dtp * c);
+    // The discrepancy rule: no time and no fidelity.
+    let rule = opts.time.is_none() && opts.lambda == 0.0;
+    let (noise_estimate, target) = if rule {
+        let sigma = match opts.noise {
+            Some(n) => n,
+            None => {
+                let input = marching_squares(phi0, 0.0);
+                estimate_contour_noise(&input, dx, NOISE_WINDOW * dx)?.sigma / dx
+            }
+        };
+        (Some(sigma), Some(opts.discrepancy * sigma))
+    } else {
+        (None, None)
+    };
     let end_time = match opts.time {
         Some(t) => Some(t),
-        None if opts.lambda == 0.0 => Some(DEFAULT_LEVEL_SET_TIME),
+        None if rule => Some(opts.max_time),
         None => None,
     };
+    let mut displacement = if rule { Some(0.0) } else { None };
+    let mut checks: Vec<(f64, f64)> = Vec::new();
     let mut rhs = vec![0.0; nx * ny];
     let mut history = Vec::new();
     let mut time = 0.0;
@@ -452,7 +511,31 @@ pub fn level_set_flow(
             (None, Some(energy))
         };
         let mut stop = None;
-        if let Some(te) = end_time {
+        if let Some(goal) = target {
+            if step % DISCREPANCY_CHECK_EVERY == 0 || step >= opts.max_steps {
+                let d = if step == 0 {
+                    0.0
+                } else {
+                    rms_displacement(&phi, phi0) / dx
+                };
+                displacement = Some(d);
+                if d >= goal {
+                    stop = Some(StopReason::Discrepancy);
+                } else if time >= PLATEAU_MIN_TIME {
+                    // Plateau: D grew by less than PLATEAU_FRACTION·target since time t/2.
+                    let half = checks
+                        .iter()
+                        .rev()
+                        .find(|&&(tc, _)| tc <= 0.5 * time)
+                        .map(|&(_, dc)| dc);
+                    if half.is_some_and(|h| d - h < PLATEAU_FRACTION * goal) {
+                        stop = Some(StopReason::Stationary);
+                    }
+                }
+                checks.push((time, d));
+            }
+        }
+        if let (None, Some(te)) = (stop, end_time) {
             if time >= te * (1.0 - 1e-12) {
                 stop = Some(StopReason::TimeReached);
             }
@@ -460,7 +543,7 @@ pub fn level_set_flow(
         if stop.is_none() && step >= opts.max_steps {
             stop = Some(StopReason::MaxSteps);
         }
-        if stop.is_none() && end_time.is_none() && step % opts.check_every.max(1) == 0 {
+        if stop.is_none() && (end_time.is_none() || rule) && step % opts.check_every.max(1) == 0 {
             let t = total.unwrap_or(energy);
             if let Some(prev) = last_check {
                 if (t - prev).abs() <= opts.tolerance * t.abs() {
@@ -522,6 +605,13 @@ pub fn level_set_flow(
         seconds_total: t_start.elapsed().as_secs_f64(),
         seconds_steps,
         seconds_reinit,
+        noise_estimate,
+        target_displacement: target,
+        displacement: if rule {
+            Some(rms_over_contour(&contour, |p| bilinear(phi0, p)) / dx)
+        } else {
+            displacement
+        },
     };
     Ok((LevelSetResult { phi, contour }, report))
 }

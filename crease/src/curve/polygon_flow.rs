@@ -303,6 +303,9 @@ pub fn polygon_flow(
         seconds_total: t_start.elapsed().as_secs_f64(),
         seconds_steps,
         seconds_reinit: 0.0,
+        noise_estimate: None,
+        target_displacement: None,
+        displacement: None,
     };
     Ok((cur, report))
 }

@@ -12,6 +12,9 @@ pub enum StopReason {
     Stationary,
     /// The step limit was reached first.
     MaxSteps,
+    /// The discrepancy rule: the RMS displacement from the input reached its target
+    /// (`discrepancy × σ̂`, level set only).
+    Discrepancy,
 }
 
 /// One recorded step.
@@ -57,6 +60,14 @@ pub struct CurveReport {
     pub seconds_steps: f64,
     /// Wall-clock seconds spent in reinitialisation (level set only).
     pub seconds_reinit: f64,
+    /// The discrepancy rule's noise level σ (the estimate σ̂ from the input contour, or the
+    /// level given), in units of h; `None` when the strength was set by a time or λ.
+    pub noise_estimate: Option<f64>,
+    /// The rule's target RMS displacement `discrepancy × σ`, in units of h.
+    pub target_displacement: Option<f64>,
+    /// RMS normal displacement of the result from the input, `(∫_Γ d₀² ds / |Γ|)^{1/2}` with
+    /// `d₀` the input's signed distance (units of h); measured only under the rule.
+    pub displacement: Option<f64>,
 }
 
 impl CurveReport {

@@ -9,6 +9,7 @@
 //! platform. Being bounded, noise below half the spacing cannot make an evenly spaced simple
 //! polygon (with corners no sharper than 90°) cross itself.
 
+use super::grid::Mask;
 use super::shape::Shape;
 use crate::rng::StableRng;
 use glam::DVec2;
@@ -87,4 +88,126 @@ pub fn noisy_circle(centre: DVec2, radius: f64, n: usize, noise: f64, seed: u64)
     let clean = circle(centre, radius, n);
     let h = clean.mean_edge_length();
     add_normal_noise(&clean, noise * h, seed)
+}
+
+/// Adds Gaussian noise along the vertex normals: every vertex moves by `σ·z`, `z ~ N(0, 1)`
+/// from [`StableRng::normal`] (seeded, platform-independent), along the perpendicular of the
+/// chord between its two neighbours (outward for a counter-clockwise loop). Unlike
+/// [`add_normal_noise`] the noise is unbounded, so a large σ can make the polygon cross itself
+/// near corners; rasterising it with [`Mask::from_shape`] (even-odd rule) still gives a mask.
+pub fn add_gaussian_normal_noise(shape: &Shape, sigma: f64, seed: u64) -> Shape {
+    let mut rng = StableRng::new(seed);
+    let polygons = shape
+        .polygons
+        .iter()
+        .map(|p| {
+            let n = p.len();
+            (0..n)
+                .map(|i| {
+                    let chord = p[(i + 1) % n] - p[(i + n - 1) % n];
+                    let nrm = DVec2::new(chord.y, -chord.x).normalize_or_zero();
+                    p[i] + sigma * rng.normal() * nrm
+                })
+                .collect()
+        })
+        .collect();
+    Shape::from_oriented(polygons)
+}
+
+/// The shapes of the generated test masks ([`mask_test_shape`], [`noisy_mask`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MaskShape {
+    /// The L of [`l_shape`] scaled by `100/256` of the mask size (200 px wide on 256²), centred:
+    /// five convex corners and a reflex one, turning energy 3π.
+    L,
+    /// An axis-aligned square of side `160/256` of the size, centred: energy 2π.
+    Square,
+    /// A disc of radius `80/256` of the size, centred: energy 2π.
+    Disc,
+    /// A plus sign (arms `80/256` wide, span `200/256`), centred: eight convex corners and four
+    /// reflex ones, turning energy 6π.
+    Cross,
+}
+
+impl MaskShape {
+    /// Every shape, in a fixed order.
+    pub const ALL: [MaskShape; 4] = [
+        MaskShape::L,
+        MaskShape::Square,
+        MaskShape::Disc,
+        MaskShape::Cross,
+    ];
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            MaskShape::L => "L",
+            MaskShape::Square => "square",
+            MaskShape::Disc => "disc",
+            MaskShape::Cross => "cross",
+        }
+    }
+}
+
+/// Vertex spacing, in pixels, of the polygon whose vertices [`noisy_mask`] displaces: the noise
+/// is Gaussian at the vertices and linear between them, so it is correlated over about 4 px.
+pub const NOISE_SPACING_PX: f64 = 4.0;
+
+/// The clean shape `kind` in the pixel coordinates of a `size × size` mask (PNG convention: pixel
+/// `(i, j)` centred at `(i + ½, j + ½)`), with vertices at most [`NOISE_SPACING_PX`] apart (the
+/// disc is a regular polygon with that edge length, within 0.03 px of its circle at size 256).
+pub fn mask_test_shape(kind: MaskShape, size: usize) -> Shape {
+    let s = size as f64 / 256.0;
+    let c = DVec2::splat(0.5 * size as f64);
+    let from = |pts: &[(f64, f64)]| {
+        Shape::from_oriented(vec![pts
+            .iter()
+            .map(|&(x, y)| c + s * DVec2::new(x, y))
+            .collect()])
+    };
+    let shape = match kind {
+        MaskShape::L => {
+            let u = 100.0 * s;
+            let lo = c - DVec2::splat(u);
+            Shape::from_oriented(vec![L_SHAPE_CORNERS.iter().map(|&p| lo + u * p).collect()])
+        }
+        MaskShape::Square => from(&[(-80.0, -80.0), (80.0, -80.0), (80.0, 80.0), (-80.0, 80.0)]),
+        MaskShape::Cross => {
+            let (a, b) = (40.0, 100.0);
+            from(&[
+                (-a, -b),
+                (a, -b),
+                (a, -a),
+                (b, -a),
+                (b, a),
+                (a, a),
+                (a, b),
+                (-a, b),
+                (-a, a),
+                (-b, a),
+                (-b, -a),
+                (-a, -a),
+            ])
+        }
+        MaskShape::Disc => {
+            let r = 80.0 * s;
+            let n = (TAU * r / NOISE_SPACING_PX).round().max(8.0) as usize;
+            return circle(c, r, n);
+        }
+    };
+    super::redistribute::subdivide(&shape, NOISE_SPACING_PX)
+}
+
+/// A `size × size` mask (origin `(½, ½)`, `dx = 1`, as a PNG mask is read) of `kind` whose
+/// boundary carries Gaussian noise of standard deviation `sigma` pixels along its normals
+/// ([`add_gaussian_normal_noise`] on the vertices of [`mask_test_shape`], [`NOISE_SPACING_PX`]
+/// apart), seeded. `sigma = 0` gives the clean shape's mask.
+pub fn noisy_mask(kind: MaskShape, size: usize, sigma: f64, seed: u64) -> Mask {
+    let clean = mask_test_shape(kind, size);
+    let noisy = if sigma > 0.0 {
+        add_gaussian_normal_noise(&clean, sigma, seed)
+    } else {
+        clean
+    };
+    Mask::from_shape(&noisy, size, size, DVec2::splat(0.5), 1.0)
 }
