@@ -114,7 +114,9 @@ fn trajectory() {
         Ok("cross") => MaskShape::Cross,
         _ => MaskShape::L,
     };
-    let sigma: f64 = std::env::var("SIGMA").map(|s| s.parse().unwrap()).unwrap_or(2.5);
+    let sigma: f64 = std::env::var("SIGMA")
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(2.5);
     let mask = noisy_mask(kind, 256, sigma, 1);
     let clean = mask_test_shape(kind, 256);
     let mut phi0 = mask.to_grid();
@@ -123,7 +125,9 @@ fn trajectory() {
     let t = true_noise(&mask, &clean);
     let mut time = 0.0;
     println!("true σ {t:.3}");
-    for dt in [1.0, 1.0, 1.0, 2.0, 5.0, 5.0, 5.0, 10.0, 10.0, 10.0, 25.0, 25.0, 50.0, 50.0, 100.0] {
+    for dt in [
+        1.0, 1.0, 1.0, 2.0, 5.0, 5.0, 5.0, 10.0, 10.0, 10.0, 25.0, 25.0, 50.0, 50.0, 100.0,
+    ] {
         let o = LevelSetOptions {
             time: Some(dt),
             ..Default::default()
@@ -143,7 +147,10 @@ fn trajectory() {
 #[test]
 fn estimate_is_exact_for_white_noise_on_a_polygon() {
     // A 300 × 300 square sampled every unit, each vertex moved along its normal by N(0, σ²):
-    // the parabola's leverage over 33 points is ≈ 0.07, so σ̂ ≈ 0.97 σ.
+    // the parabola's leverage over 33 points is ≈ 0.07, so σ̂ ≈ 0.97 σ at the vertices; the
+    // resampling at uniform arc length interpolates between vertices (the noise lengthens the
+    // loop, so the samples drift off the vertices), which scales white noise by between
+    // √(2/3) ≈ 0.82 (half-way) and 1 (on a vertex).
     for (sigma, seed) in [(0.1, 1), (0.2, 2)] {
         let mut rng = StableRng::new(seed);
         let mut pts = Vec::new();
@@ -163,7 +170,7 @@ fn estimate_is_exact_for_white_noise_on_a_polygon() {
         let shape = Shape::from_oriented(vec![pts]);
         let e = estimate_contour_noise(&shape, 1.0, 16.0).unwrap();
         assert!(
-            (e.sigma / sigma - 1.0).abs() < 0.12,
+            (0.78..=1.0).contains(&(e.sigma / sigma)),
             "σ = {sigma}: σ̂ = {}",
             e.sigma
         );
@@ -198,13 +205,26 @@ fn estimate_tracks_the_noise_of_generated_masks() {
     for kind in MaskShape::ALL {
         let est: Vec<f64> = [1.0, 2.5, 4.0]
             .iter()
-            .map(|&s| estimate_mask_noise(&noisy_mask(kind, 256, s, 3)).unwrap().sigma)
+            .map(|&s| {
+                estimate_mask_noise(&noisy_mask(kind, 256, s, 3))
+                    .unwrap()
+                    .sigma
+            })
             .collect();
-        assert!(est[0] < est[1] && est[1] < est[2], "{} {est:?}", kind.name());
+        assert!(
+            est[0] < est[1] && est[1] < est[2],
+            "{} {est:?}",
+            kind.name()
+        );
     }
     // Clean masks: axis-aligned edges are exact (σ̂ = 0); the disc shows its staircase only.
     for kind in [MaskShape::L, MaskShape::Square, MaskShape::Cross] {
-        assert_eq!(estimate_mask_noise(&noisy_mask(kind, 256, 0.0, 1)).unwrap().sigma, 0.0);
+        assert_eq!(
+            estimate_mask_noise(&noisy_mask(kind, 256, 0.0, 1))
+                .unwrap()
+                .sigma,
+            0.0
+        );
     }
     let disc = estimate_mask_noise(&noisy_mask(MaskShape::Disc, 256, 0.0, 1)).unwrap();
     assert!(disc.sigma > 0.05 && disc.sigma < 0.4, "{}", disc.sigma);
@@ -227,7 +247,10 @@ fn default_beats_the_input_and_time_10_on_the_noisy_l() {
     )
     .unwrap();
     let d10 = rel_sym_diff(&t10.contour, &clean);
-    assert!(d < input && d < 0.8 * d10, "input {input}, time 10 {d10}, default {d}");
+    assert!(
+        d < input && d < 0.8 * d10,
+        "input {input}, time 10 {d10}, default {d}"
+    );
     assert!(rep.final_energy() < rep10.final_energy());
     assert_eq!(def.contour.polygons.len(), 1);
     // The report: estimate, target, reason; the target was reached at the stop.
@@ -238,7 +261,10 @@ fn default_beats_the_input_and_time_10_on_the_noisy_l() {
     );
     assert_eq!(goal, sigma);
     assert_eq!(rep.stop_reason, StopReason::Discrepancy);
-    assert!(reached >= goal && reached < 1.1 * goal, "{reached} vs {goal}");
+    assert!(
+        reached >= goal && reached < 1.1 * goal,
+        "{reached} vs {goal}"
+    );
     assert!(rep.time > 10.0 && rep.time < 300.0);
     // A fixed time reports no rule.
     assert!(rep10.noise_estimate.is_none() && rep10.target_displacement.is_none());
@@ -328,7 +354,10 @@ fn bad_inputs_are_errors() {
         inside: vec![false; 144],
         ..tiny.clone()
     };
-    assert!(matches!(estimate_mask_noise(&empty), Err(CurveError::EmptyMask)));
+    assert!(matches!(
+        estimate_mask_noise(&empty),
+        Err(CurveError::EmptyMask)
+    ));
     let c = marching_squares(&mask.to_grid(), 0.0);
     assert!(estimate_contour_noise(&c, 0.0, 16.0).is_err());
     assert!(estimate_contour_noise(&c, 1.0, 1.5).is_err());

@@ -34,6 +34,25 @@
 //! diagonalises the Neumann Laplacian: eigenvalues `(2 − 2cos(πk/N))/dx²`. Steady states are those
 //! of the PDE; the stabiliser only slows high frequencies.
 //!
+//! **Strength.** As in ROF, a stopping time (`time`, λ = 0), or a fidelity weight λ and descent
+//! to a stationary state. With neither (the default) the discrepancy principle sets the
+//! stopping time, as for surfaces: the noise level σ̂ is estimated from the input's zero contour
+//! ([`super::estimate_contour_noise`], residuals of local parabolas over ±16 cells), and the flow
+//! stops ([`StopReason::Discrepancy`]) at the first check (every [`DISCREPANCY_CHECK_EVERY`]
+//! steps) where the RMS normal displacement from the input,
+//!
+//! ```text
+//! D(t) = ( ∫_{φ(t)=0} d₀² ds / ∫_{φ(t)=0} ds )^{1/2},   d₀ = φ₀ (the input's signed distance),
+//! ```
+//!
+//! reaches `discrepancy × σ̂` (factor 1 by default). Two caps: a plateau test
+//! ([`StopReason::Stationary`]: after time [`PLATEAU_MIN_TIME`], D grew by less than
+//! [`PLATEAU_FRACTION`] of the target since half the current time, i.e. the flow has stopped
+//! removing anything, which happens on convex shapes whose remaining error is a slow undulation
+//! that costs no curvature), and the time cap `max_time` ([`StopReason::TimeReached`]). A
+//! contour whose σ̂ is 0 (axis-aligned clean edges) is returned at step 0. `noise` replaces σ̂ by
+//! a given level.
+//!
 //! **Units.** Every option is relative to the grid spacing `dx`: ε is in units of 1/dx²
 //! (`ε_physical = ε/dx²`), λ in 1/dx², times and steps in dx³ (κ ~ 1/length so φ's speed is
 //! 1/length², and a dilation by s rescales time by s³, as for the polygon). The smoothed

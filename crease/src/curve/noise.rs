@@ -9,7 +9,8 @@
 //! `W = m s`, [`NOISE_WINDOW`] cells) get coordinates `x_j = (p_j − p_i)·t`, `y_j = (p_j − p_i)·n`
 //! and the least-squares parabola `y = a + b x + c x²`; the residual of the centre is
 //! `r_i = −a`, its distance to a smooth local model (a parabola absorbs the curvature of the
-//! shape, so a disc or a gentle bend costs nothing). Then
+//! shape, so a disc or a gentle bend costs nothing). Loops shorter than a window (specks) are
+//! skipped. Then
 //!
 //! ```text
 //! σ̂ = C · 1.4826 · median_i |r_i|,
@@ -17,15 +18,22 @@
 //!
 //! 1.4826 · median|r| being the standard deviation of Gaussian residuals, robust to the
 //! minority of windows that straddle a corner (a window within W of a corner sees the corner
-//! as a huge residual; with `W = 8` cells that is ≈ 12% of an L's contour at 256², well below
-//! the median's 50% breakdown). The parabola absorbs part of the noise, more so when the noise is
-//! correlated along the contour (the fit follows slow wiggles): `C` ([`NOISE_CALIBRATION`])
-//! is fitted so that σ̂ matches the RMS distance of the noisy contour to the clean shape on the
-//! generated masks of [`super::shapes::noisy_mask`] (Gaussian normal noise at vertices 4 px
-//! apart, σ = 1 … 4 px; σ̂ within 15% of that truth, tested). Noise correlated over much more
-//! than `W` is taken for shape and underestimated; white noise finer than the pixels cannot
-//! show in a mask at all. A clean mask gives only its quantisation (a fraction of a cell on
-//! slanted or curved edges, 0 on axis-aligned ones).
+//! as a large residual; with `W = 16` cells that is ≈ 24% of an L's contour at 256² and 34% of
+//! a plus sign's, below the median's 50% breakdown, so a clean polygonal mask gives exactly 0).
+//! `C` ([`NOISE_CALIBRATION`]) is 1: for white noise along the contour the centre's residual has
+//! variance `σ²(1 − h₀₀)`, `h₀₀ ≈ 0.07` the parabola's leverage over 33 points, so σ̂ ≈ 0.97 σ
+//! at the vertices; the resampling interpolates between vertices, which scales noise that is
+//! white at the sampling scale by between √(2/3) and 1 (tested: 0.78–1.0 of σ).
+//!
+//! What σ̂ measures is the roughness of the boundary at scales below `W`. Noise correlated along
+//! the contour is partly followed by the parabola: on the generated masks of
+//! [`super::shapes::noisy_mask`] (Gaussian normal noise at vertices 4 px apart, σ = 1 … 4 px) σ̂
+//! is 0.45–0.9 of the RMS distance of the noisy boundary to the clean shape, lower for larger σ
+//! (tested). That is deliberately the right quantity for the stopping rule: the flow removes
+//! the fine roughness and keeps the slow undulations (they cost no curvature on a convex arc),
+//! so the RMS displacement it reaches levels off near the same fraction (measured: at the best
+//! stopping time it is 0.5–0.7 of the full RMS noise). A clean mask gives only its
+//! quantisation: 0 on axis-aligned edges, ≈ 0.2 px on a disc.
 //!
 //! **Displacement.** The RMS normal displacement of an interface Γ from the input interface Γ₀
 //! is measured with the input's signed distance `d₀` (a reinitialised φ₀):
@@ -212,7 +220,8 @@ pub(crate) fn bilinear(grid: &Grid, p: DVec2) -> f64 {
     );
     let (u, v) = (fx - i as f64, fy - j as f64);
     let g = |a, b| grid.at(a, b);
-    (1.0 - v) * ((1.0 - u) * g(i, j) + u * g(i + 1, j)) + v * ((1.0 - u) * g(i, j + 1) + u * g(i + 1, j + 1))
+    (1.0 - v) * ((1.0 - u) * g(i, j) + u * g(i + 1, j))
+        + v * ((1.0 - u) * g(i, j + 1) + u * g(i + 1, j + 1))
 }
 
 /// The RMS of `f` over the edges of `contour` (midpoint rule, weighted by edge length);
