@@ -145,7 +145,7 @@ fn trajectory() {
 }
 
 #[test]
-fn estimate_is_exact_for_white_noise_on_a_polygon() {
+fn estimate_matches_white_noise_on_a_polygon() {
     // A 300 × 300 square sampled every unit, each vertex moved along its normal by N(0, σ²):
     // the parabola's leverage over 33 points is ≈ 0.07, so σ̂ ≈ 0.97 σ at the vertices; the
     // resampling at uniform arc length interpolates between vertices (the noise lengthens the

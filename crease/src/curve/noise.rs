@@ -131,7 +131,7 @@ fn window_residual(pts: &[DVec2], i: usize, m: usize) -> Option<f64> {
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     };
     let det = det3(&a);
-    if !(det.abs() > 1e-12 * s[4] * s[2] * s[0]) {
+    if det.is_nan() || det.abs() <= 1e-12 * s[4] * s[2] * s[0] {
         return None;
     }
     let mut a0 = a;
