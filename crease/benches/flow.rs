@@ -1,11 +1,16 @@
-//! Speed of the total absolute Gaussian curvature flow: energy + gradient, and one explicit
-//! step (gradient, velocities, step control, energy check), on a noisy 1M-vertex torus and a
-//! 100k-vertex one.
+//! Speed of the total absolute Gaussian curvature flow: energy + gradient, one explicit step
+//! (gradient, velocities, step control, energy check), the bilateral-normal-filtering
+//! initialisation, and the whole default denoiser, on noisy tori (100k and 1M vertices) and a
+//! noisy CAD-like part (~100k vertices).
 //!
 //! `cargo bench -p crease --bench flow`
+//!
+//! Work per vertex per iteration: `one_explicit_step/torus_100k` divided by 100k is the cost of
+//! one iteration of the default scheme's descent stage, per vertex.
 
-use crease::flow::gradient::{energy_and_gradient, GradientWorkspace};
-use crease::flow::{curvature_flow, Descent, Energy, FlowOptions, Strength};
+use crease::flow::bnf::{bilateral_normal_filter_to_noise_level, BnfOptions};
+use crease::flow::gradient::{energy_and_gradient, energy_of, GradientWorkspace};
+use crease::flow::{curvature_flow, estimate_noise, Descent, Energy, FlowOptions, Init, Strength};
 use crease::shapes;
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -29,7 +34,11 @@ fn bench(c: &mut Criterion) {
                 )
             })
         });
+        g.bench_function(format!("energy/{name}"), |b| {
+            b.iter(|| energy_of(mesh.positions(), topo, mesh.faces(), Energy::Tagc))
+        });
         let opts = FlowOptions {
+            init: Init::None,
             strength: Strength::Time(1e30),
             descent: Descent::Explicit,
             max_steps: 1,
@@ -40,6 +49,28 @@ fn bench(c: &mut Criterion) {
             b.iter(|| curvature_flow(&mesh, &opts, &mut |_| true).expect("flow"))
         });
     }
+    // a CAD-like part of ~100k vertices at noise 0.2 h: the initialisation and the default
+    let part = shapes::cad_part(0.016);
+    let noisy = shapes::add_normal_noise(&part, 0.2, 7);
+    let name = format!("cad_part_{}k", noisy.num_vertices() / 1000);
+    let target = estimate_noise(&noisy);
+    let init = BnfOptions {
+        normal_iterations: crease::flow::curvature_flow::INIT_MAX_NORMAL_ITERATIONS,
+        ..Default::default()
+    };
+    g.bench_function(format!("bnf_initialisation/{name}"), |b| {
+        b.iter(|| {
+            bilateral_normal_filter_to_noise_level(&noisy, &init, target, &mut |_| true)
+                .expect("bnf")
+        })
+    });
+    let defaults = FlowOptions {
+        record_steps: false,
+        ..Default::default()
+    };
+    g.bench_function(format!("default_denoise/{name}"), |b| {
+        b.iter(|| curvature_flow(&noisy, &defaults, &mut |_| true).expect("flow"))
+    });
     g.finish();
 }
 
