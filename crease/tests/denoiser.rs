@@ -237,11 +237,23 @@ fn progress_reports_the_iterate_and_cancels_every_method() {
 fn an_impossible_noise_estimate_is_an_error_not_an_echo() {
     // four vertices: no noise estimate, so the discrepancy rule has no target
     let tet = shapes::tetrahedron();
-    for name in ["tagc", "naive"] {
-        let e = run(name, &tet, &Request::default()).unwrap_err();
+    let discrepancy = Request {
+        options: option_map([("discrepancy", 1.0)]),
+        pins: vec![],
+    };
+    for (name, req) in [("tagc", &discrepancy), ("naive", &Request::default())] {
+        let e = run(name, &tet, req).unwrap_err();
         assert!(matches!(e, DenoiseError::NoNoiseEstimate { .. }), "{e}");
         assert!(e.to_string().contains(name), "{e}");
     }
+    // the default needs the estimate only for its initialisation, which it then skips and
+    // says so; the descent still runs (a tetrahedron is already stationary)
+    let out = run("tagc", &tet, &Request::default()).unwrap();
+    let r = out
+        .report_as::<crease::flow::FlowReport>()
+        .expect("a flow report");
+    assert_eq!(r.init_used, crease::flow::Init::None);
+    assert!(r.init_report.is_none());
     // an explicit time does not need the estimate
     let req = Request {
         options: option_map([("time", 1e-3)]),

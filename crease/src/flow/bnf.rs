@@ -175,6 +175,48 @@ fn centroid(p: &[DVec3], f: &[u32; 3]) -> DVec3 {
     (p[f[0] as usize] + p[f[1] as usize] + p[f[2] as usize]) / 3.0
 }
 
+/// `e^x` for `x ≤ 0`, to a relative error below 1e-15: Cody–Waite reduction `x = k ln 2 + r`,
+/// `|r| ≤ ln 2 / 2`, and the Taylor polynomial of `e^r` to degree 13 (remainder below
+/// `0.35¹⁴ / 14! ≈ 5e-18`). The range weights are most of the filter's work, and this is some
+/// four times cheaper than the library call; it is plain IEEE arithmetic, so the same on every
+/// platform. Arguments below −708 give 0.
+#[inline]
+fn exp_neg(x: f64) -> f64 {
+    if x < -708.0 {
+        return 0.0;
+    }
+    const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    // round to nearest by adding and subtracting 1.5·2⁵² (|x log₂e| < 2⁵¹): plain IEEE
+    // arithmetic, unlike `round()`, which is a library call
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    let k = (x * std::f64::consts::LOG2_E + SHIFT) - SHIFT;
+    let r = (x - k * LN2_HI) - k * LN2_LO;
+    // Horner, from 1/13! down to 1/0!
+    const C: [f64; 14] = [
+        1.0 / 6_227_020_800.0,
+        1.0 / 479_001_600.0,
+        1.0 / 39_916_800.0,
+        1.0 / 3_628_800.0,
+        1.0 / 362_880.0,
+        1.0 / 40_320.0,
+        1.0 / 5_040.0,
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+        1.0,
+        1.0,
+    ];
+    let mut p = C[0];
+    for c in &C[1..] {
+        p = p * r + c;
+    }
+    // 2^k for k in [−1022, 0]
+    p * f64::from_bits(((k as i64 + 1023) as u64) << 52)
+}
+
 /// The bilateral kernel of one normal iteration: neighbourhoods (CSR), their fixed weights
 /// `A_j W_c(‖c_i − c_j‖)` and `1 / 2σ_s²`.
 struct Kernel<'a> {
@@ -194,7 +236,7 @@ impl Kernel<'_> {
                 let mut acc = DVec3::ZERO;
                 for k in self.offsets[i]..self.offsets[i + 1] {
                     let nj = normals[self.neigh[k] as usize];
-                    let ws = (-(ni - nj).length_squared() * self.inv_2s2).exp();
+                    let ws = exp_neg(-(ni - nj).length_squared() * self.inv_2s2);
                     acc += nj * (self.spatial[k] * ws);
                 }
                 let l = acc.length();
@@ -504,6 +546,19 @@ fn filter(
 mod tests {
     use super::*;
     use crate::shapes;
+
+    #[test]
+    fn exp_neg_matches_the_library_exponential() {
+        let mut worst = 0.0f64;
+        for i in 0..=200_000 {
+            let x = -40.0 * i as f64 / 200_000.0;
+            let (a, b) = (exp_neg(x), x.exp());
+            worst = worst.max(((a - b) / b).abs());
+        }
+        assert!(worst < 1e-15, "relative error {worst}");
+        assert_eq!(exp_neg(0.0), 1.0);
+        assert_eq!(exp_neg(-1000.0), 0.0);
+    }
 
     #[test]
     fn bad_options_are_errors() {
