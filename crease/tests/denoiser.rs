@@ -267,11 +267,17 @@ fn the_one_trajectory_sweep_gives_the_separate_runs_iterates() {
     let clean = shapes::cube(5);
     let noisy = shapes::add_normal_noise(&clean, 0.3, 11);
     let tagc = find("tagc").unwrap();
-    let grid = tagc.sweep_grid();
+    // the paper's flow from the input, over the discrepancy factors (naive's sweep grid)
+    let grid = find("naive").unwrap().sweep_grid();
+    assert!(grid.iter().all(|g| g.contains_key("discrepancy")));
+    let paper = Request {
+        options: option_map([("init", "none")]),
+        pins: vec![],
+    };
     let mut starts = Vec::new();
     let swept = tagc.run_sweep(
         &noisy,
-        &Request::default(),
+        &paper,
         &grid,
         &mut |idx| starts.push(idx.to_vec()),
         &mut |_| true,
@@ -282,14 +288,7 @@ fn the_one_trajectory_sweep_gives_the_separate_runs_iterates() {
     for (g, s) in grid.iter().zip(&swept) {
         let s = s.as_ref().unwrap();
         let alone = tagc
-            .run(
-                &noisy,
-                &Request {
-                    options: g.clone(),
-                    pins: vec![],
-                },
-                &mut |_| true,
-            )
+            .run(&noisy, &denoiser::overlay(&paper, g), &mut |_| true)
             .unwrap();
         assert_eq!(s.mesh.positions(), alone.mesh.positions(), "{g:?}");
         let (a, b): (&FlowReport, &FlowReport) =

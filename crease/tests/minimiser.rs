@@ -159,7 +159,7 @@ fn the_noise_level_filter_is_plain_filtering_at_the_count_it_chose() {
     let (auto, r) =
         bilateral_normal_filter_to_noise_level(&noisy, &opts, target, &mut |_| true).unwrap();
     let k = r.normal_iterations;
-    assert!(k >= 1 && k <= 40);
+    assert!((crease::flow::bnf::FIRST_CHECK..=40).contains(&k));
     let plain = BnfOptions {
         normal_iterations: k,
         ..Default::default()

@@ -575,6 +575,9 @@ impl MethodReport for FlowReport {
 /// `lambda` (`λ h⁴`).
 pub struct CurvatureFlowMethod(pub Energy);
 
+/// The settle fractions a tagc sweep tries.
+pub const SETTLE_GRID: [f64; 4] = [0.03, 0.01, 0.003, 0.001];
+
 /// The discrepancy factors a sweep tries.
 pub const DISCREPANCY_GRID: [f64; 5] = [0.6, 0.8, 1.0, 1.25, 1.6];
 
@@ -806,11 +809,18 @@ impl Method for CurvatureFlowMethod {
         })?;
         Ok(strength_label(o.strength))
     }
+    /// tagc: the settle fraction of its default rule; naive: the discrepancy factor.
     fn sweep_grid(&self) -> Vec<OptionMap> {
-        DISCREPANCY_GRID
-            .iter()
-            .map(|&f| option_map([("discrepancy", f)]))
-            .collect()
+        match self.0 {
+            Energy::Tagc => SETTLE_GRID
+                .iter()
+                .map(|&f| option_map([("settle", f)]))
+                .collect(),
+            Energy::Naive => DISCREPANCY_GRID
+                .iter()
+                .map(|&f| option_map([("discrepancy", f)]))
+                .collect(),
+        }
     }
     fn run(
         &self,

@@ -312,8 +312,8 @@ pub fn bilateral_normal_filter(
 }
 
 /// Bilateral normal filtering whose number of normal iterations is set by the discrepancy
-/// principle: after normal iteration `k` of a schedule (every iteration up to 8, then ×1.2,
-/// and `opts.normal_iterations`, the most it may take), the vertices are fitted to the current
+/// principle: after normal iteration `k` of a schedule (every iteration from [`FIRST_CHECK`] to
+/// 8, then ×1.2, and `opts.normal_iterations`, the most it may take), the vertices are fitted to the current
 /// normals (`opts.vertex_iterations` vertex iterations from the input) and the filter stops at
 /// the first `k` whose RMS displacement of the free vertices reaches `target` (absolute
 /// length), keeping whichever of that `k` and the previous one checked has its displacement
@@ -341,11 +341,17 @@ pub fn bilateral_normal_filter_to_noise_level(
     filter(mesh, opts, Some(target), progress)
 }
 
+/// The first check of [`bilateral_normal_filter_to_noise_level`]: at least this many normal
+/// iterations are always done. The noise estimate reads low on impulsive and spatially
+/// correlated noise (it sees the finest scale only), and fewer iterations then leave most of the
+/// noise in; on the shared benchmark pairs only fertility at σ = 0.1 would stop earlier (4).
+pub const FIRST_CHECK: usize = 5;
+
 /// The normal iterations after which [`bilateral_normal_filter_to_noise_level`] checks the
-/// displacement: 1, 2, …, 8, then ×1.2 (rounded), and `max`.
+/// displacement: [`FIRST_CHECK`], …, 8, then ×1.2 (rounded), and `max`.
 fn check_schedule(max: usize) -> Vec<usize> {
     let mut ks = Vec::new();
-    let mut k = 1usize;
+    let mut k = FIRST_CHECK.min(max);
     while k < max {
         ks.push(k);
         k = if k < 8 {
