@@ -162,6 +162,13 @@ impl FlowProgress {
 
     /// The progress text: amount in its unit, step, energy, ETA.
     fn text(&self, p: &crease::flow::Progress, eta: Option<f64>) -> String {
+        if p.step == 0 {
+            // the initialisation (bilateral normal filtering) before the first step
+            return format!(
+                "initialising (bilateral normal filtering), E {:.4}",
+                p.energy
+            );
+        }
         let amount = match (self.unit, p.fraction) {
             (Unit::NoiseLevel, Some(f)) => format!("{:.0}% of the noise-level target", 100.0 * f),
             (Unit::Time, Some(f)) => format!("{:.0}% of the stopping time", 100.0 * f),
@@ -192,6 +199,16 @@ impl FlowProgress {
                 let cut = self.samples.len() / 2;
                 self.samples.drain(..cut);
             }
+        }
+        if p.step == 0 {
+            // no rate to extrapolate from yet
+            if let Some(b) = &self.bar {
+                b.set_message(self.text(p, None));
+            } else if self.mode == Mode::Lines && self.last_line.is_none() {
+                eprintln!("{}", self.text(p, None));
+                self.last_line = Some(Instant::now());
+            }
+            return;
         }
         let eta = self.eta(now, p.step, p.max_steps, p.fraction);
         let position = match p.fraction {

@@ -536,8 +536,7 @@ fn denoise_says_why_it_stopped_and_its_report_stands_alone() {
     );
     let e = err(&r);
     assert!(
-        e.starts_with("crease: warning: the flow stopped at ")
-            && e.contains("% of the noise-level target")
+        e.starts_with("crease: warning: the flow stopped before a settled energy")
             && e.contains("a larger --max-steps lets it go on"),
         "{e}"
     );
@@ -705,6 +704,10 @@ fn start_long_run(dir: &Path) -> (std::process::Child, std::path::PathBuf, std::
             "1000000",
             "--tolerance",
             "0",
+            // from the input, so that the signal arrives during the flow's steps (cancelling
+            // the initialisation is tested in the library)
+            "--init",
+            "none",
             "-v",
         ])
         .stdout(std::process::Stdio::piped())

@@ -39,7 +39,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0.0, value_parser = opts::non_negative)]
     pub lambda: f64,
     /// Stopping time in units of h³, h the mean edge length (polygon) or the cell size (level
-    /// set) [default with λ = 0: 2 (polygon); level set: the discrepancy rule, stop when the RMS
+    /// set) [default: with λ = 0, 2 (polygon); level set: the discrepancy rule, stop when the RMS
     /// displacement from the input reaches the noise estimated from the input's contour (capped
     /// at 300 h³); with λ > 0: until stationary].
     #[arg(long, value_parser = opts::non_negative)]
