@@ -657,6 +657,7 @@ fn flow_on(
                 }
             }
         };
+        let mut grad_is_current = false;
         while try_explicit && accepted.is_none() {
             trial.par_iter_mut().enumerate().for_each(|(i, p)| {
                 *p = x[i] + clipped(i, dt);
@@ -665,13 +666,17 @@ fn flow_on(
                 relax(&mut trial, topo, &fixed, opts.relaxation);
             }
             if faces_ok(&x, &trial, faces) {
-                let ec = energy_of(&trial, topo, faces, energy);
+                // the gradient comes with the trial energy (the same bits as `energy_of`): an
+                // accepted trial needs no second pass for the next step's gradient; the
+                // velocities of this step are already in `vel`
+                let ec = energy_and_gradient(&trial, topo, faces, energy, &mut ws, &mut grad);
                 let et = ec + fidelity(&trial);
                 if !et.is_finite() {
                     return Err(FlowError::NonFinite(step + 1));
                 }
                 if et < e_total - round_off {
                     accepted = Some((ec, et));
+                    grad_is_current = true;
                     break;
                 }
             }
@@ -810,8 +815,10 @@ fn flow_on(
                 }
             }
         }
-        // gradient for the next step
-        energy_and_gradient(&x, topo, faces, energy, &mut ws, &mut grad);
+        // gradient for the next step (after a sweep)
+        if !grad_is_current {
+            energy_and_gradient(&x, topo, faces, energy, &mut ws, &mut grad);
+        }
     }
     report.energy_final = e_curv;
     report.steps_taken = step;
