@@ -250,6 +250,54 @@ impl Kernel<'_> {
     }
 }
 
+/// The faces sorted by the Morton code (21 bits per axis) of their centroids within the
+/// centroids' bounding box, ties by index: `(order, inverse)`, `order[new] = old`.
+fn morton_order(centroids: &[DVec3]) -> (Vec<u32>, Vec<u32>) {
+    let (lo, hi) = centroids.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), c| (lo.min(*c), hi.max(*c)),
+    );
+    let extent = (hi - lo).max_element();
+    let scale = if extent > 0.0 && extent.is_finite() {
+        ((1u64 << 21) - 1) as f64 / extent
+    } else {
+        0.0
+    };
+    let spread = |v: u64| -> u64 {
+        let mut x = v & 0x1f_ffff;
+        x = (x | (x << 32)) & 0x001f_0000_0000_ffff;
+        x = (x | (x << 16)) & 0x001f_0000_ff00_00ff;
+        x = (x | (x << 8)) & 0x100f_00f0_0f00_f00f;
+        x = (x | (x << 4)) & 0x10c3_0c30_c30c_30c3;
+        x = (x | (x << 2)) & 0x1249_2492_4924_9249;
+        x
+    };
+    let mut keyed: Vec<(u64, u32)> = centroids
+        .par_iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let q = |v: f64| -> u64 {
+                let t = (v * scale).floor();
+                if t.is_finite() && t > 0.0 {
+                    (t as u64).min((1 << 21) - 1)
+                } else {
+                    0
+                }
+            };
+            let d = *c - lo;
+            let key = spread(q(d.x)) | (spread(q(d.y)) << 1) | (spread(q(d.z)) << 2);
+            (key, i as u32)
+        })
+        .collect();
+    keyed.par_sort_unstable();
+    let order: Vec<u32> = keyed.iter().map(|&(_, i)| i).collect();
+    let mut inv = vec![0u32; order.len()];
+    for (new, &old) in order.iter().enumerate() {
+        inv[old as usize] = new as u32;
+    }
+    (order, inv)
+}
+
 /// One vertex iteration of Sun et al. 2007 towards the face normals `normals` (Jacobi).
 fn vertex_update(mesh: &Mesh, fixed: &[bool], normals: &[DVec3], x: &[DVec3]) -> Vec<DVec3> {
     let topo = mesh.topology();
@@ -460,32 +508,61 @@ fn filter(
     let inv_2s2 = 1.0 / (2.0 * opts.sigma_s * opts.sigma_s);
     let mut x = p0.to_vec();
     let mut cancelled = false;
+    // The normal iterations run on the faces in Morton order of their centroids, so that the
+    // neighbours a face reads are near it in memory (on a large scan in file order they are
+    // not, and the iterations wait on memory). Each face still sums its neighbours in the
+    // original order: the normals are the same bits as without the reordering.
+    let (order, inv) = morton_order(&centroids);
+    let (p_offsets, p_neigh, p_spatial) = {
+        let mut off = Vec::with_capacity(offsets.len());
+        off.push(0);
+        let mut ng = Vec::with_capacity(neigh.len());
+        let mut sp = Vec::with_capacity(spatial.len());
+        for &old in &order {
+            for k in offsets[old as usize]..offsets[old as usize + 1] {
+                ng.push(inv[neigh[k] as usize]);
+                sp.push(spatial[k]);
+            }
+            off.push(ng.len());
+        }
+        (off, ng, sp)
+    };
+    drop((offsets, neigh, spatial));
     let kernel = Kernel {
-        offsets: &offsets,
-        neigh: &neigh,
-        spatial: &spatial,
+        offsets: &p_offsets,
+        neigh: &p_neigh,
+        spatial: &p_spatial,
         inv_2s2,
     };
+    let permute =
+        |n: &[DVec3]| -> Vec<DVec3> { order.par_iter().map(|&o| n[o as usize]).collect() };
+    let unpermute =
+        |n: &[DVec3]| -> Vec<DVec3> { inv.par_iter().map(|&q| n[q as usize]).collect() };
+    let mut normals_p = permute(&normals);
     let schedule = match target {
         Some(_) if opts.normal_iterations > 0 => check_schedule(opts.normal_iterations),
         _ => Vec::new(),
     };
-    // the last check: (iterations, normals, fitted positions, displacement)
-    let mut previous: Option<(usize, Vec<DVec3>, Vec<DVec3>, f64)> = None;
+    // the last check: (iterations, fitted positions, displacement)
+    let mut previous: Option<(usize, Vec<DVec3>, f64)> = None;
     let mut fitted: Option<Vec<DVec3>> = None;
     for it in 0..opts.normal_iterations {
-        let next = kernel.filter(&normals);
-        let change: Vec<f64> = normals
+        let next = kernel.filter(&normals_p);
+        // per face in the original order, summed in that order
+        let change: Vec<f64> = inv
             .par_iter()
-            .zip(&next)
-            .map(|(a, b)| a.dot(*b).clamp(-1.0, 1.0).acos())
+            .map(|&q| {
+                let q = q as usize;
+                normals_p[q].dot(next[q]).clamp(-1.0, 1.0).acos()
+            })
             .collect();
         report
             .normal_change_deg
             .push(change.iter().sum::<f64>().to_degrees() / faces.len().max(1) as f64);
-        normals = next;
+        normals_p = next;
         report.normal_iterations = it + 1;
         if let (Some(t), true) = (target, schedule.contains(&(it + 1))) {
+            normals = unpermute(&normals_p);
             let mut xk = p0.to_vec();
             for _ in 0..opts.vertex_iterations {
                 xk = vertex_update(mesh, &fixed, &normals, &xk);
@@ -494,10 +571,9 @@ fn filter(
             report.checks.push((it + 1, r / h));
             if r >= t {
                 match previous.take() {
-                    Some((k, nk, xp, rp)) if t - rp < r - t => {
+                    Some((k, xp, rp)) if t - rp < r - t => {
                         report.normal_iterations = k;
                         report.normal_change_deg.truncate(k);
-                        normals = nk;
                         fitted = Some(xp);
                     }
                     _ => fitted = Some(xk),
@@ -511,7 +587,7 @@ fn filter(
                 fitted = Some(xk);
                 break;
             }
-            previous = Some((it + 1, normals.clone(), xk, r));
+            previous = Some((it + 1, xk, r));
         }
         if !progress(&BnfProgress {
             step: it + 1,
@@ -525,6 +601,7 @@ fn filter(
     if let Some(xf) = fitted {
         x = xf;
     } else if !cancelled {
+        normals = unpermute(&normals_p);
         for it in 0..opts.vertex_iterations {
             x = vertex_update(mesh, &fixed, &normals, &x);
             report.vertex_iterations = it + 1;
