@@ -358,7 +358,7 @@ fn stl_round_trip_keeps_triangle_attributes() {
                 b.extend_from_slice(&(c as f32).to_le_bytes());
             }
         }
-        b.extend_from_slice(&(0x8000u16 | i as u16 * 31).to_le_bytes());
+        b.extend_from_slice(&(0x8000u16 | (i as u16 * 31)).to_le_bytes());
     }
     let a = read(&b, Format::Stl);
     let Some(Attributes::Stl(sa)) = a.mesh.attributes() else {

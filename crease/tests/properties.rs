@@ -133,8 +133,8 @@ fn curvatures_do_not_depend_on_vertex_order_face_flips_or_scale() {
         let base = vertex_curvatures(&m);
         let (p, perm) = permuted(&m, &mut rng);
         let c = vertex_curvatures(&p);
-        for v in 0..m.num_vertices() {
-            let (a, b) = (base.k_abs[v], c.k_abs[perm[v]]);
+        for (v, &pv) in perm.iter().enumerate().take(m.num_vertices()) {
+            let (a, b) = (base.k_abs[v], c.k_abs[pv]);
             assert!(
                 a.to_bits() == b.to_bits() || (a - b).abs() < 1e-12,
                 "seed {seed} v {v}"

@@ -575,6 +575,9 @@ impl MethodReport for FlowReport {
 /// `lambda` (`λ h⁴`).
 pub struct CurvatureFlowMethod(pub Energy);
 
+/// An iterate kept by a one-trajectory sweep: (positions, steps, energy, time, seconds).
+type Captured = (Vec<DVec3>, usize, f64, f64, f64);
+
 /// The settle fractions a tagc sweep tries.
 pub const SETTLE_GRID: [f64; 4] = [0.03, 0.01, 0.003, 0.001];
 
@@ -896,8 +899,7 @@ impl Method for CurvatureFlowMethod {
         starting(&all);
         let start = Instant::now();
         // (positions, steps, energy, time, seconds) at each point's crossing
-        let mut captured: Vec<Option<(Vec<DVec3>, usize, f64, f64, f64)>> =
-            vec![None; points.len()];
+        let mut captured: Vec<Option<Captured>> = vec![None; points.len()];
         let result = curvature_flow(mesh, &base, &mut |p| {
             for (k, (f, _)) in points.iter().enumerate() {
                 if captured[k].is_none() && p.rms_displacement >= f * sigma {
@@ -1140,19 +1142,16 @@ impl Method for McfMethod {
             };
             let (next, r) = mean_curvature_flow(&cur, &one).map_err(|e| failed(self.name(), e))?;
             cur = next;
-            match &mut total {
-                None => {
-                    let mut t = r.clone();
-                    t.mean_edge_length = h;
-                    t.time = opts.time * h * h;
-                    t.dt = dt;
-                    t.steps.clear();
-                    t.symbolic_seconds = 0.0;
-                    t.factor_seconds = 0.0;
-                    t.solve_seconds = 0.0;
-                    total = Some(t);
-                }
-                Some(_) => {}
+            if total.is_none() {
+                let mut t = r.clone();
+                t.mean_edge_length = h;
+                t.time = opts.time * h * h;
+                t.dt = dt;
+                t.steps.clear();
+                t.symbolic_seconds = 0.0;
+                t.factor_seconds = 0.0;
+                t.solve_seconds = 0.0;
+                total = Some(t);
             }
             if let Some(t) = &mut total {
                 for s in &r.steps {

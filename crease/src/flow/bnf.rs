@@ -185,7 +185,7 @@ fn exp_neg(x: f64) -> f64 {
     if x < -708.0 {
         return 0.0;
     }
-    const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
+    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
     const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
     // round to nearest by adding and subtracting 1.5·2⁵² (|x log₂e| < 2⁵¹): plain IEEE
     // arithmetic, unlike `round()`, which is a library call
@@ -429,7 +429,7 @@ fn filter(
     let faces = mesh.faces();
     let n = mesh.num_vertices();
     let h = mesh.mean_edge_length();
-    if topo.edges.is_empty() || !(h > 0.0) {
+    if topo.edges.is_empty() || h.is_nan() || h <= 0.0 {
         return Err(BnfError::NoEdges);
     }
     let mut fixed: Vec<bool> = topo
