@@ -19,7 +19,13 @@ def run(cli, *args):
 
 
 def without_timings(report):
-    return {k: v for k, v in report.items() if not k.endswith("seconds")}
+    """The report without its wall times (keys ending in `seconds`, at any depth: the flow's
+    report carries its initialisation's report)."""
+    if isinstance(report, dict):
+        return {k: without_timings(v) for k, v in report.items() if not k.endswith("seconds")}
+    if isinstance(report, list):
+        return [without_timings(v) for v in report]
+    return report
 
 
 # The head of every JSON report of the command line (crease-cli/src/report.rs, `Head`): how it was

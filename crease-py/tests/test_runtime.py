@@ -30,7 +30,14 @@ def test_progress_is_called_every_step_with_a_decreasing_energy(noisy_box):
     v, f = noisy_box
     calls = []
     out, report = crease.denoise(v, f, max_steps=12, progress=lambda s, e: calls.append((s, e)))
-    assert [s for s, _ in calls] == list(range(1, 13))
+    # the initialisation (bilateral normal filtering) reports as step 0, before the first step,
+    # with the input's energy
+    init = [c for c in calls if c[0] == 0]
+    assert init and calls[: len(init)] == init
+    assert all(e == report["energy_initial"] for _, e in init)
+    calls = calls[len(init) :]
+    assert 5 <= report["steps_taken"] <= 12
+    assert [s for s, _ in calls] == list(range(1, report["steps_taken"] + 1))
     energies = [e for _, e in calls]
     assert all(b <= a for a, b in zip(energies, energies[1:]))
     assert energies[-1] == report["steps"][-1]["energy"]
