@@ -15,32 +15,38 @@
 //! `t = τ h⁴`; a fidelity weight `λ_user` means `λ = λ_user / h⁴`; the step bound is a fraction of
 //! the local edge length. Scaling the input therefore scales the output, whatever the options.
 //!
-//! **Steps.** Each explicit step takes the `dt` for which the vertex at the `step_quantile` of
-//! `|velocity| / ℓ_i` moves `max_displacement × ℓ_i` (ℓ_i its local mean edge length); faster
-//! vertices are clipped to that displacement (a positive per-vertex rescaling, so still a descent
-//! direction), and with a stopping time no step goes past it. A step is rejected and `dt` halved
-//! while it would increase the energy (so the monitored energy never increases), flip or collapse
-//! a triangle, or produce a non-finite coordinate. Where explicit steps stall at the energy's
-//! kinks, [`Descent::Hybrid`] (the default) uses exact-descent sweeps by independent vertex sets
+//! **Steps** (`flow/step.rs`). Each explicit step takes the `dt` for which the vertex at the
+//! `step_quantile` of `|velocity| / ℓ_i` moves `max_displacement × ℓ_i` (ℓ_i its local mean edge
+//! length); faster vertices are clipped to that displacement (a positive per-vertex rescaling, so
+//! still a descent direction), and with a stopping time no step goes past it. A step is rejected
+//! and `dt` halved while it would increase the energy (so the monitored energy never increases),
+//! flip or collapse a triangle, or produce a non-finite coordinate. Where explicit steps stall at
+//! the energy's kinks, [`Descent::Hybrid`] uses exact-descent sweeps by independent vertex sets
 //! (`flow/local_descent.rs`), choosing between the two by their recent energy decrease per unit
-//! of work. Optional tangential relaxation moves each vertex, within its tangent plane, towards
-//! the centroid of its ring, which keeps triangles regular without changing the shape to first
-//! order; it is part of the explicit step and so also subject to the descent check.
+//! of work. In every scheme no vertex moves more than `max_displacement × ℓ_i` in one step (a
+//! sweep's trust factor lengthens a move up to that cap, never beyond), and the flow time is the
+//! time stepped: no vertex moves further than its velocity times the step's time. Optional
+//! tangential relaxation moves each vertex, within its tangent plane, towards the centroid of its
+//! ring, which keeps triangles regular without changing the shape to first order; it is part of
+//! the explicit step, shortened with it, and so also subject to the descent check.
 //!
-//! **Stopping.** At the stopping time; after `max_steps`; when the relative energy decrease over
-//! the last `window` steps falls below `tolerance`; at the wall-clock limit; when no step can be
-//! found (the flow is stationary to round-off); or, with the automatic rule, when the root mean
-//! square displacement from the input reaches `discrepancy × σ̂`, `σ̂` being the noise level the
-//! mesh shows ([`super::noise_estimate`]) — the discrepancy principle of ROF denoising.
+//! **Stopping** (`flow/stop.rs`). At the stopping time; after `max_steps`; when the relative
+//! energy decrease over the last `window` steps falls below `tolerance`; at the wall-clock limit;
+//! when no step can be found, neither a sweep nor an explicit step (the flow is stationary to
+//! round-off); or, with the automatic rule, when the root mean square displacement from the
+//! input reaches `discrepancy × σ̂`, `σ̂` being the noise level the mesh shows
+//! ([`super::noise_estimate`]) — the discrepancy principle of ROF denoising. That displacement
+//! leaves out the tangential relaxation, which is not denoising.
 //!
 //! **Fixed vertices.** Boundary and non-manifold vertices are held fixed by default; so are the
 //! vertices listed in `pins`, and vertices of degenerate (zero-area) triangles.
 
-use super::areas::{local_edge_lengths, vertex_areas, vertex_normals, AreaKind};
+use super::areas::{vertex_areas, AreaKind};
 use super::bnf::{bilateral_normal_filter_to_noise_level, BnfOptions, BnfReport, BnfStop};
-use super::gradient::{energy_and_gradient, energy_of, Energy, GradientWorkspace};
-use super::local_descent::{sweep, Coloring, Fidelity};
+use super::gradient::{energy_of, Energy};
 use super::noise_estimate::estimate_noise;
+use super::step::{Outcome, Problem, Stepper};
+use super::stop::StopRules;
 use crate::mesh::{Mesh, VertexKind};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -66,11 +72,13 @@ pub enum Descent {
     Explicit,
     /// Explicit steps and sweeps by independent vertex sets (`flow/local_descent.rs`), each step
     /// taking whichever has lately lowered the energy more per unit of work (a sweep also stands
-    /// in for an explicit step that fails to decrease the energy). Work is counted in star
-    /// evaluations, not seconds, so the choice is the same on every machine (default).
+    /// in for an explicit step that fails to decrease the energy, and an explicit step with up to
+    /// 30 halvings for a sweep that fails). Work is counted in star evaluations, not seconds, so
+    /// the choice is the same on every machine. The scheme of [`FlowOptions::paper`].
     #[default]
     Hybrid,
-    /// Every step is a sweep by independent vertex sets.
+    /// Every step is a sweep by independent vertex sets; only when a sweep lowers nothing is an
+    /// explicit step (with up to 30 halvings) tried before the run stops as stationary.
     Sweeps,
 }
 
@@ -98,7 +106,9 @@ pub enum Strength {
     /// last [`SETTLE_WINDOW`] steps. The default with [`Init::Bnf`], where the initialisation
     /// has removed the noise and the descent only has to reach the nearby minimum of E20.
     Settle(f64),
-    /// Run until `τ` (relative time `t / h⁴`), no fidelity.
+    /// Run until the flow time `τ` (relative, `t / h⁴`), no fidelity. The flow time is the sum
+    /// of the steps' times in every scheme: an explicit step's `dt`; a sweep's largest
+    /// per-vertex time, its proposal's `dt` times the trust factor the vertex used.
     Time(f64),
     /// Fidelity weight `λ_user` (`λ = λ_user / h⁴`) and descent to a stationary state.
     Lambda(f64),
@@ -118,10 +128,12 @@ pub struct FlowOptions {
     /// Strength. Default: `Strength::Settle(DEFAULT_SETTLE)`; the paper's flow from the input
     /// ([`FlowOptions::paper`]) uses `Strength::Discrepancy(DEFAULT_DISCREPANCY)`.
     pub strength: Strength,
-    /// Largest displacement of a vertex in one step, as a fraction of its local mean edge length.
-    /// Default 0.02.
+    /// The cap: largest displacement of a vertex in one step, as a fraction of its local mean
+    /// edge length `ℓ_i` before the step, in every scheme (a sweep's trust factor lengthens a
+    /// move up to the cap, never beyond; tangential relaxation comes on top). Default 0.02.
     pub max_displacement: f64,
-    /// How steps are taken. Default [`Descent::Explicit`].
+    /// How steps are taken. Default [`Descent::Explicit`] (the `Default` of the enum,
+    /// [`Descent::Hybrid`], is the scheme of [`FlowOptions::paper`]).
     pub descent: Descent,
     /// Which vertex sets the step: `dt` is chosen so that the vertex at this quantile of
     /// `|velocity| / ℓ_i` moves `max_displacement × ℓ_i`, and faster vertices are clipped to
@@ -141,8 +153,9 @@ pub struct FlowOptions {
     pub area: AreaKind,
     /// Velocity direction. Default normal.
     pub projection: Projection,
-    /// Tangential relaxation per step, as a fraction of the way to the ring centroid (0 = off).
-    /// Default 0.
+    /// Tangential relaxation per explicit step of the nominal length, as a fraction `μ` of the
+    /// way to the ring centroid (0 = off): a step shortened to `dt` relaxes `μ dt / dt₀`. It does
+    /// not count towards the discrepancy rule's displacement. Default 0.
     pub relaxation: f64,
     /// Hold boundary and non-manifold vertices fixed. Default true.
     pub fix_boundary: bool,
@@ -215,7 +228,8 @@ pub enum StopReason {
     WallClock,
     /// The discrepancy rule was met (RMS displacement reached the target).
     Discrepancy,
-    /// No admissible step decreases the energy: stationary to round-off.
+    /// No admissible step decreases the energy (neither a sweep, in the schemes that sweep, nor
+    /// an explicit step with up to 30 halvings): stationary to round-off.
     Stationary,
     /// Nothing can move (every vertex fixed, or no interior vertex).
     NothingToMove,
@@ -238,7 +252,8 @@ pub struct StepRecord {
     pub dt: f64,
     /// Largest vertex displacement of the step, relative to the mean edge length.
     pub max_displacement: f64,
-    /// RMS displacement from the input, relative to the mean edge length.
+    /// RMS displacement from the input, relative to the mean edge length, leaving out the
+    /// tangential relaxation (the discrepancy rule's measure).
     pub rms_displacement: f64,
     /// Rejected trial steps before this one was accepted.
     pub rejected: u32,
@@ -393,7 +408,8 @@ pub fn curvature_flow(
     Ok((result, report))
 }
 
-/// [`curvature_flow`] on coordinates of moderate size.
+/// [`curvature_flow`] on coordinates of moderate size: the fixed vertices, the rules, the
+/// initialisation, then steps ([`super::step`]) until a stopping rule ([`super::stop`]) holds.
 fn flow_on(
     mesh: &Mesh,
     opts: &FlowOptions,
@@ -409,66 +425,38 @@ fn flow_on(
     }
     let h4 = h.powi(4);
     let f0: Vec<DVec3> = mesh.positions().to_vec();
-
-    // Fixed vertices.
-    let mut fixed: Vec<bool> = topo
-        .kind
-        .iter()
-        .map(|k| match k {
-            VertexKind::Interior => false,
-            VertexKind::Isolated => true,
-            _ => opts.fix_boundary,
-        })
-        .collect();
-    for &pv in &opts.pins {
-        if pv as usize >= n {
-            return Err(FlowError::PinOutOfRange(pv, n));
-        }
-        fixed[pv as usize] = true;
-    }
-    for (fi, f) in faces.iter().enumerate() {
-        if mesh.face_area_vector(fi).length() <= 1e-14 * h * h {
-            for &v in f {
-                fixed[v as usize] = true;
-            }
-        }
-    }
+    let fixed = fixed_vertices(mesh, opts, h)?;
     let fixed_count = fixed.iter().filter(|&&x| x).count();
 
     let noise = estimate_noise(mesh) / h;
-    let (lambda, t_end, disc_target) = match opts.strength {
-        Strength::Time(t) => (0.0, Some(t * h4), None),
-        Strength::Lambda(l) => (l / h4, None, None),
-        Strength::Discrepancy(f) => (0.0, None, Some(f * noise)),
-        Strength::Settle(_) => (0.0, None, None),
-    };
-    let settle = match opts.strength {
-        Strength::Settle(f) => Some(f),
-        _ => None,
+    let rules = StopRules::new(opts, h4, noise);
+    let lambda = match opts.strength {
+        Strength::Lambda(l) => l / h4,
+        _ => 0.0,
     };
     let mut areas0 = Vec::new();
     vertex_areas(&f0, faces, opts.area, &mut areas0);
-
-    let energy = opts.energy;
-    let mut ws = GradientWorkspace::new(topo);
-    let mut grad = Vec::new();
-    let fidelity = |p: &[DVec3]| -> f64 {
-        if lambda == 0.0 {
-            return 0.0;
-        }
-        lambda
-            * p.iter()
-                .zip(&f0)
-                .zip(&areas0)
-                .map(|((a, b), w)| w * (*a - *b).length_squared())
-                .sum::<f64>()
+    let problem = Problem {
+        topo,
+        faces,
+        fixed: &fixed,
+        energy: opts.energy,
+        area: opts.area,
+        projection: opts.projection,
+        descent: opts.descent,
+        cap: opts.max_displacement,
+        step_quantile: opts.step_quantile,
+        relaxation: opts.relaxation,
+        lambda,
+        f0: &f0,
+        areas0: &areas0,
     };
-    let e_curv0 = energy_of(&f0, topo, faces, energy);
+    let e_curv0 = energy_of(&f0, topo, faces, opts.energy);
     let mut report = FlowReport {
         options: opts.clone(),
         mean_edge_length: h,
         noise_estimate: noise,
-        discrepancy_target: disc_target,
+        discrepancy_target: rules.discrepancy,
         energy_initial: e_curv0,
         init_used: Init::None,
         energy_start: e_curv0,
@@ -487,10 +475,11 @@ fn flow_on(
         report.seconds = start.elapsed().as_secs_f64();
         return Ok((mesh.clone(), report));
     }
-    let nothing_to_do = disc_target == Some(0.0) || t_end == Some(0.0);
+    let nothing_to_do = rules.nothing_to_do();
+
     // the starting point
     let mut x = f0.clone();
-    if opts.init == Init::Bnf && !nothing_to_do {
+    if opts.init == Init::Bnf && nothing_to_do.is_none() {
         let t0 = Instant::now();
         let mut cancelled = false;
         let (start_point, init_report) = initialise(
@@ -498,7 +487,7 @@ fn flow_on(
             &fixed,
             noise * h,
             e_curv0,
-            energy,
+            opts.energy,
             &mut |pos: &[DVec3]| {
                 let go = progress(&Progress {
                     step: 0,
@@ -528,305 +517,127 @@ fn flow_on(
         }
         report.init_seconds = t0.elapsed().as_secs_f64();
     }
-    let e_curv_start = energy_and_gradient(&x, topo, faces, energy, &mut ws, &mut grad);
+    let (mut stepper, e_curv_start) = Stepper::new(&problem, &x);
     report.energy_start = e_curv_start;
     report.energy_final = e_curv_start;
-    let mut e_curv = e_curv_start;
-    let mut e_total = e_curv + fidelity(&x);
-    if nothing_to_do {
-        report.stop_reason = if t_end.is_some() {
-            StopReason::TimeReached
-        } else {
-            StopReason::Discrepancy
-        };
+    if let Some(reason) = nothing_to_do {
+        report.stop_reason = reason;
         report.seconds = start.elapsed().as_secs_f64();
         return Ok((mesh.clone(), report));
     }
 
-    let mut areas = Vec::new();
-    let mut normals = Vec::new();
-    let mut vel = vec![DVec3::ZERO; n];
-    let mut trial = x.clone();
+    // the steps
+    let mut e_curv = e_curv_start;
+    let mut e_total = e_curv + problem.fidelity(&x);
     let mut t = 0.0f64;
     let mut history: Vec<f64> = vec![e_total];
-    let mut step = 0usize;
-    let mut dt_scale = 1.0f64; // remembered shrink factor from rejections
-    let moving: usize = n - fixed_count;
-    let mut coloring: Option<Coloring> = None;
-    let mut rate_explicit: Option<f64> = None;
-    let mut rate_sweep: Option<f64> = None;
-    let ema = |old: Option<f64>, new: f64| match old {
-        Some(o) => 0.7 * o + 0.3 * new,
-        None => new,
-    };
-    let mut trust = vec![1.0f64; n];
+    let mut steps = 0usize;
+    let moving = n - fixed_count;
     loop {
-        if step >= opts.max_steps {
-            report.stop_reason = StopReason::MaxSteps;
+        if let Some(reason) = rules.before_step(steps, || start.elapsed().as_secs_f64()) {
+            report.stop_reason = reason;
             break;
         }
-        if let Some(limit) = opts.wall_clock {
-            if start.elapsed().as_secs_f64() >= limit {
-                report.stop_reason = StopReason::WallClock;
+        let step = match stepper.step(&problem, &mut x, e_total, steps, rules.remaining(t))? {
+            Outcome::Accepted(step) => step,
+            Outcome::Stationary => {
+                report.stop_reason = StopReason::Stationary;
                 break;
             }
-        }
-        // velocities
-        vertex_areas(&x, faces, opts.area, &mut areas);
-        vertex_normals(&x, faces, &mut normals);
-        let ell = local_edge_lengths(&x, topo);
-        vel.par_iter_mut().enumerate().for_each(|(i, vi)| {
-            if fixed[i] || areas[i] <= 0.0 {
-                *vi = DVec3::ZERO;
-                return;
-            }
-            let mut g = grad[i];
-            // |∂E/∂v| ~ 1/ℓ: below 1e-10/ℓ it is round-off of a stationary star, not a force
-            if g.length() * ell[i] < 1e-10 {
-                g = DVec3::ZERO;
-            }
-            if lambda > 0.0 {
-                g += (x[i] - f0[i]) * (2.0 * lambda * areas0[i]);
-            }
-            let v = match opts.projection {
-                Projection::Normal => normals[i] * (-(g.dot(normals[i])) / areas[i]),
-                Projection::None => -g / areas[i],
-            };
-            *vi = v;
-        });
-        // dt from the chosen quantile of |v_i| / ell_i; faster vertices are clipped
-        let mut rates: Vec<f64> = (0..n)
-            .filter(|&i| !fixed[i])
-            .map(|i| vel[i].length() / ell[i].max(1e-300))
-            .filter(|r| *r > 0.0)
-            .collect();
-        let mut dt = f64::INFINITY;
-        if !rates.is_empty() {
-            let q = ((rates.len() - 1) as f64 * opts.step_quantile).round() as usize;
-            let (_, r, _) = rates.select_nth_unstable_by(q, |a, b| a.total_cmp(b));
-            dt = opts.max_displacement / *r;
-        }
-        if !dt.is_finite() {
-            report.stop_reason = StopReason::Stationary;
-            break;
-        }
-        // sweeps scale each vertex by its own trust factor, not by the explicit steps' memory
-        let mut dt_sweep = dt;
-        dt *= dt_scale;
-        if let Some(te) = t_end {
-            dt = dt.min(te - t);
-            dt_sweep = dt_sweep.min(te - t);
-        }
-        // trial steps with halving
-        let cap = opts.max_displacement;
-        let clipped = |i: usize, dt: f64| -> DVec3 {
-            let d = vel[i] * dt;
-            let len = d.length();
-            let lim = cap * ell[i];
-            if len > lim {
-                d * (lim / len)
-            } else {
-                d
-            }
         };
-        let max_halvings = match opts.descent {
-            Descent::Explicit => 30,
-            Descent::Hybrid => 3,
-            Descent::Sweeps => 0,
-        };
-        // a decrease smaller than the round-off of summing the energy is no decrease
-        let round_off = 1e-14 * (n as f64).sqrt() * e_total.abs().max(1.0);
-        let mut rejected = 0u32;
-        let mut swept = 0usize;
-        let mut accepted = None;
-        // Hybrid: the scheme with the better recent decrease per unit of work, the other one
-        // every 8th step to keep its rate current
-        let try_explicit = match opts.descent {
-            Descent::Explicit => true,
-            Descent::Sweeps => false,
-            Descent::Hybrid => {
-                let prefer_explicit = match (rate_explicit, rate_sweep) {
-                    (_, None) => true,
-                    (None, _) => true,
-                    (Some(a), Some(b)) => a >= b,
-                };
-                if step % 8 == 7 {
-                    !prefer_explicit
-                } else {
-                    prefer_explicit
-                }
-            }
-        };
-        let mut grad_is_current = false;
-        while try_explicit && accepted.is_none() {
-            trial.par_iter_mut().enumerate().for_each(|(i, p)| {
-                *p = x[i] + clipped(i, dt);
-            });
-            if opts.relaxation > 0.0 {
-                relax(&mut trial, topo, &fixed, opts.relaxation);
-            }
-            if faces_ok(&x, &trial, faces) {
-                // the gradient comes with the trial energy (the same bits as `energy_of`): an
-                // accepted trial needs no second pass for the next step's gradient; the
-                // velocities of this step are already in `vel`
-                let ec = energy_and_gradient(&trial, topo, faces, energy, &mut ws, &mut grad);
-                let et = ec + fidelity(&trial);
-                if !et.is_finite() {
-                    return Err(FlowError::NonFinite(step + 1));
-                }
-                if et < e_total - round_off {
-                    accepted = Some((ec, et));
-                    grad_is_current = true;
-                    break;
-                }
-            }
-            rejected += 1;
-            dt *= 0.5;
-            if rejected > max_halvings {
-                break;
-            }
-        }
-        let work = 1.0 + (rejected as f64) + if accepted.is_some() { 1.0 } else { 0.0 };
-        if try_explicit && accepted.is_some() {
-            let dec = (e_total - accepted.map(|a| a.1).unwrap_or(e_total)) / work;
-            rate_explicit = Some(ema(rate_explicit, dec));
-        } else if try_explicit {
-            rate_explicit = Some(ema(rate_explicit, 0.0));
-        }
-        if accepted.is_none() && opts.descent != Descent::Explicit {
-            let coloring = coloring.get_or_insert_with(|| {
-                let movable: Vec<bool> = fixed.iter().map(|f| !f).collect();
-                Coloring::new(topo, &movable)
-            });
-            let disp: Vec<DVec3> = (0..n).map(|i| clipped(i, dt_sweep)).collect();
-            trial.copy_from_slice(&x);
-            let fid = Fidelity {
-                lambda,
-                f0: &f0,
-                areas0: &areas0,
-            };
-            let (moved_count, tried) = sweep(
-                &mut trial, &disp, &mut trust, topo, faces, energy, &fid, coloring,
-            );
-            // star energies + gradient + final energy, and ~7 stars per vertex that tried
-            let sweep_work = 3.0 + 7.0 * tried as f64 / n as f64;
-            if moved_count > 0 {
-                let ec = energy_of(&trial, topo, faces, energy);
-                let et = ec + fidelity(&trial);
-                if !et.is_finite() {
-                    return Err(FlowError::NonFinite(step + 1));
-                }
-                // every local change is a decrease; the re-summed total must show it too
-                rate_sweep = Some(ema(rate_sweep, (e_total - et).max(0.0) / sweep_work));
-                if et < e_total - round_off {
-                    swept = moved_count;
-                    dt = dt_sweep; // a sweep counts as the time of the step it proposes
-                    accepted = Some((ec, et));
-                }
-            }
-        }
-        let Some((ec, et)) = accepted else {
-            report.stop_reason = StopReason::Stationary;
-            break;
-        };
-        // remember how much the step had to shrink; grow back slowly
-        dt_scale = if swept > 0 {
-            dt_scale
-        } else if rejected > 0 {
-            (dt_scale * 0.5f64.powi(rejected as i32)).max(1e-6)
-        } else {
-            (dt_scale * 1.25).min(1.0)
-        };
-        let max_disp = (0..n)
-            .map(|i| (trial[i] - x[i]).length())
-            .fold(0.0, f64::max);
-        std::mem::swap(&mut x, &mut trial);
-        if x.iter().any(|p| !p.is_finite()) {
-            return Err(FlowError::NonFinite(step + 1));
-        }
-        step += 1;
-        t += dt;
-        e_curv = ec;
-        e_total = et;
+        steps += 1;
+        t += step.dt;
+        e_curv = step.curvature_energy;
+        e_total = step.energy;
         history.push(e_total);
-        let rms = (x
-            .iter()
-            .zip(&f0)
-            .map(|(a, b)| (*a - *b).length_squared())
-            .sum::<f64>()
-            / moving as f64)
-            .sqrt()
-            / h;
+        let rms = rms_displacement(&x, &f0, stepper.relaxed(), moving) / h;
         if opts.record_steps {
             report.steps.push(StepRecord {
-                step,
+                step: steps,
                 time: t / h4,
                 energy: e_total,
                 curvature_energy: e_curv,
-                dt: dt / h4,
-                max_displacement: max_disp / h,
+                dt: step.dt / h4,
+                max_displacement: step.max_displacement / h,
                 rms_displacement: rms,
-                rejected,
-                swept,
+                rejected: step.rejected,
+                swept: step.swept,
             });
         }
-        let fraction = match (t_end, disc_target) {
-            (Some(te), _) => Some((t / te).min(1.0)),
-            (_, Some(d)) => Some((rms / d).min(1.0)),
-            _ => None,
-        };
         if !progress(&Progress {
-            step,
+            step: steps,
             positions: &x,
             rms_displacement: rms,
             time: t / h4,
             max_steps: opts.max_steps,
             energy: e_total,
-            fraction,
+            fraction: rules.fraction(t, rms),
         }) {
             report.stop_reason = StopReason::Cancelled;
             break;
         }
-        if let Some(te) = t_end {
-            if t >= te * (1.0 - 1e-12) {
-                report.stop_reason = StopReason::TimeReached;
-                break;
-            }
-        }
-        if let Some(d) = disc_target {
-            if rms >= d {
-                report.stop_reason = StopReason::Discrepancy;
-                break;
-            }
-        }
-        if history.len() > opts.window {
-            let old = history[history.len() - 1 - opts.window];
-            if (old - e_total).abs() <= opts.tolerance * old.abs().max(1e-300) {
-                report.stop_reason = StopReason::Converged;
-                break;
-            }
-        }
-        if let Some(f) = settle {
-            if history.len() > SETTLE_WINDOW {
-                let old = history[history.len() - 1 - SETTLE_WINDOW];
-                if old - e_total <= f * old.abs().max(1e-300) {
-                    report.stop_reason = StopReason::Converged;
-                    break;
-                }
-            }
-        }
-        // gradient for the next step (after a sweep)
-        if !grad_is_current {
-            energy_and_gradient(&x, topo, faces, energy, &mut ws, &mut grad);
+        if let Some(reason) = rules.after_step(t, rms, &history) {
+            report.stop_reason = reason;
+            break;
         }
     }
     report.energy_final = e_curv;
-    report.steps_taken = step;
+    report.steps_taken = steps;
     report.time = t / h4;
     report.seconds = start.elapsed().as_secs_f64();
     let mut out = mesh.clone();
     out.set_positions(x);
     Ok((out, report))
+}
+
+/// The vertices held fixed: isolated ones; boundary and non-manifold ones with `fix_boundary`;
+/// the pins; and the vertices of degenerate triangles (area ≤ 1e-14 h²).
+fn fixed_vertices(mesh: &Mesh, opts: &FlowOptions, h: f64) -> Result<Vec<bool>, FlowError> {
+    let n = mesh.num_vertices();
+    let mut fixed: Vec<bool> = mesh
+        .topology()
+        .kind
+        .iter()
+        .map(|k| match k {
+            VertexKind::Interior => false,
+            VertexKind::Isolated => true,
+            _ => opts.fix_boundary,
+        })
+        .collect();
+    for &pv in &opts.pins {
+        if pv as usize >= n {
+            return Err(FlowError::PinOutOfRange(pv, n));
+        }
+        fixed[pv as usize] = true;
+    }
+    for (fi, f) in mesh.faces().iter().enumerate() {
+        if mesh.face_area_vector(fi).length() <= 1e-14 * h * h {
+            for &v in f {
+                fixed[v as usize] = true;
+            }
+        }
+    }
+    Ok(fixed)
+}
+
+/// The discrepancy rule's displacement: `√(Σ_i |x_i − f_i − r_i|² / m)` over the `m` free
+/// vertices, `r_i` the accumulated tangential relaxation (which is not denoising; none without
+/// relaxation). Absolute.
+fn rms_displacement(x: &[DVec3], f0: &[DVec3], relaxed: Option<&[DVec3]>, moving: usize) -> f64 {
+    let sum = match relaxed {
+        None => x
+            .iter()
+            .zip(f0)
+            .map(|(a, b)| (*a - *b).length_squared())
+            .sum::<f64>(),
+        Some(r) => x
+            .iter()
+            .zip(f0)
+            .zip(r)
+            .map(|((a, b), r)| (*a - *b - *r).length_squared())
+            .sum::<f64>(),
+    };
+    (sum / moving as f64).sqrt()
 }
 
 /// The [`Init::Bnf`] starting point: bilateral normal filtering of `mesh` with its default
@@ -887,51 +698,4 @@ fn accept_start(
     let e = energy_of(start, mesh.topology(), mesh.faces(), energy);
     let round_off = 1e-12 * e_input.abs().max(1.0);
     (e.is_finite() && e < e_input - round_off).then(|| start.to_vec())
-}
-
-/// Rejects steps that flip a triangle (normal turning by more than 90°) or shrink its area
-/// below a tenth.
-fn faces_ok(old: &[DVec3], new: &[DVec3], faces: &[[u32; 3]]) -> bool {
-    faces.par_iter().all(|f| {
-        let [a, b, c] = [f[0] as usize, f[1] as usize, f[2] as usize];
-        let n0 = (old[b] - old[a]).cross(old[c] - old[a]);
-        let n1 = (new[b] - new[a]).cross(new[c] - new[a]);
-        let l0 = n0.length();
-        if l0 == 0.0 {
-            return true;
-        }
-        n0.dot(n1) > 0.0 && n1.length() > 0.1 * l0
-    })
-}
-
-/// Tangential relaxation: moves each free vertex a fraction `mu` towards its ring centroid,
-/// within its tangent plane (Jacobi update, deterministic).
-fn relax(p: &mut [DVec3], topo: &crate::mesh::Topology, fixed: &[bool], mu: f64) {
-    let faces_normals = {
-        let mut n = vec![DVec3::ZERO; p.len()];
-        for v in 0..p.len() {
-            let r = topo.ring(v);
-            let k = r.len();
-            if k < 3 || topo.kind[v] != VertexKind::Interior {
-                continue;
-            }
-            let mut acc = DVec3::ZERO;
-            for j in 0..k {
-                acc += (p[r[j] as usize] - p[v]).cross(p[r[(j + 1) % k] as usize] - p[v]);
-            }
-            n[v] = acc.normalize_or_zero();
-        }
-        n
-    };
-    let src = p.to_vec();
-    p.par_iter_mut().enumerate().for_each(|(v, pv)| {
-        if fixed[v] || topo.kind[v] != VertexKind::Interior {
-            return;
-        }
-        let r = topo.ring(v);
-        let c = r.iter().fold(DVec3::ZERO, |a, &u| a + src[u as usize]) / r.len() as f64;
-        let d = c - src[v];
-        let nrm = faces_normals[v];
-        *pv = src[v] + (d - nrm * d.dot(nrm)) * mu;
-    });
 }

@@ -11,12 +11,14 @@
 //! face, so their moves are independent and the energy change of moving a whole set is the sum of
 //! the local changes. Vertices are coloured greedily (in index order) so that vertices at distance
 //! 1 or 2 get different colours; for each colour in turn, every vertex of that colour tries its
-//! proposed displacement `d_v` scaled by its own trust factor `s_v ∈ (0, 1]`, and keeps it if it
-//! lowers its local energy `Σ_{s ∈ S_v} E_s + λ A_v |v − f_v|²` (by more than round-off) without
-//! flipping or collapsing one of its faces. The total energy therefore never increases, and
-//! vertices away from kinks keep moving. A success doubles `s_v` (up to 1), a failure quarters it;
-//! a vertex whose factor fell below 1e-4 rests until one of its neighbours moves, which wakes it
-//! with factor 1/16. Vertices stuck at a kink thus stop costing evaluations.
+//! proposed displacement `d_v` scaled by `f_v = min(s_v, m_v)`, `s_v ∈ (0, MAX_TRUST]` its own
+//! trust factor and `m_v ≥ 1` the caller's bound on the factor (the flow's: the step cap and the
+//! stopping time), and keeps it if it lowers its local energy
+//! `Σ_{s ∈ S_v} E_s + λ A_v |v − f_v|²` (by more than round-off) without flipping or collapsing
+//! one of its faces. The total energy therefore never increases, and vertices away from kinks
+//! keep moving. A success doubles `s_v` (up to [`MAX_TRUST`]), a failure quarters it; a vertex
+//! whose factor fell below 1e-4 rests until one of its neighbours moves, which wakes it with
+//! factor 1/16. Vertices stuck at a kink thus stop costing evaluations.
 //! Within a colour the vertices are processed in parallel, reading only positions that no vertex
 //! of the colour writes: the result does not depend on the thread count.
 
@@ -111,23 +113,36 @@ type Accepted = (DVec3, f64, Vec<f64>);
 /// Smallest trust factor before a vertex rests.
 const REST: f64 = 1e-4;
 
-/// Largest trust factor: a vertex that keeps succeeding may move this multiple of its proposal.
-const MAX_TRUST: f64 = 4.0;
+/// Largest trust factor: a vertex that keeps succeeding may move up to this multiple of its
+/// proposal, within the caller's bound on the factor.
+pub(crate) const MAX_TRUST: f64 = 4.0;
+
+/// What a sweep did.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SweepStats {
+    /// Vertices moved.
+    pub moved: usize,
+    /// Vertices that tried a move.
+    pub tried: usize,
+    /// Largest factor `f_v` of a moved vertex (0 if none moved).
+    pub largest_factor: f64,
+}
 
 /// One sweep over all colours. `disp[v]` is the proposed displacement of `v` (zero for fixed
-/// vertices); `trust[v]` its trust factor, updated in place. Returns the number of vertices moved
-/// and the number of vertices that tried a move.
+/// vertices); `max_factor[v] ≥ 1` bounds the factor of its move; `trust[v]` is its trust factor,
+/// updated in place.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn sweep(
     x: &mut [DVec3],
     disp: &[DVec3],
+    max_factor: &[f64],
     trust: &mut [f64],
     topo: &Topology,
     faces: &[[u32; 3]],
     energy: Energy,
     fidelity: &Fidelity<'_>,
     coloring: &Coloring,
-) -> (usize, usize) {
+) -> SweepStats {
     let n = topo.num_vertices;
     // energy of every star at the current positions, kept up to date as vertices move
     let mut star_e: Vec<f64> = {
@@ -142,10 +157,12 @@ pub(crate) fn sweep(
     let mut moved_flag = vec![false; n];
     let mut moved = 0usize;
     let mut tried = 0usize;
+    let mut largest_factor = 0.0f64;
     for class in &coloring.classes {
         let xs: &[DVec3] = x;
         let se: &[f64] = &star_e;
         let tr: &[f64] = trust;
+        let factor = |v: usize| tr[v].min(max_factor[v]);
         let results: Vec<(u32, Option<Accepted>)> = class
             .par_iter()
             .filter(|&&v| disp[v as usize] != DVec3::ZERO && tr[v as usize] >= REST)
@@ -155,7 +172,7 @@ pub(crate) fn sweep(
                 let e_old = se[vi]
                     + ring.iter().map(|&s| se[s as usize]).sum::<f64>()
                     + fidelity.at(vi, xs[vi]);
-                let to = xs[vi] + disp[vi] * tr[vi];
+                let to = xs[vi] + disp[vi] * factor(vi);
                 if !faces_ok_local(xs, topo, faces, vi, to) {
                     return (v, None);
                 }
@@ -183,6 +200,7 @@ pub(crate) fn sweep(
             let vi = v as usize;
             match result {
                 Some((to, _, es)) => {
+                    largest_factor = largest_factor.max(trust[vi].min(max_factor[vi]));
                     x[vi] = to;
                     star_e[vi] = es[0];
                     for (k, &s) in topo.ring(vi).iter().enumerate() {
@@ -202,7 +220,11 @@ pub(crate) fn sweep(
             *t = 1.0 / 16.0;
         }
     }
-    (moved, tried)
+    SweepStats {
+        moved,
+        tried,
+        largest_factor,
+    }
 }
 
 #[cfg(test)]

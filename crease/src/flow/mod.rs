@@ -9,6 +9,8 @@ pub mod laplacian;
 mod local_descent;
 pub mod mcf;
 pub mod noise_estimate;
+mod step;
+mod stop;
 
 pub use areas::AreaKind;
 pub use curvature_flow::{
