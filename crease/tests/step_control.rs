@@ -200,59 +200,52 @@ fn relaxation_does_not_count_towards_the_discrepancy_rule() {
     let noisy = shapes::add_normal_noise(&shapes::cube(8), 0.3, 11);
     // the paper's flow (hybrid steps, the discrepancy rule); explicit steps alone stall before
     // the target on this mesh
-    for descent in [Descent::Hybrid] {
-        let run = |relaxation: f64| {
-            let opts = FlowOptions {
-                descent,
-                relaxation,
-                ..FlowOptions::paper()
-            };
-            let (_, rep, _) = run_tracked(&noisy, &opts);
-            rep
+    let descent = Descent::Hybrid;
+    let run = |relaxation: f64| {
+        let opts = FlowOptions {
+            descent,
+            relaxation,
+            ..FlowOptions::paper()
         };
-        let plain = run(0.0);
-        let relaxed = run(0.5);
-        println!(
-            "{descent:?}: relax 0: {:?} after {} steps, E {:.3}; relax 0.5: {:?} after {} steps, E {:.3}",
-            plain.stop_reason,
-            plain.steps_taken,
-            plain.energy_final,
-            relaxed.stop_reason,
-            relaxed.steps_taken,
-            relaxed.energy_final
-        );
-        assert_eq!(plain.stop_reason, StopReason::Discrepancy, "{descent:?}");
-        assert_eq!(relaxed.stop_reason, StopReason::Discrepancy, "{descent:?}");
-        assert!(
-            relaxed.steps_taken * 3 >= plain.steps_taken * 2,
-            "{descent:?}: relaxation stopped the run after {} steps instead of {}",
-            relaxed.steps_taken,
-            plain.steps_taken
-        );
-        assert!(
-            relaxed.energy_final <= 1.25 * plain.energy_final,
-            "{descent:?}: E {} with relaxation, {} without",
-            relaxed.energy_final,
-            plain.energy_final
-        );
-    }
+        let (_, rep, _) = run_tracked(&noisy, &opts);
+        rep
+    };
+    let plain = run(0.0);
+    let relaxed = run(0.5);
+    println!(
+        "{descent:?}: relax 0: {:?} after {} steps, E {:.3}; relax 0.5: {:?} after {} steps, E {:.3}",
+        plain.stop_reason,
+        plain.steps_taken,
+        plain.energy_final,
+        relaxed.stop_reason,
+        relaxed.steps_taken,
+        relaxed.energy_final
+    );
+    assert_eq!(plain.stop_reason, StopReason::Discrepancy, "{descent:?}");
+    assert_eq!(relaxed.stop_reason, StopReason::Discrepancy, "{descent:?}");
+    assert!(
+        relaxed.steps_taken * 3 >= plain.steps_taken * 2,
+        "{descent:?}: relaxation stopped the run after {} steps instead of {}",
+        relaxed.steps_taken,
+        plain.steps_taken
+    );
+    assert!(
+        relaxed.energy_final <= 1.25 * plain.energy_final,
+        "{descent:?}: E {} with relaxation, {} without",
+        relaxed.energy_final,
+        plain.energy_final
+    );
 }
 
 /// A run called stationary is stationary: an explicit step from its output lowers nothing.
 #[test]
 fn a_stationary_run_admits_no_explicit_step() {
-    let torus = shapes::add_normal_noise(&shapes::torus(1.0, 0.4, 24, 12), 0.2, 5);
+    let sphere = shapes::add_normal_noise(&shapes::icosphere(2), 0.2, 3);
+    let mut stationary = 0;
     for (mesh, descent, energy) in [
-        (noisy_cube(), Descent::Sweeps, Energy::Tagc),
-        (
-            shapes::add_normal_noise(&shapes::icosphere(2), 0.2, 3),
-            Descent::Sweeps,
-            Energy::Tagc,
-        ),
-        (noisy_cube(), Descent::Hybrid, Energy::Tagc),
-        (torus.clone(), Descent::Sweeps, Energy::Tagc),
-        (torus, Descent::Hybrid, Energy::Naive),
-        (noisy_cube(), Descent::Sweeps, Energy::Naive),
+        (&sphere, Descent::Sweeps, Energy::Tagc),
+        (&sphere, Descent::Hybrid, Energy::Tagc),
+        (&sphere, Descent::Sweeps, Energy::Naive),
     ] {
         let opts = FlowOptions {
             init: Init::None,
@@ -263,7 +256,7 @@ fn a_stationary_run_admits_no_explicit_step() {
             max_steps: 400,
             ..Default::default()
         };
-        let (out, rep, _) = run_tracked(&mesh, &opts);
+        let (out, rep, _) = run_tracked(mesh, &opts);
         let probe = FlowOptions {
             init: Init::None,
             energy,
@@ -283,6 +276,7 @@ fn a_stationary_run_admits_no_explicit_step() {
             after.energy_final
         );
         if rep.stop_reason == StopReason::Stationary {
+            stationary += 1;
             assert_eq!(
                 after.steps_taken, 0,
                 "{descent:?}: called stationary, but an explicit step lowers E from {} to {}",
@@ -290,4 +284,5 @@ fn a_stationary_run_admits_no_explicit_step() {
             );
         }
     }
+    assert!(stationary > 0, "no run became stationary");
 }

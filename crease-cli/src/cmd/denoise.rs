@@ -34,8 +34,9 @@ pub struct Args {
     /// stationary state [default: none].
     #[arg(long, conflicts_with_all = ["time", "discrepancy"], value_parser = opts::positive)]
     pub lambda: Option<f64>,
-    /// Stopping time in the method's unit: t / h⁴ for tagc and naive (no fidelity), t / h² for
-    /// mcf [default: none for tagc and naive, 0.5 for mcf].
+    /// Stopping time in the method's unit: t / h⁴ for tagc and naive (no fidelity; the flow time,
+    /// the sum of the steps' times, under every --descent), t / h² for mcf [default: none for
+    /// tagc and naive, 0.5 for mcf].
     #[arg(long, conflicts_with = "discrepancy", value_parser = opts::non_negative)]
     pub time: Option<f64>,
     /// mcf: number of implicit steps the time is divided into [default: 4].
@@ -53,7 +54,7 @@ pub struct Args {
     #[arg(long, value_parser = opts::count)]
     pub max_steps: Option<usize>,
     /// tagc, naive: largest vertex displacement per step, as a fraction of the local edge
-    /// length [default: 0.02].
+    /// length, under every --descent [default: 0.02].
     #[arg(long, value_parser = opts::step_bound)]
     pub step: Option<f64>,
     /// tagc, naive: stop when the energy falls by less than this fraction over 50 steps
@@ -69,8 +70,8 @@ pub struct Args {
     /// tagc, naive: move vertices along the full gradient instead of its normal component.
     #[arg(long)]
     pub unprojected: bool,
-    /// tagc, naive: tangential relaxation per step (fraction of the way to the ring centroid)
-    /// [default: 0].
+    /// tagc, naive: tangential relaxation per explicit step (fraction of the way to the ring
+    /// centroid, shortened with the step; not counted by the discrepancy rule) [default: 0].
     #[arg(long, value_parser = opts::unit_interval)]
     pub relax: Option<f64>,
     /// tagc, naive: step scheme [default: explicit for tagc, hybrid with --init none and for

@@ -734,7 +734,7 @@ impl Method for CurvatureFlowMethod {
                 Number,
                 "t / h⁴",
                 "-",
-                "stop at this flow time (no fidelity)",
+                "stop at this flow time (no fidelity; the sum of the steps' times)",
             ),
             spec(
                 "lambda",
@@ -755,7 +755,7 @@ impl Method for CurvatureFlowMethod {
                 Number,
                 "× local edge length",
                 d.max_displacement,
-                "largest vertex displacement per step",
+                "largest vertex displacement per step, in every scheme",
             ),
             spec(
                 "tolerance",
@@ -784,7 +784,7 @@ impl Method for CurvatureFlowMethod {
                 Number,
                 "fraction of the way to the ring centroid",
                 d.relaxation,
-                "tangential relaxation per step",
+                "tangential relaxation per explicit step, shortened with it; not counted by the discrepancy rule",
             ),
             spec(
                 "descent",
