@@ -247,3 +247,64 @@ fn init_none_is_the_papers_flow() {
     assert_eq!(ra.energy_start, ra.energy_initial);
     assert_eq!(a.positions(), b.positions());
 }
+
+#[test]
+fn the_default_unfolds_what_random_direction_noise_turned_over() {
+    use crease::eval::noise::{add_noise, NoiseDirection, NoiseOptions};
+    use crease::flow::untangle::folded_faces;
+    let cube = shapes::cube(16);
+    let (noisy, _) = add_noise(
+        &cube,
+        &NoiseOptions {
+            sigma: 0.5,
+            seed: 7,
+            direction: NoiseDirection::Random,
+            ..NoiseOptions::default()
+        },
+    )
+    .unwrap();
+    let folded = |m: &Mesh| {
+        folded_faces(m.positions(), m.faces(), m.topology())
+            .iter()
+            .filter(|&&f| f)
+            .count()
+    };
+    // faces turned by more than 90° from the clean cube's
+    let turned = |m: &Mesh| {
+        m.face_normals()
+            .iter()
+            .zip(cube.face_normals())
+            .filter(|(a, b)| a.dot(*b) < 0.0)
+            .count()
+    };
+    assert!(folded(&noisy) > 20 && turned(&noisy) > 20);
+    let (out, report) = run(&noisy, &FlowOptions::default());
+    assert_eq!(report.init_used, Init::Bnf);
+    let u = report.init_untangle.expect("the initialisation unfolds");
+    assert!(u.folded_before > 0 && u.folded_after == 0, "{u:?}");
+    // a few corner faces may stay turned; the folds across the flat sides are gone
+    let (before, after) = (turned(&noisy), turned(&out));
+    assert!(after * 20 <= before, "{before} → {after} faces turned over");
+    let (input, result) = (mean_angle_deg(&noisy, &cube), mean_angle_deg(&out, &cube));
+    assert!(result < 0.25 * input, "{input}° → {result}°");
+    eprintln!("{before} → {after} turned faces, {input:.2}° → {result:.2}°");
+}
+
+#[test]
+fn the_filter_widens_its_range_for_strong_noise_only() {
+    use crease::flow::normal_spread::median_adjacent_normal_distance;
+    use crease::flow::{init_sigma_s, INIT_MIN_SIGMA_S};
+    let cube = shapes::cube(16);
+    for (sigma, wider) in [(0.1, false), (0.3, false), (0.7, true)] {
+        let noisy = shapes::add_normal_noise(&cube, sigma, 2);
+        let (_, report) = run(&noisy, &FlowOptions::default());
+        let s = report.init_report.expect("initialised").options.sigma_s;
+        let spread = median_adjacent_normal_distance(&noisy);
+        assert_eq!(s, init_sigma_s(spread));
+        assert_eq!(
+            s > INIT_MIN_SIGMA_S,
+            wider,
+            "σ {sigma}: spread {spread}, σ_s {s}"
+        );
+    }
+}

@@ -388,9 +388,10 @@ fn write_outputs(
 /// The one-line summary of a curvature flow run.
 fn summary(args: &Args, r: &crease::flow::FlowReport) -> String {
     format!(
-        "{} -> {}: {} steps ({}), E {:.4} -> {:.4}, noise estimate {:.3} h = {} mesh units, {:.2} s",
+        "{} -> {}: {}{} steps ({}), E {:.4} -> {:.4}, noise estimate {:.3} h = {} mesh units, {:.2} s",
         args.input.display(),
         args.output.display(),
+        start_summary(r),
         r.steps_taken,
         stop::flow_reason(r),
         r.energy_initial,
@@ -398,6 +399,25 @@ fn summary(args: &Args, r: &crease::flow::FlowReport) -> String {
         r.noise_estimate,
         crease::render::colormap::format_value(r.noise_estimate * r.mean_edge_length),
         r.seconds
+    )
+}
+
+/// How the descent started, when it started from the filtering initialisation: "bilateral
+/// start (σ_s 0.35, 12 normal iterations, 3 folded faces unfolded), then ".
+fn start_summary(r: &crease::flow::FlowReport) -> String {
+    let (crease::flow::Init::Bnf, Some(b)) = (r.init_used, &r.init_report) else {
+        return String::new();
+    };
+    let unfolded = match r.init_untangle {
+        Some(u) if u.folded_before > 0 => format!(
+            ", {} folded faces unfolded",
+            u.folded_before - u.folded_after
+        ),
+        _ => String::new(),
+    };
+    format!(
+        "bilateral start (σ_s {:.2}, {} normal iterations{unfolded}), then ",
+        b.options.sigma_s, b.normal_iterations
     )
 }
 

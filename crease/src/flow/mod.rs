@@ -9,13 +9,15 @@ pub mod laplacian;
 mod local_descent;
 pub mod mcf;
 pub mod noise_estimate;
+pub mod normal_spread;
 mod step;
 mod stop;
+pub mod untangle;
 
 pub use areas::AreaKind;
 pub use curvature_flow::{
-    curvature_flow, Descent, FlowError, FlowOptions, FlowReport, Init, Progress, Projection,
-    StepRecord, StopReason, Strength,
+    curvature_flow, init_sigma_s, Descent, FlowError, FlowOptions, FlowReport, Init, Progress,
+    Projection, StepRecord, StopReason, Strength, INIT_MIN_SIGMA_S,
 };
 pub use gradient::{mesh_energy, mesh_energy_gradient, Energy};
 pub use noise_estimate::estimate_noise;

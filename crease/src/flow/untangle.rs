@@ -1,0 +1,257 @@
+//! Unfolding triangles that point against their neighbourhood, by tangential smoothing of their
+//! vertices.
+//!
+//! Noise with a tangential component (offsets in random directions, or a scanner's
+//! registration jitter) slides vertices past their neighbours and folds triangles over. Filters
+//! that move vertices only along normals (the vertex update of bilateral normal filtering) and
+//! flows that refuse steps turning a triangle by more than 90° keep such folds for good, and
+//! each costs up to 180° in the mean normal angle.
+//!
+//! # Formula
+//! With area vectors `a_g` (`½ (x_b − x_a) × (x_c − x_a)`), a face `f` is *folded* when it
+//! points against more than two thirds of the faces that share a vertex with it:
+//!
+//! ```text
+//! |{g ∈ N(f) : a_f · a_g < 0}| > ⅔ |{g ∈ N(f) : a_f · a_g ≠ 0}|,   N(f) = {g ≠ f : g ∩ f ≠ ∅}
+//! ```
+//!
+//! A face on one side of a crease, even one sharper than 90°, has most of its neighbours on its
+//! own side and is not folded; a triangle turned over by a vertex that slid past its neighbour
+//! points against nearly all of them. (Comparing with the sum of the neighbours' area vectors
+//! instead flags faces at sharp creases: on the sharp-sphere benchmark at σ = 0.1 it marks 137
+//! faces and costs 0.8° of mean normal angle; this rule marks 18 and costs 0.03°.) What the rule
+//! cannot tell from a fold is a face that meets mostly faces pointing away from it on a clean
+//! surface: the four faces of a regular tetrahedron, the tip of a spike made of very few
+//! triangles. The flow uses the result only if it lowers E20, which a convex corner never allows.
+//!
+//! Each free vertex `v` of a folded face then moves to the centroid `c_v` of its one-ring within
+//! the tangent plane of its unfolded faces:
+//!
+//! ```text
+//! N_v = normalize( Σ_{g ∋ v, g not folded} a_g ),   x_v ← x_v + P_v (c_v − x_v),   P_v = I − N_v N_vᵀ
+//! ```
+//!
+//! (a vertex all of whose faces are folded moves to `c_v`). All moves of a pass are computed from
+//! the previous pass's positions (Jacobi), so the result does not depend on the order or the
+//! thread count; passes repeat until no face is folded or the pass limit is reached. Vertices
+//! that touch no folded face do not move, so a mesh without folds is returned unchanged.
+//!
+//! # Conventions
+//! Scale invariant (only directions and centroids enter). Fixed vertices (boundary, pins) never
+//! move. Zero-area faces are neither folded nor counted in `N_v`.
+
+use crate::mesh::Topology;
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// What [`untangle`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct UntangleReport {
+    /// Folded faces before the first pass.
+    pub folded_before: usize,
+    /// Folded faces after the last pass.
+    pub folded_after: usize,
+    /// Passes made.
+    pub passes: usize,
+}
+
+/// The folded faces of `positions` (see the module docs).
+pub fn folded_faces(positions: &[DVec3], faces: &[[u32; 3]], topo: &Topology) -> Vec<bool> {
+    let a: Vec<DVec3> = faces
+        .par_iter()
+        .map(|f| area_vector(positions, f))
+        .collect();
+    (0..faces.len())
+        .into_par_iter()
+        .map(|f| {
+            let mut against = 0usize;
+            let mut counted = 0usize;
+            for &v in &faces[f] {
+                for &g in topo.faces_of(v as usize) {
+                    if g as usize != f {
+                        let d = a[f].dot(a[g as usize]);
+                        if d != 0.0 {
+                            counted += 1;
+                            against += usize::from(d < 0.0);
+                        }
+                    }
+                }
+            }
+            3 * against > 2 * counted
+        })
+        .collect()
+}
+
+/// Unfolds the folded faces of `positions` in place (at most `max_passes` passes), holding the
+/// vertices with `fixed[v]`.
+pub fn untangle(
+    positions: &mut [DVec3],
+    faces: &[[u32; 3]],
+    topo: &Topology,
+    fixed: &[bool],
+    max_passes: usize,
+) -> UntangleReport {
+    let n = positions.len();
+    let mut folded = folded_faces(positions, faces, topo);
+    let folded_before = folded.iter().filter(|&&f| f).count();
+    let mut report = UntangleReport {
+        folded_before,
+        folded_after: folded_before,
+        passes: 0,
+    };
+    while report.folded_after > 0 && report.passes < max_passes {
+        let mut moving = vec![false; n];
+        for (f, face) in faces.iter().enumerate() {
+            if folded[f] {
+                for &v in face {
+                    moving[v as usize] = !fixed[v as usize];
+                }
+            }
+        }
+        let old = positions.to_vec();
+        let moves: Vec<(usize, DVec3)> = (0..n)
+            .into_par_iter()
+            .filter(|&v| moving[v])
+            .filter_map(|v| {
+                let ring = topo.ring(v);
+                if ring.is_empty() {
+                    return None;
+                }
+                let c =
+                    ring.iter().fold(DVec3::ZERO, |s, &u| s + old[u as usize]) / ring.len() as f64;
+                let normal = topo
+                    .faces_of(v)
+                    .iter()
+                    .filter(|&&g| !folded[g as usize])
+                    .fold(DVec3::ZERO, |s, &g| {
+                        s + area_vector(&old, &faces[g as usize])
+                    });
+                let d = c - old[v];
+                let l = normal.length();
+                let step = if l > 0.0 && l.is_finite() {
+                    let nv = normal / l;
+                    d - nv * d.dot(nv)
+                } else {
+                    d
+                };
+                Some((v, old[v] + step))
+            })
+            .collect();
+        for (v, x) in moves {
+            positions[v] = x;
+        }
+        report.passes += 1;
+        folded = folded_faces(positions, faces, topo);
+        report.folded_after = folded.iter().filter(|&&f| f).count();
+    }
+    report
+}
+
+fn area_vector(p: &[DVec3], f: &[u32; 3]) -> DVec3 {
+    let [a, b, c] = [p[f[0] as usize], p[f[1] as usize], p[f[2] as usize]];
+    0.5 * (b - a).cross(c - a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::noise::{add_noise, NoiseDirection, NoiseOptions};
+    use crate::shapes;
+
+    fn count(folded: &[bool]) -> usize {
+        folded.iter().filter(|&&f| f).count()
+    }
+
+    #[test]
+    fn clean_shapes_with_creases_have_no_folded_face_and_stay_put() {
+        for mesh in [
+            shapes::cube(10),
+            shapes::cad_part(0.1),
+            shapes::icosphere(3),
+            shapes::torus(1.0, 0.3, 40, 16),
+            shapes::octahedron(),
+        ] {
+            let p = mesh.positions().to_vec();
+            let mut q = p.clone();
+            let fixed = vec![false; p.len()];
+            let r = untangle(&mut q, mesh.faces(), mesh.topology(), &fixed, 10);
+            assert_eq!(r.folded_before, 0);
+            assert_eq!(r.passes, 0);
+            assert_eq!(p, q);
+        }
+    }
+
+    #[test]
+    fn a_vertex_slid_past_its_neighbour_is_unfolded_and_nothing_else_moves() {
+        let mesh = shapes::cube(10);
+        let topo = mesh.topology();
+        let mut p = mesh.positions().to_vec();
+        // slide one vertex of a flat face well past its ring (1.6 edge lengths) within the face
+        let h = mesh.mean_edge_length();
+        let v = (0..p.len())
+            .find(|&v| {
+                let q = p[v];
+                (q.z - 1.0).abs() < 1e-12 && q.x.abs() < 1e-9 && q.y.abs() < 1e-9
+            })
+            .unwrap();
+        p[v].x += 1.6 * h;
+        let before = count(&folded_faces(&p, mesh.faces(), topo));
+        assert!(before >= 2, "{before} folded");
+        let fixed = vec![false; p.len()];
+        let mut q = p.clone();
+        let r = untangle(&mut q, mesh.faces(), topo, &fixed, 10);
+        assert_eq!(r.folded_before, before);
+        assert_eq!(r.folded_after, 0, "{r:?}");
+        assert_eq!(count(&folded_faces(&q, mesh.faces(), topo)), 0);
+        // the vertex went back into its ring, in the plane of the face
+        assert!((q[v].z - 1.0).abs() < 1e-12);
+        assert!(q[v].x.abs() < 0.6 * h, "{:?}", q[v]);
+        // vertices away from the fold never moved
+        let near: Vec<usize> = std::iter::once(v)
+            .chain(topo.ring(v).iter().map(|&u| u as usize))
+            .collect();
+        for u in (0..p.len()).filter(|u| !near.contains(u)) {
+            assert_eq!(p[u], q[u], "vertex {u} moved");
+        }
+        // held vertices do not move
+        let mut held = vec![false; p.len()];
+        held[v] = true;
+        let mut q2 = p.clone();
+        untangle(&mut q2, mesh.faces(), topo, &held, 10);
+        assert_eq!(q2[v], p[v]);
+    }
+
+    #[test]
+    fn random_direction_noise_folds_are_undone_identically_for_any_scale_and_thread_count() {
+        let cube = shapes::cube(16);
+        let (noisy, _) = add_noise(
+            &cube,
+            &NoiseOptions {
+                sigma: 0.5,
+                seed: 5,
+                direction: NoiseDirection::Random,
+                ..NoiseOptions::default()
+            },
+        )
+        .unwrap();
+        let fixed = vec![false; noisy.num_vertices()];
+        let mut q = noisy.positions().to_vec();
+        let r = untangle(&mut q, noisy.faces(), noisy.topology(), &fixed, 10);
+        assert!(r.folded_before > 20, "{r:?}");
+        assert!(r.folded_after * 10 < r.folded_before, "{r:?}");
+        // ×2⁵: the same moves, scaled exactly
+        let big: Vec<DVec3> = noisy.positions().iter().map(|p| *p * 32.0).collect();
+        let mut qb = big.clone();
+        let rb = untangle(&mut qb, noisy.faces(), noisy.topology(), &fixed, 10);
+        assert_eq!(r, rb);
+        assert!(q.iter().zip(&qb).all(|(a, b)| *a * 32.0 == *b));
+        // one thread
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let mut q1 = noisy.positions().to_vec();
+        pool.install(|| untangle(&mut q1, noisy.faces(), noisy.topology(), &fixed, 10));
+        assert_eq!(q, q1);
+    }
+}
