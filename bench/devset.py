@@ -19,9 +19,10 @@ What it measures
       - tagc at its default (`crease bench --methods tagc`, i.e. `crease denoise` with no options),
       - bnf at its default and tuned per pair (best of `crease bench --methods bnf --sweep`),
       - mcf tuned per pair (best of its sweep),
-      - Taubin smoothing, best of a sweep per pair (the peer; trimesh's filter_taubin with
-        (lambda, nu) in {(0.5, 0.53), (0.33, 0.34)} x passes {5, 10, 20, 50, 100, 200, 500}),
-        each result scored with `crease compare RESULT CLEAN --json`.
+      - Taubin smoothing, best of a sweep per pair (the peer; trimesh's filter_taubin, umbrella
+        Laplacian, with (lambda, nu) in {(0.5, 0.53), (0.33, 0.34)} x passes
+        {2, 5, 10, 20, 50, 100, 200, 500, 1000}; a pass is one lambda or one nu step), each
+        result scored with `crease compare RESULT CLEAN --json`.
     and writes markdown tables per kind and level, per kind, per pair, with the issue's targets:
       every pair: tagc <= 0.75 x Taubin best;  per kind: mean tagc <= mean bnf tuned;
       correlated sigma 0.3, 2 rings: tagc <= 0.5 x the noisy input, on every mesh.
@@ -100,7 +101,7 @@ KIND_LABEL = {
 }
 
 TAUBIN_FILTERS = [(0.5, 0.53), (0.33, 0.34)]
-TAUBIN_PASSES = [5, 10, 20, 50, 100, 200, 500]
+TAUBIN_PASSES = [2, 5, 10, 20, 50, 100, 200, 500, 1000]
 
 
 def pair_name(mesh, case_tag):
@@ -190,7 +191,7 @@ def taubin_worker(pairs_csv, out_tsv, crease):
     """Runs in the peer's environment (numpy, trimesh)."""
     import numpy as np
     import trimesh
-    from trimesh.smoothing import filter_taubin, laplacian_calculation
+    from trimesh.smoothing import laplacian_calculation
 
     done = set()
     if os.path.exists(out_tsv):
@@ -213,11 +214,21 @@ def taubin_worker(pairs_csv, out_tsv, crease):
         lap = laplacian_calculation(base)
         lines = []
         for lamb, nu in TAUBIN_FILTERS:
-            for passes in TAUBIN_PASSES:
-                m = trimesh.Trimesh(base.vertices.copy(), base.faces, process=False)
-                filter_taubin(m, lamb=lamb, nu=nu, iterations=passes, laplacian_operator=lap)
+            # trimesh.smoothing.filter_taubin's loop (pass k: += lamb * L v if k is even, else
+            # -= nu * L v), run once to the largest count and scored at every count of the
+            # sweep on the way; the same arithmetic as one filter_taubin call per count.
+            vertices = np.array(base.vertices, dtype=np.float64)
+            for index in range(max(TAUBIN_PASSES)):
+                dot = lap.dot(vertices) - vertices
+                if index % 2 == 0:
+                    vertices += lamb * dot
+                else:
+                    vertices -= nu * dot
+                passes = index + 1
+                if passes not in TAUBIN_PASSES:
+                    continue
                 res = os.path.join(tmpdir, "r.obj")
-                write_obj(res, np.asarray(m.vertices), faces)
+                write_obj(res, vertices, faces)
                 cmp = subprocess.run([crease, "compare", res, p["clean"], "--json"],
                                      check=True, capture_output=True, text=True)
                 ang = json.loads(cmp.stdout)["mean_angle_deg"]
@@ -228,16 +239,32 @@ def taubin_worker(pairs_csv, out_tsv, crease):
     out.close()
 
 
-def step_taubin(args):
+def taubin_command(args):
     py = os.path.join(args.venv, "bin", "python")
     if not os.path.exists(py):
         sys.exit(f"no peer environment at {args.venv}: python3 -m venv {args.venv} && "
                  f"{args.venv}/bin/pip install trimesh numpy scipy")
-    cmd = nice_prefix(args) + [py, os.path.abspath(__file__), "_taubin",
-                               os.path.join(args.scratch, "pairs.csv"),
-                               os.path.join(args.scratch, "taubin.tsv"), args.crease]
+    return nice_prefix(args) + [py, os.path.abspath(__file__), "_taubin",
+                                os.path.join(args.scratch, "pairs.csv"),
+                                os.path.join(args.scratch, "taubin.tsv"), args.crease]
+
+
+def step_taubin(args):
+    cmd = taubin_command(args)
     log("taubin: " + " ".join(cmd))
     run(cmd)
+
+
+def step_bench_and_taubin(args):
+    """The two steps at once (two processes; the machine has two cores)."""
+    cmd = taubin_command(args)
+    log("taubin (alongside the bench): " + " ".join(cmd))
+    peer = subprocess.Popen(cmd)
+    try:
+        step_bench(args)
+    finally:
+        if peer.wait() != 0:
+            sys.exit("the taubin step failed")
 
 
 # ---------------------------------------------------------------- tables
@@ -272,7 +299,8 @@ def load_results(args):
             a = float(r["mean_angle_deg"])
             if "taubin" not in e or a < e["taubin"]:
                 e["taubin"] = a
-                e["taubin_at"] = f"λ {r['lambda']}, {r['passes']} passes"
+                end = ", the sweep's end" if int(r["passes"]) == max(TAUBIN_PASSES) else ""
+                e["taubin_at"] = f"λ {r['lambda']}, {r['passes']} passes{end}"
     return R
 
 
@@ -345,7 +373,7 @@ def step_table(args):
     # targets
     w("Targets:\n")
     w(f"- every pair at or below 0.75× the best-of-sweep Taubin result: "
-      f"{'met' if all_met == all_pairs else 'missed'} on {all_met} of {all_pairs} pairs.")
+      f"{'met' if all_met == all_pairs else 'missed'} ({all_met} of {all_pairs} pairs are).")
     okk = [k for k in KINDS if kind_ok.get(k)]
     nok = [k for k in KINDS if k in kind_ok and not kind_ok[k]]
     w(f"- per-kind average at or below tuned bnf's: met for {', '.join(okk) or 'none'}"
@@ -355,8 +383,8 @@ def step_table(args):
     half = [(m, e) for m, e in cr if e["tagc"] <= 0.5 * e["noisy"]]
     detail = ", ".join(f"{m} {e['tagc']:.2f}/{e['noisy']:.2f}" for m, e in cr)
     w(f"- correlated σ = 0.3, 2 rings, result at most half the input's angle: "
-      f"{'met' if len(half) == len(cr) else 'missed'} on {len(half)} of {len(cr)} meshes "
-      f"(tagc/noisy: {detail}).")
+      f"{'met' if len(half) == len(cr) else 'missed'} ({len(half)} of {len(cr)} meshes are; "
+      f"tagc/noisy: {detail}).")
     w("")
     # per pair
     w("Per pair (angle, degrees; tagc's noise estimate in mean edge lengths; where the sweeps' "
@@ -457,6 +485,8 @@ def main():
     ap.add_argument("--nice", type=int, default=5)
     ap.add_argument("--pictures", default="",
                     help="folder of the pictures step [SCRATCH/pictures]")
+    ap.add_argument("--sequential", action="store_true",
+                    help="run the taubin step after the bench, not alongside it")
     ap.add_argument("--print", action="store_true", help="print the tables to stdout")
     args = ap.parse_args()
     args.scratch = os.path.abspath(args.scratch)
@@ -471,8 +501,12 @@ def main():
     os.makedirs(args.scratch, exist_ok=True)
     steps = args.steps.split(",")
     timing = []
+    if "bench" in steps and "taubin" in steps and not args.sequential:
+        steps = [s for s in steps if s != "taubin"]
+        steps[steps.index("bench")] = "bench+taubin"
     for name, fn in (("build", step_build), ("bench", step_bench), ("taubin", step_taubin),
-                     ("table", step_table), ("pictures", step_pictures)):
+                     ("bench+taubin", step_bench_and_taubin), ("table", step_table),
+                     ("pictures", step_pictures)):
         if name in steps:
             t = time.time()
             fn(args)
