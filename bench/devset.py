@@ -52,7 +52,7 @@ How to run (from the repository root; the data folder defaults to ../shared/data
 
 How long it takes
     72 pairs (6 meshes of 4k-14k vertices x 12 noise cases). Measured on a 2-core machine shared
-    with other jobs: 26 min at load 10-11 (bench 1.5 min tagc + 20 min bnf/mcf sweeps, the
+    with other jobs: 26 min at load 10-11 (bench: tagc 3 min, bnf/mcf sweeps 23 min, the
     Taubin sweep alongside; 14 min of CPU); 24 min at load 7-10 with the steps one after the
     other (--sequential) and a shorter Taubin sweep. Everything runs under `nice -n 5` by
     default (--nice 0 to change). The bench step is not resumable; the taubin step skips pairs
