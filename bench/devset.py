@@ -448,16 +448,10 @@ def step_pictures(args):
             panels.append((f"{label}: {angle(out):.2f}°", out))
         panels.insert(0, (f"{noisy_caption}: {angle(p['noisy']):.2f}°", p["noisy"]))
         panels.append(("clean", p["clean"]))
-        files = []
-        for i, (cap, src) in enumerate(panels):
-            # crease render captions each panel with its file name
-            dst = os.path.join(work, str(i), cap + ".obj")
-            os.makedirs(os.path.dirname(dst))
-            os.symlink(src, dst)
-            files.append(dst)
         target = os.path.join(outdir, png)
-        run([args.crease, "render", *files, "-o", target, "--view", "150,25",
-             "--size", "1600x450", "--overwrite", "-q"])
+        labels = [a for cap, _ in panels for a in ("--label", cap)]
+        run([args.crease, "render", *[src for _, src in panels], *labels, "-o", target,
+             "--view", "150,25", "--size", "1600x450", "--overwrite", "-q"])
         log(f"pictures: {target}")
 
 

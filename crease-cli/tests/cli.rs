@@ -373,6 +373,24 @@ fn outputs_are_checked_before_any_work() {
         1,
         &format!("{}: has the extension .jpg; -o writes .png", s(&jpg)),
     );
+    let png = d.join("p.png");
+    fails_with(
+        &crease(
+            &[
+                "render",
+                s(&bad),
+                "-o",
+                s(&png),
+                "--label",
+                "a",
+                "--label",
+                "b",
+            ],
+            None,
+        ),
+        1,
+        "2 --label values for 1 mesh file(s): give one per mesh, or none",
+    );
     // bench checks its --json before reading the pairs file (missing here).
     let json = d.join("nodir/b.json");
     fails_with(

@@ -158,6 +158,9 @@ pub struct Args {
     /// The PNG file to write.
     #[arg(short, long, value_name = "OUT.png")]
     pub output: PathBuf,
+    /// Caption of a panel instead of its file name; give it once per mesh, in order.
+    #[arg(long = "label", value_name = "TEXT")]
+    pub labels: Vec<String>,
     /// Colour by k_abs, k_plus, k_gauss, error:REFERENCE (distance to the same-index vertex) or
     /// angle:REFERENCE (vertex-normal angle, degrees) [default: none, uniform grey].
     #[arg(long, value_name = "WHAT")]
@@ -364,6 +367,13 @@ fn check_outputs(args: &Args) -> anyhow::Result<()> {
 /// Runs `crease render`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     check_outputs(&args)?;
+    if !args.labels.is_empty() && args.labels.len() != args.meshes.len() {
+        anyhow::bail!(
+            "{} --label values for {} mesh file(s): give one per mesh, or none",
+            args.labels.len(),
+            args.meshes.len()
+        );
+    }
     crate::load::set_wording(if args.quiet {
         crate::load::Boundary::Quiet
     } else {
@@ -374,7 +384,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .iter()
         .map(|p| crate::load::load_mesh(p))
         .collect::<anyhow::Result<_>>()?;
-    let captions: Vec<String> = args.meshes.iter().map(|p| caption(p)).collect();
+    let captions: Vec<String> = if args.labels.is_empty() {
+        args.meshes.iter().map(|p| caption(p)).collect()
+    } else {
+        args.labels.clone()
+    };
     let (values, title) = match &args.color {
         Some(c) => {
             let (v, t) = colour_values(c, &meshes, &args.meshes)?;
