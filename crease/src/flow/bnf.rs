@@ -143,32 +143,82 @@ pub enum BnfError {
     PinOutOfRange(u32, usize),
 }
 
-/// Faces sharing a vertex with each face (itself excluded), as CSR (sorted, distinct).
-fn vertex_neighbourhoods(mesh: &Mesh) -> (Vec<usize>, Vec<u32>) {
+/// The faces sharing a vertex with face `fi` (itself excluded), sorted and distinct, into `l`.
+fn neighbours_of(mesh: &Mesh, fi: usize, l: &mut Vec<u32>) {
     let topo = mesh.topology();
-    let lists: Vec<Vec<u32>> = mesh
-        .faces()
+    l.clear();
+    for &v in &mesh.faces()[fi] {
+        l.extend_from_slice(topo.faces_of(v as usize));
+    }
+    l.sort_unstable();
+    l.dedup();
+    l.retain(|&x| x as usize != fi);
+}
+
+/// Faces per block when the kernel is filled in parallel.
+const KERNEL_BLOCK: usize = 1024;
+
+/// The bilateral kernel's neighbourhoods in Morton order (`order[new] = old`, `inv` its
+/// inverse), as CSR built in place: face `i` (new index) lists the faces sharing a vertex with
+/// face `order[i]` in increasing *original* index (so every sum runs in the original order),
+/// renumbered by `inv`, with their fixed weights `A_j W_c(‖c_i − c_j‖)`. Built in two parallel
+/// passes (sizes, then fill) straight into the final arrays: no per-face lists and no second copy.
+fn morton_kernel(
+    mesh: &Mesh,
+    order: &[u32],
+    inv: &[u32],
+    areas: &[f64],
+    centroids: &[DVec3],
+    inv_2c2: f64,
+) -> (Vec<usize>, Vec<u32>, Vec<f64>) {
+    let counts: Vec<u32> = order
         .par_iter()
-        .enumerate()
-        .map(|(fi, f)| {
-            let mut l: Vec<u32> = f
-                .iter()
-                .flat_map(|&v| topo.faces_of(v as usize).iter().copied())
-                .collect();
-            l.sort_unstable();
-            l.dedup();
-            l.retain(|&x| x as usize != fi);
-            l
+        .map_init(Vec::new, |l, &old| {
+            neighbours_of(mesh, old as usize, l);
+            l.len() as u32
         })
         .collect();
-    let mut offsets = Vec::with_capacity(lists.len() + 1);
-    offsets.push(0);
-    let mut flat = Vec::new();
-    for l in lists {
-        flat.extend_from_slice(&l);
-        offsets.push(flat.len());
+    let mut offsets = Vec::with_capacity(order.len() + 1);
+    offsets.push(0usize);
+    let mut total = 0usize;
+    for &c in &counts {
+        total += c as usize;
+        offsets.push(total);
     }
-    (offsets, flat)
+    drop(counts);
+    let mut neigh = vec![0u32; total];
+    let mut spatial = vec![0.0f64; total];
+    let nf = order.len();
+    let mut blocks: Vec<(usize, &mut [u32], &mut [f64])> = Vec::new();
+    let (mut rn, mut rs): (&mut [u32], &mut [f64]) = (&mut neigh, &mut spatial);
+    for b in 0..nf.div_ceil(KERNEL_BLOCK) {
+        let (f0, f1) = (b * KERNEL_BLOCK, ((b + 1) * KERNEL_BLOCK).min(nf));
+        let len = offsets[f1] - offsets[f0];
+        let (hn, tn) = rn.split_at_mut(len);
+        let (hs, ts) = rs.split_at_mut(len);
+        blocks.push((f0, hn, hs));
+        rn = tn;
+        rs = ts;
+    }
+    let offsets_r = &offsets;
+    blocks
+        .into_par_iter()
+        .for_each_init(Vec::new, |l, (f0, bn, bs)| {
+            let base = offsets_r[f0];
+            let f1 = (f0 + KERNEL_BLOCK).min(nf);
+            for i in f0..f1 {
+                let old = order[i] as usize;
+                neighbours_of(mesh, old, l);
+                let ci = centroids[old];
+                let lo = offsets_r[i] - base;
+                for (k, &j) in l.iter().enumerate() {
+                    let j = j as usize;
+                    bn[lo + k] = inv[j];
+                    bs[lo + k] = areas[j] * (-(ci - centroids[j]).length_squared() * inv_2c2).exp();
+                }
+            }
+        });
+    (offsets, neigh, spatial)
 }
 
 fn centroid(p: &[DVec3], f: &[u32; 3]) -> DVec3 {
@@ -468,25 +518,22 @@ fn filter(
     } else {
         h
     };
-    let (offsets, neigh) = vertex_neighbourhoods(mesh);
-    // the fixed part of the weights: A_j W_c(‖c_i − c_j‖)
+    // The normal iterations run on the faces in Morton order of their centroids, so that the
+    // neighbours a face reads are near it in memory (on a large scan in file order they are
+    // not, and the iterations wait on memory). Each face still sums its neighbours in the
+    // original order: the normals are the same bits as without the reordering.
+    let (order, inv) = morton_order(&centroids);
     let inv_2c2 = 1.0 / (2.0 * sigma_c * sigma_c);
-    let (areas_r, centroids_r) = (&areas, &centroids);
-    let spatial: Vec<f64> = (0..faces.len())
-        .into_par_iter()
-        .flat_map_iter(|i| {
-            let ci = centroids_r[i];
-            neigh[offsets[i]..offsets[i + 1]].iter().map(move |&j| {
-                let j = j as usize;
-                areas_r[j] * (-(ci - centroids_r[j]).length_squared() * inv_2c2).exp()
-            })
-        })
-        .collect();
+    let (p_offsets, p_neigh, p_spatial) =
+        morton_kernel(mesh, &order, &inv, &areas, &centroids, inv_2c2);
+    drop((areas, centroids));
+    let normals0: Vec<DVec3> = area_vectors.iter().map(|a| a.normalize_or_zero()).collect();
+    drop(area_vectors);
     let mut report = BnfReport {
         options: opts.clone(),
         mean_edge_length: h,
         sigma_c,
-        mean_neighbourhood: neigh.len() as f64 / faces.len().max(1) as f64,
+        mean_neighbourhood: p_neigh.len() as f64 / faces.len().max(1) as f64,
         normal_iterations: 0,
         vertex_iterations: 0,
         normal_change_deg: Vec::new(),
@@ -504,30 +551,9 @@ fn filter(
         return Ok((mesh.clone(), report));
     }
     let total = opts.normal_iterations + opts.vertex_iterations;
-    let mut normals: Vec<DVec3> = area_vectors.iter().map(|a| a.normalize_or_zero()).collect();
     let inv_2s2 = 1.0 / (2.0 * opts.sigma_s * opts.sigma_s);
     let mut x = p0.to_vec();
     let mut cancelled = false;
-    // The normal iterations run on the faces in Morton order of their centroids, so that the
-    // neighbours a face reads are near it in memory (on a large scan in file order they are
-    // not, and the iterations wait on memory). Each face still sums its neighbours in the
-    // original order: the normals are the same bits as without the reordering.
-    let (order, inv) = morton_order(&centroids);
-    let (p_offsets, p_neigh, p_spatial) = {
-        let mut off = Vec::with_capacity(offsets.len());
-        off.push(0);
-        let mut ng = Vec::with_capacity(neigh.len());
-        let mut sp = Vec::with_capacity(spatial.len());
-        for &old in &order {
-            for k in offsets[old as usize]..offsets[old as usize + 1] {
-                ng.push(inv[neigh[k] as usize]);
-                sp.push(spatial[k]);
-            }
-            off.push(ng.len());
-        }
-        (off, ng, sp)
-    };
-    drop((offsets, neigh, spatial));
     let kernel = Kernel {
         offsets: &p_offsets,
         neigh: &p_neigh,
@@ -538,7 +564,8 @@ fn filter(
         |n: &[DVec3]| -> Vec<DVec3> { order.par_iter().map(|&o| n[o as usize]).collect() };
     let unpermute =
         |n: &[DVec3]| -> Vec<DVec3> { inv.par_iter().map(|&q| n[q as usize]).collect() };
-    let mut normals_p = permute(&normals);
+    let mut normals_p = permute(&normals0);
+    drop(normals0);
     let schedule = match target {
         Some(_) if opts.normal_iterations > 0 => check_schedule(opts.normal_iterations),
         _ => Vec::new(),
@@ -562,7 +589,7 @@ fn filter(
         normals_p = next;
         report.normal_iterations = it + 1;
         if let (Some(t), true) = (target, schedule.contains(&(it + 1))) {
-            normals = unpermute(&normals_p);
+            let normals = unpermute(&normals_p);
             let mut xk = p0.to_vec();
             for _ in 0..opts.vertex_iterations {
                 xk = vertex_update(mesh, &fixed, &normals, &xk);
@@ -601,7 +628,7 @@ fn filter(
     if let Some(xf) = fitted {
         x = xf;
     } else if !cancelled {
-        normals = unpermute(&normals_p);
+        let normals = unpermute(&normals_p);
         for it in 0..opts.vertex_iterations {
             x = vertex_update(mesh, &fixed, &normals, &x);
             report.vertex_iterations = it + 1;

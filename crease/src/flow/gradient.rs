@@ -79,8 +79,10 @@ pub fn angle_gradient(v: DVec3, a: DVec3, b: DVec3) -> (f64, DVec3, DVec3, DVec3
     (theta, -(ga + gb), ga, gb)
 }
 
-/// Precomputed connectivity and buffers for repeated energy/gradient evaluations.
-#[derive(Debug, Clone)]
+/// Precomputed connectivity and buffers for repeated energy/gradient evaluations. Built on the
+/// first evaluation, not by [`GradientWorkspace::new`], so that a workspace made before other
+/// work (the flow's initialisation) holds no memory in the meantime.
+#[derive(Debug, Clone, Default)]
 pub struct GradientWorkspace {
     /// First slot of vertex v's star: `ring_offsets[v] + v`.
     base: Vec<usize>,
@@ -93,31 +95,35 @@ pub struct GradientWorkspace {
 const BLOCK: usize = 256;
 
 impl GradientWorkspace {
-    /// Prepares the workspace for a topology.
-    pub fn new(topo: &Topology) -> Self {
+    /// A workspace for a topology (its buffers are built on first use).
+    pub fn new(_topo: &Topology) -> Self {
+        GradientWorkspace::default()
+    }
+
+    /// Builds the buffers for `topo` unless they are built.
+    fn prepare(&mut self, topo: &Topology) {
         let n = topo.num_vertices;
-        let base: Vec<usize> = (0..=n).map(|v| topo.ring_offsets[v] as usize + v).collect();
-        let mut twin = vec![0u32; topo.ring.len()];
-        for j in 0..n {
-            let off = topo.ring_offsets[j] as usize;
-            for (p, &s) in topo.ring(j).iter().enumerate() {
-                let q = topo
-                    .ring(s as usize)
-                    .iter()
-                    .position(|&x| x as usize == j)
-                    .unwrap_or(u32::MAX as usize);
-                twin[off + p] = q as u32;
-            }
+        if self.base.len() == n + 1 && self.twin.len() == topo.ring.len() {
+            return;
         }
-        let blocks = (0..n.div_ceil(BLOCK))
+        let base: Vec<usize> = (0..=n).map(|v| topo.ring_offsets[v] as usize + v).collect();
+        let twin: Vec<u32> = (0..n)
+            .into_par_iter()
+            .flat_map_iter(|j| {
+                topo.ring(j).iter().map(move |&s| {
+                    topo.ring(s as usize)
+                        .iter()
+                        .position(|&x| x as usize == j)
+                        .map_or(u32::MAX, |q| q as u32)
+                })
+            })
+            .collect();
+        self.blocks = (0..n.div_ceil(BLOCK))
             .map(|b| (b * BLOCK, ((b + 1) * BLOCK).min(n)))
             .collect();
-        GradientWorkspace {
-            contrib: vec![DVec3::ZERO; base[n]],
-            base,
-            twin,
-            blocks,
-        }
+        self.contrib = vec![DVec3::ZERO; base[n]];
+        self.base = base;
+        self.twin = twin;
     }
 }
 
@@ -188,20 +194,26 @@ pub(crate) fn star_term<P: Positions + ?Sized>(
                 // saddle or flat star: Φ = 2π, no term and no gradient
                 return 0.0;
             }
-            let phi = hull_angle(c, &buf.ring, &buf.hull, pointed);
-            if let (Some(s), true) = (slots, pointed) {
-                let h = buf.hull.len();
-                let arcs = if h == 2 { 1 } else { h };
-                let w = if h == 2 { -4.0 } else { -2.0 };
-                for j in 0..arcs {
-                    let a = buf.hull[j] as usize;
-                    let b = buf.hull[(j + 1) % h] as usize;
-                    let (_, gv, ga, gb) = angle_gradient(c, buf.ring[a], buf.ring[b]);
-                    s[0] += gv * w;
-                    s[1 + a] += ga * w;
-                    s[1 + b] += gb * w;
-                }
+            let Some(s) = slots else {
+                return 2.0 * (TAU - hull_angle(c, &buf.ring, &buf.hull, pointed));
+            };
+            // The arcs' angles are those [`hull_angle`] sums, in its order (`angle_gradient`
+            // returns `angle_between(a − c, b − c)`, the same call): Φ is the same bits without
+            // a second `atan2` per arc.
+            let h = buf.hull.len();
+            let arcs = if h == 2 { 1 } else { h };
+            let w = if h == 2 { -4.0 } else { -2.0 };
+            let mut sum = 0.0f64;
+            for j in 0..arcs {
+                let a = buf.hull[j] as usize;
+                let b = buf.hull[(j + 1) % h] as usize;
+                let (theta, gv, ga, gb) = angle_gradient(c, buf.ring[a], buf.ring[b]);
+                sum += theta;
+                s[0] += gv * w;
+                s[1 + a] += ga * w;
+                s[1 + b] += gb * w;
             }
+            let phi = if h == 2 { 2.0 * sum } else { sum.min(TAU) };
             2.0 * (TAU - phi)
         }
         (Energy::Tagc, _) => {
@@ -317,6 +329,7 @@ pub fn energy_and_gradient(
     grad: &mut Vec<DVec3>,
 ) -> f64 {
     let n = topo.num_vertices;
+    ws.prepare(topo);
     let base = &ws.base;
     // Split the slot buffer into per-block slices.
     let mut slices: Vec<(usize, usize, &mut [DVec3])> = Vec::with_capacity(ws.blocks.len());

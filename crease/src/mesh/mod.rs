@@ -75,9 +75,12 @@ pub enum MeshError {
 #[derive(Debug, Default)]
 pub struct Mesh {
     positions: Vec<DVec3>,
-    /// Coherently oriented faces (what computations see).
-    faces: Vec<[u32; 3]>,
-    topology: OnceLock<Topology>,
+    /// Coherently oriented faces (what computations see); shared between clones, which only
+    /// move vertices.
+    faces: Arc<Vec<[u32; 3]>>,
+    /// Shared between clones too: a clone of a large mesh (a scaled copy, a result) costs its
+    /// positions only.
+    topology: OnceLock<Arc<Topology>>,
     /// `flipped[f]`: face `f` is stored reversed relative to the file; `None` when none is.
     flipped: Option<Arc<Vec<bool>>>,
     /// What the file carried beside positions and faces.
@@ -130,7 +133,7 @@ impl Mesh {
         }
         Ok(Mesh {
             positions,
-            faces,
+            faces: Arc::new(faces),
             topology: OnceLock::new(),
             flipped: None,
             attributes: None,
@@ -225,7 +228,8 @@ impl Mesh {
         let mut n = 0;
         for (f, flip) in flips.iter().enumerate() {
             if *flip {
-                self.faces[f] = reversed(self.faces[f]);
+                let faces = Arc::make_mut(&mut self.faces);
+                faces[f] = reversed(faces[f]);
                 mask[f] = !mask[f];
                 n += 1;
             }
@@ -312,7 +316,7 @@ impl Mesh {
     /// The topology, derived on first call and cached.
     pub fn topology(&self) -> &Topology {
         self.topology
-            .get_or_init(|| Topology::build(self.positions.len(), &self.faces))
+            .get_or_init(|| Arc::new(Topology::build(self.positions.len(), &self.faces)))
     }
 
     /// The three corner positions of face `f`.
