@@ -158,7 +158,8 @@ pub struct Args {
     /// The PNG file to write.
     #[arg(short, long, value_name = "OUT.png")]
     pub output: PathBuf,
-    /// Caption of a panel instead of its file name; give it once per mesh, in order.
+    /// Caption of a panel instead of its file name; give it once per mesh, in order [default:
+    /// the file names].
     #[arg(long = "label", value_name = "TEXT")]
     pub labels: Vec<String>,
     /// Colour by k_abs, k_plus, k_gauss, error:REFERENCE (distance to the same-index vertex) or
