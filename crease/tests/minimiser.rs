@@ -308,3 +308,78 @@ fn the_filter_widens_its_range_for_strong_noise_only() {
         );
     }
 }
+
+#[test]
+fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
+    use crease::eval::{add_noise, NoiseOptions};
+    use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
+    use crease::flow::init_sigma_s;
+    use crease::flow::noise_kind::NoiseKind;
+    use crease::flow::normal_spread::median_adjacent_normal_distance;
+    let clean = shapes::cube(16);
+    let noisy = |o: NoiseOptions| add_noise(&clean, &o).expect("noise").0;
+    let cases = [
+        (
+            noisy(NoiseOptions {
+                sigma: 0.2,
+                seed: 3,
+                ..Default::default()
+            }),
+            NoiseKind::White,
+        ),
+        (
+            noisy(NoiseOptions {
+                sigma: 0.3,
+                seed: 3,
+                correlation: 2,
+                ..Default::default()
+            }),
+            NoiseKind::Correlated,
+        ),
+        (
+            noisy(NoiseOptions {
+                sigma: 0.6,
+                seed: 3,
+                impulsive: Some(0.2),
+                ..Default::default()
+            }),
+            NoiseKind::Sparse,
+        ),
+    ];
+    for (mesh, kind) in cases {
+        let opts = BnfOptions {
+            normal_iterations: 40,
+            sigma_s: init_sigma_s(median_adjacent_normal_distance(&mesh)),
+            ..Default::default()
+        };
+        let sigma_hat = estimate_noise(&mesh);
+        let (read, r) =
+            bilateral_normal_filter_to_estimated_noise(&mesh, &opts, sigma_hat, &mut |_| true)
+                .unwrap();
+        let (at_sigma, rs) =
+            bilateral_normal_filter_to_noise_level(&mesh, &opts, sigma_hat, &mut |_| true).unwrap();
+        let reading = r.noise.expect("read at the first check");
+        assert_eq!(reading.kind, kind, "{reading:?}");
+        let (a_read, a_sigma) = (
+            mean_angle_deg(&read, &clean),
+            mean_angle_deg(&at_sigma, &clean),
+        );
+        eprintln!(
+            "{kind:?}: {reading:?}; k {} vs {} at σ̂, {a_read:.2}° vs {a_sigma:.2}°",
+            r.normal_iterations, rs.normal_iterations
+        );
+        if kind == NoiseKind::White {
+            // white noise: exactly the filter stopped at σ̂
+            assert_eq!(read.positions(), at_sigma.positions());
+        } else {
+            // σ̂ stops the filter too early on these: more iterations, closer normals
+            assert!(r.normal_iterations > rs.normal_iterations);
+            assert!(a_read < 0.9 * a_sigma, "{a_read} vs {a_sigma}");
+        }
+        // the default flow starts from that filtering
+        let (_, fr) = run(&mesh, &FlowOptions::default());
+        let b = fr.init_report.expect("initialised");
+        assert_eq!(b.noise.map(|n| n.kind), Some(kind));
+        assert_eq!(b.normal_iterations, r.normal_iterations);
+    }
+}

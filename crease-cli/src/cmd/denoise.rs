@@ -403,7 +403,8 @@ fn summary(args: &Args, r: &crease::flow::FlowReport) -> String {
 }
 
 /// How the descent started, when it started from the filtering initialisation: "bilateral
-/// start (σ_s 0.35, 12 normal iterations, 3 folded faces unfolded), then ".
+/// start (σ_s 0.35, 12 normal iterations, noise read as correlated, 3 folded faces unfolded),
+/// then " (the noise kind only when it is not white).
 fn start_summary(r: &crease::flow::FlowReport) -> String {
     let (crease::flow::Init::Bnf, Some(b)) = (r.init_used, &r.init_report) else {
         return String::new();
@@ -415,8 +416,13 @@ fn start_summary(r: &crease::flow::FlowReport) -> String {
         ),
         _ => String::new(),
     };
+    let noise = match b.noise.map(|n| n.kind) {
+        Some(crease::flow::noise_kind::NoiseKind::Correlated) => ", noise read as correlated",
+        Some(crease::flow::noise_kind::NoiseKind::Sparse) => ", noise read as sparse",
+        _ => "",
+    };
     format!(
-        "bilateral start (σ_s {:.2}, {} normal iterations{unfolded}), then ",
+        "bilateral start (σ_s {:.2}, {} normal iterations{noise}{unfolded}), then ",
         b.options.sigma_s, b.normal_iterations
     )
 }

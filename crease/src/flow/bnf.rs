@@ -35,7 +35,8 @@
 //! - Deterministic: every iteration is a parallel map over faces or vertices with per-element
 //!   sums in a fixed order, so results are bit-identical for any thread count.
 
-use crate::mesh::{Mesh, VertexKind};
+use super::noise_kind::{read_noise, NoiseKind, NoiseReading};
+use crate::mesh::Mesh;
 use glam::DVec3;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -113,6 +114,10 @@ pub struct BnfReport {
     pub checks: Vec<(usize, f64)>,
     /// Whether a check reached the target.
     pub reached_target: bool,
+    /// What [`bilateral_normal_filter_to_estimated_noise`] read at its first check (`None`
+    /// otherwise); `target` is then the target that followed from it.
+    #[serde(default)]
+    pub noise: Option<NoiseReading>,
     /// Wall time, seconds.
     pub seconds: f64,
 }
@@ -436,7 +441,39 @@ pub fn bilateral_normal_filter_to_noise_level(
             "the target displacement must be finite and > 0, got {target}"
         )));
     }
-    filter(mesh, opts, Some(target), progress)
+    filter(mesh, opts, Some(Target::Fixed(target)), progress)
+}
+
+/// [`bilateral_normal_filter_to_noise_level`] for a target estimated from the mesh: `sigma_hat`
+/// (absolute length, from [`crate::flow::estimate_noise`]) is the target when the noise is
+/// dense and white; at the first check the filter reads whether it is
+/// ([`super::noise_kind`]), and on correlated or sparse noise, which `σ̂` underestimates, the
+/// target becomes a multiple of the displacement found at that check. The reading is in
+/// [`BnfReport::noise`].
+///
+/// # Errors
+/// As [`bilateral_normal_filter_to_noise_level`].
+pub fn bilateral_normal_filter_to_estimated_noise(
+    mesh: &Mesh,
+    opts: &BnfOptions,
+    sigma_hat: f64,
+    progress: &mut dyn FnMut(&BnfProgress) -> bool,
+) -> Result<(Mesh, BnfReport), BnfError> {
+    if !(sigma_hat.is_finite() && sigma_hat > 0.0) {
+        return Err(BnfError::InvalidOption(format!(
+            "the noise estimate must be finite and > 0, got {sigma_hat}"
+        )));
+    }
+    filter(mesh, opts, Some(Target::Estimated(sigma_hat)), progress)
+}
+
+/// The displacement target of [`filter`] (absolute).
+#[derive(Debug, Clone, Copy)]
+enum Target {
+    /// Stop at this displacement.
+    Fixed(f64),
+    /// Start from this noise estimate, adapted at the first check ([`read_noise`]).
+    Estimated(f64),
 }
 
 /// The first check of [`bilateral_normal_filter_to_noise_level`]: at least this many normal
@@ -465,7 +502,7 @@ fn check_schedule(max: usize) -> Vec<usize> {
 fn filter(
     mesh: &Mesh,
     opts: &BnfOptions,
-    target: Option<f64>,
+    target: Option<Target>,
     progress: &mut dyn FnMut(&BnfProgress) -> bool,
 ) -> Result<(Mesh, BnfReport), BnfError> {
     if !(opts.sigma_s.is_finite() && opts.sigma_s > 0.0) {
@@ -482,21 +519,9 @@ fn filter(
     if topo.edges.is_empty() || h.is_nan() || h <= 0.0 {
         return Err(BnfError::NoEdges);
     }
-    let mut fixed: Vec<bool> = topo
-        .kind
-        .iter()
-        .map(|k| match k {
-            VertexKind::Interior => false,
-            VertexKind::Isolated => true,
-            _ => opts.fix_boundary,
-        })
-        .collect();
-    for &v in &opts.pins {
-        if v as usize >= n {
-            return Err(BnfError::PinOutOfRange(v, n));
-        }
-        fixed[v as usize] = true;
-    }
+    let fixed = topo
+        .held_vertices(opts.fix_boundary, &opts.pins)
+        .map_err(|v| BnfError::PinOutOfRange(v, n))?;
     let fixed_count = fixed.iter().filter(|&&f| f).count();
     let p0 = mesh.positions();
     let area_vectors: Vec<DVec3> = (0..faces.len())
@@ -540,9 +565,12 @@ fn filter(
         rms_displacement: 0.0,
         fixed_vertices: fixed_count,
         stop: BnfStop::Completed,
-        target: target.map(|t| t / h),
+        target: target.map(|t| match t {
+            Target::Fixed(t) | Target::Estimated(t) => t / h,
+        }),
         checks: Vec::new(),
         reached_target: false,
+        noise: None,
         seconds: 0.0,
     };
     if fixed_count == n {
@@ -588,7 +616,7 @@ fn filter(
             .push(change.iter().sum::<f64>().to_degrees() / faces.len().max(1) as f64);
         normals_p = next;
         report.normal_iterations = it + 1;
-        if let (Some(t), true) = (target, schedule.contains(&(it + 1))) {
+        if let (Some(tk), true) = (target, schedule.contains(&(it + 1))) {
             let normals = unpermute(&normals_p);
             let mut xk = p0.to_vec();
             for _ in 0..opts.vertex_iterations {
@@ -596,6 +624,24 @@ fn filter(
             }
             let r = rms_free(&xk, p0, &fixed);
             report.checks.push((it + 1, r / h));
+            let t = match tk {
+                Target::Fixed(t) => t,
+                Target::Estimated(sigma_hat) => {
+                    let reading = *report.noise.get_or_insert_with(|| {
+                        let lengths: Vec<f64> = (0..n)
+                            .into_par_iter()
+                            .filter(|&i| !fixed[i])
+                            .map(|i| (xk[i] - p0[i]).length())
+                            .collect();
+                        read_noise(&lengths, sigma_hat, h)
+                    });
+                    report.target = Some(reading.target);
+                    match reading.kind {
+                        NoiseKind::White => sigma_hat,
+                        _ => reading.target * h,
+                    }
+                }
+            };
             if r >= t {
                 match previous.take() {
                     Some((k, xp, rp)) if t - rp < r - t => {

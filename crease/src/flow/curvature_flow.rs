@@ -42,7 +42,7 @@
 //! vertices listed in `pins`, and vertices of degenerate (zero-area) triangles.
 
 use super::areas::{vertex_areas, AreaKind};
-use super::bnf::{bilateral_normal_filter_to_noise_level, BnfOptions, BnfReport, BnfStop};
+use super::bnf::{bilateral_normal_filter_to_estimated_noise, BnfOptions, BnfReport, BnfStop};
 use super::gradient::{energy_of, Energy};
 use super::noise_estimate::estimate_noise;
 use super::normal_spread::median_adjacent_normal_distance;
@@ -94,8 +94,10 @@ pub enum Init {
     /// input's normal spread by [`init_sigma_s`], 10 vertex iterations, the flow's fixed
     /// vertices held) with as many normal iterations, up to [`INIT_MAX_NORMAL_ITERATIONS`], as
     /// the discrepancy principle allows: it stops once the RMS displacement from the input
-    /// reaches the estimated noise level σ̂
-    /// ([`crate::flow::bnf::bilateral_normal_filter_to_noise_level`]); then the triangles left
+    /// reaches the estimated noise level σ̂, or on correlated or sparse noise, which σ̂
+    /// underestimates, a multiple of the displacement at its first check
+    /// ([`crate::flow::bnf::bilateral_normal_filter_to_estimated_noise`],
+    /// [`crate::flow::noise_kind`]); then the triangles left
     /// turned over are unfolded ([`crate::flow::untangle`]). Used when it lowers E20; otherwise
     /// the descent starts at the input (default).
     #[default]
@@ -634,22 +636,10 @@ fn flow_on(
 /// the pins; and the vertices of degenerate triangles (area ≤ 1e-14 h²).
 fn fixed_vertices(mesh: &Mesh, opts: &FlowOptions, h: f64) -> Result<Vec<bool>, FlowError> {
     let n = mesh.num_vertices();
-    let mut fixed: Vec<bool> = mesh
+    let mut fixed = mesh
         .topology()
-        .kind
-        .iter()
-        .map(|k| match k {
-            VertexKind::Interior => false,
-            VertexKind::Isolated => true,
-            _ => opts.fix_boundary,
-        })
-        .collect();
-    for &pv in &opts.pins {
-        if pv as usize >= n {
-            return Err(FlowError::PinOutOfRange(pv, n));
-        }
-        fixed[pv as usize] = true;
-    }
+        .held_vertices(opts.fix_boundary, &opts.pins)
+        .map_err(|pv| FlowError::PinOutOfRange(pv, n))?;
     for (fi, f) in mesh.faces().iter().enumerate() {
         if mesh.face_area_vector(fi).length() <= 1e-14 * h * h {
             for &v in f {
@@ -709,9 +699,12 @@ fn initialise(
         sigma_s: init_sigma_s(median_adjacent_normal_distance(mesh)),
         ..BnfOptions::default()
     };
-    let Ok((mut out, report)) =
-        bilateral_normal_filter_to_noise_level(mesh, &bnf_opts, noise, &mut |p| go(p.positions))
-    else {
+    let Ok((mut out, report)) = bilateral_normal_filter_to_estimated_noise(
+        mesh,
+        &bnf_opts,
+        noise,
+        &mut |p| go(p.positions),
+    ) else {
         return (None, None, None);
     };
     if report.stop != BnfStop::Completed {

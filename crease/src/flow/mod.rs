@@ -9,6 +9,7 @@ pub mod laplacian;
 mod local_descent;
 pub mod mcf;
 pub mod noise_estimate;
+pub mod noise_kind;
 pub mod normal_spread;
 mod step;
 mod stop;

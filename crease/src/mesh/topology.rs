@@ -304,6 +304,25 @@ impl Topology {
         self.kind[v] == VertexKind::Interior
     }
 
+    /// The vertices a surface flow holds in place: isolated ones always, boundary and
+    /// non-manifold ones when `fix_boundary`, and the `pins`. `Err(pin)` names the first pin
+    /// that is not a vertex index.
+    pub fn held_vertices(&self, fix_boundary: bool, pins: &[u32]) -> Result<Vec<bool>, u32> {
+        let mut held: Vec<bool> = self
+            .kind
+            .iter()
+            .map(|k| match k {
+                VertexKind::Interior => false,
+                VertexKind::Isolated => true,
+                _ => fix_boundary,
+            })
+            .collect();
+        for &v in pins {
+            *held.get_mut(v as usize).ok_or(v)? = true;
+        }
+        Ok(held)
+    }
+
     /// Number of boundary vertices.
     pub fn num_boundary_vertices(&self) -> usize {
         self.kind
@@ -431,6 +450,23 @@ mod tests {
         assert_eq!(t.boundary_edges.len(), 4);
         assert_eq!(t.unreferenced_vertices, 1);
         assert_eq!(t.euler_characteristic, 4 - 5 + 2);
+    }
+
+    #[test]
+    fn held_vertices_follow_the_kinds_and_the_pins() {
+        // open fan 0..3 plus isolated 4; the closed tetrahedron holds nothing unpinned
+        let t = Topology::build(5, &[[0, 1, 2], [0, 2, 3]]);
+        assert_eq!(
+            t.held_vertices(false, &[]),
+            Ok(vec![false, false, false, false, true])
+        );
+        assert_eq!(t.held_vertices(true, &[]), Ok(vec![true; 5]));
+        let closed = Topology::build(4, &tetra());
+        assert_eq!(
+            closed.held_vertices(true, &[2]),
+            Ok(vec![false, false, true, false])
+        );
+        assert_eq!(closed.held_vertices(false, &[1, 4, 9]), Err(4));
     }
 
     #[test]

@@ -1,0 +1,187 @@
+//! What kind of noise a mesh carries, read from the first check of the bilateral filter, and the
+//! displacement target that follows from it.
+//!
+//! The noise estimate `σ̂` ([`super::noise_estimate`]) sees the finest scale only, through a
+//! median of second differences: it is right for dense white noise, reads far too low on
+//! spatially correlated noise (second differences see only its rough part: 0.02–0.10 `h` at an
+//! RMS of 0.3–0.5 `h`) and on sparse impulsive noise (the median ignores the outliers: 0.03–0.16
+//! `h` at an RMS of 0.16–0.26 `h`). Stopping the filter at `σ̂` then leaves most of such noise
+//! in. The filter's own displacement after its first check, `d₁` (RMS over the free vertices
+//! of `|x_i − y_i|`, `y` the filtered positions after [`super::bnf::FIRST_CHECK`] normal
+//! iterations), tells the three apart together with the shape of the distribution of the
+//! per-vertex displacements `|x_i − y_i|`:
+//!
+//! ```text
+//! tail = RMS(|x − y|) / median(|x − y|)
+//! sparse      if tail ≥ 2                      target = 1.1 · d₁
+//! correlated  if tail < 2 and d₁ > 1.4 · σ̂     target = 1.6 · d₁
+//! white       otherwise                        target = σ̂
+//! ```
+//!
+//! (`tail` is 1.48 for displacements that are Gaussian along the normals: `1 / 0.6745`.)
+//!
+//! # Evidence
+//! Measured on 103 pairs (the 31 shared CNR pairs and a development set of 6 clean meshes ×
+//! 12 noise cases: Gaussian along the normals σ 0.1–0.7, random directions σ 0.3/0.5, impulsive
+//! (fraction, amplitude) (0.05, 1.0)/(0.2, 0.6)/(0.3, 0.3), correlated (σ, rings) (0.3, 2)/(0.3,
+//! 4)/(0.5, 2)), with `σ_s` from [`crate::flow::init_sigma_s`]:
+//! - `tail` at the first check: 1.36–1.53 for Gaussian and correlated noise, 1.64–1.92 for
+//!   random directions, 2.2–8.9 for impulsive noise: the threshold 2 separates sparse noise.
+//! - `d₁ / σ̂`: 0.73–1.08 for Gaussian noise, 0.97–1.18 for random directions, 1.62–5.3 for
+//!   correlated noise: 1.4 lies between the two groups.
+//! - The best number of normal iterations (mean normal angle to the clean mesh) lies at a
+//!   displacement of 1.45–1.9 `d₁` on correlated noise over CAD parts (1.1–1.75 over smooth
+//!   shapes) and 1.0–1.2 `d₁` on impulsive noise; the factors 1.6 and 1.1 are the middle of flat
+//!   optima (1.5–1.8 and 1.05–1.15 gave the same averages within 2%).
+//! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
+//!   correlated 10.91 → 8.53 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
+//!
+//! A mesh whose `σ̂` is below 0.005 `h` carries no measurable dense noise (a clean CAD model:
+//! flat faces have no second differences), and the ratio `d₁ / σ̂` means nothing there: such
+//! meshes keep the white-noise target.
+//!
+//! # Limits
+//! Correlated noise and fine detail look alike to any local measure: on a clean detailed shape
+//! (a scanned statue) `d₁` can exceed 1.4 `σ̂` and the correlated target then removes more of
+//! the detail than the white one would.
+
+use serde::{Deserialize, Serialize};
+
+/// The kind of noise read from the first check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NoiseKind {
+    /// Dense and independent from vertex to vertex: the target is `σ̂`.
+    White,
+    /// Dense but spatially correlated: `σ̂` sees only its rough part.
+    Correlated,
+    /// Sparse outliers (impulsive noise): `σ̂`, a median, ignores them.
+    Sparse,
+}
+
+/// [`read_noise`]'s threshold on `tail` above which the noise is sparse.
+pub const SPARSE_TAIL: f64 = 2.0;
+/// [`read_noise`]'s threshold on `d₁ / σ̂` above which dense noise is correlated.
+pub const CORRELATED_RATIO: f64 = 1.4;
+/// The target on sparse noise, in units of `d₁`.
+pub const SPARSE_FACTOR: f64 = 1.1;
+/// The target on correlated noise, in units of `d₁`.
+pub const CORRELATED_FACTOR: f64 = 1.6;
+/// Below this `σ̂` (relative to the mean edge length) the mesh is taken as free of dense noise.
+pub const MIN_NOISE: f64 = 0.005;
+
+/// What [`read_noise`] found. Lengths relative to the mean edge length `h`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct NoiseReading {
+    /// The kind of noise.
+    pub kind: NoiseKind,
+    /// The noise estimate `σ̂`.
+    pub sigma_hat: f64,
+    /// `d₁`: RMS displacement of the free vertices at the first check.
+    pub first_displacement: f64,
+    /// `RMS / median` of the per-vertex displacements at the first check.
+    pub tail: f64,
+    /// The displacement target that follows.
+    pub target: f64,
+}
+
+/// Reads the kind of noise from the per-vertex displacement lengths `|x_i − y_i|` of the free
+/// vertices at the first check (any unit) and the noise estimate `sigma_hat` (same unit), and
+/// returns the reading with lengths divided by `h`. See the module docs for the rule.
+pub fn read_noise(displacements: &[f64], sigma_hat: f64, h: f64) -> NoiseReading {
+    let m = displacements.len();
+    let rms = if m == 0 {
+        0.0
+    } else {
+        (displacements.iter().map(|d| d * d).sum::<f64>() / m as f64).sqrt()
+    };
+    let median = if m == 0 {
+        0.0
+    } else {
+        let mut d = displacements.to_vec();
+        let mid = m / 2;
+        *d.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1
+    };
+    let tail = if rms > 0.0 && median > 0.0 {
+        rms / median
+    } else if rms > 0.0 {
+        f64::INFINITY
+    } else {
+        1.0
+    };
+    let measurable = rms > 0.0 && sigma_hat >= MIN_NOISE * h;
+    let (kind, target) = if !measurable {
+        (NoiseKind::White, sigma_hat)
+    } else if tail >= SPARSE_TAIL {
+        (NoiseKind::Sparse, SPARSE_FACTOR * rms)
+    } else if rms > CORRELATED_RATIO * sigma_hat {
+        (NoiseKind::Correlated, CORRELATED_FACTOR * rms)
+    } else {
+        (NoiseKind::White, sigma_hat)
+    };
+    NoiseReading {
+        kind,
+        sigma_hat: sigma_hat / h,
+        first_displacement: rms / h,
+        tail,
+        target: target / h,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::StableRng;
+
+    fn gaussian(n: usize, sigma: f64, seed: u64) -> Vec<f64> {
+        let mut rng = StableRng::new(seed);
+        (0..n).map(|_| (sigma * rng.normal()).abs()).collect()
+    }
+
+    #[test]
+    fn gaussian_displacements_have_the_gaussian_tail_ratio() {
+        // |N(0, σ)|: RMS σ, median 0.6745 σ
+        let r = read_noise(&gaussian(20001, 0.3, 1), 0.3, 1.0);
+        assert!((r.tail - 1.0 / 0.6745).abs() < 0.03, "{}", r.tail);
+        assert_eq!(r.kind, NoiseKind::White);
+        assert_eq!(r.target, 0.3);
+    }
+
+    #[test]
+    fn dense_displacements_well_above_the_estimate_are_correlated() {
+        let d = gaussian(20001, 0.3, 2);
+        let r = read_noise(&d, 0.1, 1.0);
+        assert_eq!(r.kind, NoiseKind::Correlated);
+        assert!((r.target - CORRELATED_FACTOR * r.first_displacement).abs() < 1e-12);
+        // just below the ratio it is white
+        let w = read_noise(&d, r.first_displacement / (CORRELATED_RATIO - 0.01), 1.0);
+        assert_eq!(w.kind, NoiseKind::White);
+    }
+
+    #[test]
+    fn a_few_large_outliers_are_sparse() {
+        // 95% small, 5% at 1.0: the median sees the small ones only
+        let mut d = gaussian(19000, 0.02, 3);
+        d.extend(std::iter::repeat_n(1.0, 1000));
+        let r = read_noise(&d, 0.03, 1.0);
+        assert_eq!(r.kind, NoiseKind::Sparse);
+        assert!(r.tail > 5.0);
+        assert!((r.target - SPARSE_FACTOR * r.first_displacement).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_reading_is_unit_free_and_needs_measurable_noise() {
+        let d = gaussian(5001, 0.3, 4);
+        let a = read_noise(&d, 0.1, 1.0);
+        let scaled: Vec<f64> = d.iter().map(|x| x * 1024.0).collect();
+        let b = read_noise(&scaled, 0.1 * 1024.0, 1024.0);
+        assert_eq!(a, b);
+        // a noise-free input (σ̂ ≈ 0) keeps the white target whatever the filter did
+        let c = read_noise(&d, 0.001, 1.0);
+        assert_eq!(c.kind, NoiseKind::White);
+        assert_eq!(c.target, 0.001);
+        // nothing moved
+        let z = read_noise(&[0.0; 10], 0.1, 1.0);
+        assert_eq!((z.kind, z.tail), (NoiseKind::White, 1.0));
+    }
+}
