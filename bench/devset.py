@@ -317,12 +317,18 @@ def mean(xs):
 
 
 def noise_estimate(note):
-    # "... noise estimate 0.449 h, ..." -> "0.449"
+    # "... noise estimate 0.449 h, ..." -> "0.449";
+    # "... noise estimate 0.071 h (read as correlated, start target 0.203 h), ..." -> "0.071 (correlated)"
     key = "noise estimate "
     i = note.find(key)
     if i < 0:
         return "–"
-    return note[i + len(key):].split(" ")[0]
+    rest = note[i + len(key):]
+    value = rest.split(" ")[0]
+    read = "(read as "
+    if rest.startswith(value + " h " + read):
+        return f"{value} ({rest[len(value + ' h ' + read):].split(',')[0]})"
+    return value
 
 
 def step_table(args):
@@ -390,10 +396,10 @@ def step_table(args):
       f"tagc/noisy: {detail}).")
     w("")
     # per pair
-    w("Per pair (angle, degrees; tagc's noise estimate in mean edge lengths; where the sweeps' "
-      "best points lie):\n")
+    w("Per pair (angle, degrees; tagc's noise estimate in mean edge lengths, with the noise "
+      "kind its start read when not white; where the sweeps' best points lie):\n")
     w("| pair | noisy | mcf tuned | bnf default | bnf tuned (at) | Taubin best (at) "
-      "| **tagc default** | tagc σ̂ | tagc / Taubin |")
+      "| **tagc default** | tagc σ̂ (noise read) | tagc / Taubin |")
     w("|---|---|---|---|---|---|---|---|---|")
     for _kind, tag, _label, _s, _e in CASES:
         for m in meshes:

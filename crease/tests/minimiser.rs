@@ -383,3 +383,53 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
         assert_eq!(b.normal_iterations, r.normal_iterations);
     }
 }
+
+#[test]
+fn smooth_detail_is_not_read_as_correlated_noise() {
+    use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
+    use crease::flow::init_sigma_s;
+    use crease::flow::noise_kind::{
+        NoiseKind, CORRELATED_RATIO, CORRELATED_SPREAD_DROP, MIN_NOISE,
+    };
+    use crease::flow::normal_spread::median_adjacent_normal_distance;
+    // clean, smoothly bumpy closed surfaces: the filter's first iterations displace them by
+    // more than the (near zero) noise estimate, as correlated noise would, but leave their
+    // normals about as spread as they were
+    let bumpy = |amp: f64, freq: f64, level: usize| {
+        let s = shapes::icosphere(level);
+        let p: Vec<glam::DVec3> = s
+            .positions()
+            .iter()
+            .map(|v| {
+                *v * (1.0 + amp * (freq * v.x).sin() * (freq * v.y).sin() * (freq * v.z).cos())
+            })
+            .collect();
+        Mesh::new(p, s.faces().to_vec()).unwrap()
+    };
+    for (name, mesh) in [
+        ("bumpy sphere", bumpy(0.03, 5.0, 3)),
+        ("coarse torus", shapes::torus(2.0, 0.8, 24, 8)),
+    ] {
+        let opts = BnfOptions {
+            normal_iterations: 40,
+            sigma_s: init_sigma_s(median_adjacent_normal_distance(&mesh)),
+            ..Default::default()
+        };
+        let sigma_hat = estimate_noise(&mesh);
+        let (_, r) =
+            bilateral_normal_filter_to_estimated_noise(&mesh, &opts, sigma_hat, &mut |_| true)
+                .unwrap();
+        let n = r.noise.expect("read");
+        eprintln!("{name}: {n:?}");
+        assert!(n.sigma_hat >= MIN_NOISE, "{name}: {n:?}");
+        assert!(
+            n.first_displacement > CORRELATED_RATIO * n.sigma_hat,
+            "{name}: {n:?}"
+        );
+        assert!(
+            n.spread.0 < CORRELATED_SPREAD_DROP * n.spread.1,
+            "{name}: {n:?}"
+        );
+        assert_eq!(n.kind, NoiseKind::White, "{name}");
+    }
+}

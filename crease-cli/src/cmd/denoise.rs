@@ -416,10 +416,11 @@ fn start_summary(r: &crease::flow::FlowReport) -> String {
         ),
         _ => String::new(),
     };
-    let noise = match b.noise.map(|n| n.kind) {
-        Some(crease::flow::noise_kind::NoiseKind::Correlated) => ", noise read as correlated",
-        Some(crease::flow::noise_kind::NoiseKind::Sparse) => ", noise read as sparse",
-        _ => "",
+    let noise = match b.noise {
+        Some(n) if n.kind != crease::flow::noise_kind::NoiseKind::White => {
+            format!(", noise read as {}", n.kind.name())
+        }
+        _ => String::new(),
     };
     format!(
         "bilateral start (σ_s {:.2}, {} normal iterations{noise}{unfolded}), then ",

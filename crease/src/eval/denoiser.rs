@@ -552,8 +552,16 @@ impl MethodReport for FlowReport {
         serde_json::to_value(self).unwrap_or(serde_json::Value::Null)
     }
     fn summary(&self) -> String {
+        let read = match self.init_report.as_ref().and_then(|b| b.noise) {
+            Some(n) if n.kind != crate::flow::noise_kind::NoiseKind::White => format!(
+                " (read as {}, start target {:.3} h)",
+                n.kind.name(),
+                n.target
+            ),
+            _ => String::new(),
+        };
         format!(
-            "{} steps ({:?}), E {:.4} -> {:.4}, noise estimate {:.3} h, {:.2} s",
+            "{} steps ({:?}), E {:.4} -> {:.4}, noise estimate {:.3} h{read}, {:.2} s",
             self.steps_taken,
             self.stop_reason,
             self.energy_initial,

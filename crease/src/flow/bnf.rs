@@ -36,6 +36,7 @@
 //!   sums in a fixed order, so results are bit-identical for any thread count.
 
 use super::noise_kind::{read_noise, NoiseKind, NoiseReading};
+use super::normal_spread::normal_spread;
 use crate::mesh::Mesh;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -633,7 +634,11 @@ fn filter(
                             .filter(|&i| !fixed[i])
                             .map(|i| (xk[i] - p0[i]).length())
                             .collect();
-                        read_noise(&lengths, sigma_hat, h)
+                        let spread = (
+                            normal_spread(p0, faces, topo),
+                            normal_spread(&xk, faces, topo),
+                        );
+                        read_noise(&lengths, sigma_hat, h, spread)
                     });
                     report.target = Some(reading.target);
                     match reading.kind {

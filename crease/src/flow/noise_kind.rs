@@ -13,12 +13,17 @@
 //!
 //! ```text
 //! tail = RMS(|x − y|) / median(|x − y|)
-//! sparse      if tail ≥ 2                      target = 1.1 · d₁
-//! correlated  if tail < 2 and d₁ > 1.4 · σ̂     target = 1.6 · d₁
-//! white       otherwise                        target = σ̂
+//! drop = s(x) / s(y)        (s: the normal spread of [`super::normal_spread`])
+//! sparse      if tail ≥ 2                                  target = 1.1 · d₁
+//! correlated  if tail < 2, d₁ > 1.4 · σ̂ and drop ≥ 1.5     target = 1.6 · d₁
+//! white       otherwise                                    target = σ̂
 //! ```
 //!
-//! (`tail` is 1.48 for displacements that are Gaussian along the normals: `1 / 0.6745`.)
+//! (`tail` is 1.48 for displacements that are Gaussian along the normals: `1 / 0.6745`.) The
+//! `drop` condition tells correlated noise from smooth detail: the filter removes correlated
+//! noise's bumps and the normals between neighbours come much closer, while on a clean curved
+//! surface they turn by about as much after filtering as before (only the displacement grows,
+//! as the filter begins to flatten the surface into facets).
 //!
 //! # Evidence
 //! Measured on 103 pairs (the 31 shared CNR pairs and a development set of 6 clean meshes ×
@@ -29,12 +34,17 @@
 //!   random directions, 2.2–8.9 for impulsive noise: the threshold 2 separates sparse noise.
 //! - `d₁ / σ̂`: 0.73–1.08 for Gaussian noise, 0.97–1.18 for random directions, 1.62–5.3 for
 //!   correlated noise: 1.4 lies between the two groups.
+//! - `drop` at the first check: 1.45–3.3 on correlated noise, 1.03–1.37 on the clean smooth
+//!   meshes (fertility, rocker-arm, spot, sharp_sphere), whose `d₁` is 1.4–8 `σ̂` too: without
+//!   this condition the correlated target moved their normals by 7.2° instead of 5.0°
+//!   (rocker-arm) and 7.0° instead of 5.1° (spot). Only fertility with correlation over 4 rings
+//!   (1.45) falls below 1.5 and keeps the white target.
 //! - The best number of normal iterations (mean normal angle to the clean mesh) lies at a
 //!   displacement of 1.45–1.9 `d₁` on correlated noise over CAD parts (1.1–1.75 over smooth
 //!   shapes) and 1.0–1.2 `d₁` on impulsive noise; the factors 1.6 and 1.1 are the middle of flat
 //!   optima (1.5–1.8 and 1.05–1.15 gave the same averages within 2%).
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
-//!   correlated 10.91 → 8.53 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
+//!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
 //! A mesh whose `σ̂` is below 0.005 `h` carries no measurable dense noise (a clean CAD model:
 //! flat faces have no second differences), and the ratio `d₁ / σ̂` means nothing there: such
@@ -59,6 +69,17 @@ pub enum NoiseKind {
     Sparse,
 }
 
+impl NoiseKind {
+    /// The kind's name in reports: "white", "correlated", "sparse".
+    pub fn name(self) -> &'static str {
+        match self {
+            NoiseKind::White => "white",
+            NoiseKind::Correlated => "correlated",
+            NoiseKind::Sparse => "sparse",
+        }
+    }
+}
+
 /// [`read_noise`]'s threshold on `tail` above which the noise is sparse.
 pub const SPARSE_TAIL: f64 = 2.0;
 /// [`read_noise`]'s threshold on `d₁ / σ̂` above which dense noise is correlated.
@@ -67,6 +88,8 @@ pub const CORRELATED_RATIO: f64 = 1.4;
 pub const SPARSE_FACTOR: f64 = 1.1;
 /// The target on correlated noise, in units of `d₁`.
 pub const CORRELATED_FACTOR: f64 = 1.6;
+/// [`read_noise`]'s threshold on the drop of the normal spread for correlated noise.
+pub const CORRELATED_SPREAD_DROP: f64 = 1.5;
 /// Below this `σ̂` (relative to the mean edge length) the mesh is taken as free of dense noise.
 pub const MIN_NOISE: f64 = 0.005;
 
@@ -81,14 +104,22 @@ pub struct NoiseReading {
     pub first_displacement: f64,
     /// `RMS / median` of the per-vertex displacements at the first check.
     pub tail: f64,
+    /// Normal spread of the input and of the filtered surface at the first check.
+    pub spread: (f64, f64),
     /// The displacement target that follows.
     pub target: f64,
 }
 
 /// Reads the kind of noise from the per-vertex displacement lengths `|x_i − y_i|` of the free
-/// vertices at the first check (any unit) and the noise estimate `sigma_hat` (same unit), and
-/// returns the reading with lengths divided by `h`. See the module docs for the rule.
-pub fn read_noise(displacements: &[f64], sigma_hat: f64, h: f64) -> NoiseReading {
+/// vertices at the first check (any unit), the noise estimate `sigma_hat` (same unit) and the
+/// normal spreads `spread` = (input, filtered), and returns the reading with lengths divided by
+/// `h`. See the module docs for the rule.
+pub fn read_noise(
+    displacements: &[f64],
+    sigma_hat: f64,
+    h: f64,
+    spread: (f64, f64),
+) -> NoiseReading {
     let m = displacements.len();
     let rms = if m == 0 {
         0.0
@@ -114,7 +145,7 @@ pub fn read_noise(displacements: &[f64], sigma_hat: f64, h: f64) -> NoiseReading
         (NoiseKind::White, sigma_hat)
     } else if tail >= SPARSE_TAIL {
         (NoiseKind::Sparse, SPARSE_FACTOR * rms)
-    } else if rms > CORRELATED_RATIO * sigma_hat {
+    } else if rms > CORRELATED_RATIO * sigma_hat && spread.0 >= CORRELATED_SPREAD_DROP * spread.1 {
         (NoiseKind::Correlated, CORRELATED_FACTOR * rms)
     } else {
         (NoiseKind::White, sigma_hat)
@@ -124,6 +155,7 @@ pub fn read_noise(displacements: &[f64], sigma_hat: f64, h: f64) -> NoiseReading
         sigma_hat: sigma_hat / h,
         first_displacement: rms / h,
         tail,
+        spread,
         target: target / h,
     }
 }
@@ -133,6 +165,9 @@ mod tests {
     use super::*;
     use crate::rng::StableRng;
 
+    /// Normal spreads of a rough input whose filtered normals came much closer.
+    const ROUGH: (f64, f64) = (0.15, 0.05);
+
     fn gaussian(n: usize, sigma: f64, seed: u64) -> Vec<f64> {
         let mut rng = StableRng::new(seed);
         (0..n).map(|_| (sigma * rng.normal()).abs()).collect()
@@ -141,7 +176,7 @@ mod tests {
     #[test]
     fn gaussian_displacements_have_the_gaussian_tail_ratio() {
         // |N(0, σ)|: RMS σ, median 0.6745 σ
-        let r = read_noise(&gaussian(20001, 0.3, 1), 0.3, 1.0);
+        let r = read_noise(&gaussian(20001, 0.3, 1), 0.3, 1.0, ROUGH);
         assert!((r.tail - 1.0 / 0.6745).abs() < 0.03, "{}", r.tail);
         assert_eq!(r.kind, NoiseKind::White);
         assert_eq!(r.target, 0.3);
@@ -150,12 +185,20 @@ mod tests {
     #[test]
     fn dense_displacements_well_above_the_estimate_are_correlated() {
         let d = gaussian(20001, 0.3, 2);
-        let r = read_noise(&d, 0.1, 1.0);
+        let r = read_noise(&d, 0.1, 1.0, ROUGH);
         assert_eq!(r.kind, NoiseKind::Correlated);
         assert!((r.target - CORRELATED_FACTOR * r.first_displacement).abs() < 1e-12);
         // just below the ratio it is white
-        let w = read_noise(&d, r.first_displacement / (CORRELATED_RATIO - 0.01), 1.0);
+        let w = read_noise(
+            &d,
+            r.first_displacement / (CORRELATED_RATIO - 0.01),
+            1.0,
+            ROUGH,
+        );
         assert_eq!(w.kind, NoiseKind::White);
+        // so it is when the filter left the normals as spread as they were (smooth detail)
+        let smooth = read_noise(&d, 0.1, 1.0, (0.1, 0.1 / (CORRELATED_SPREAD_DROP - 0.01)));
+        assert_eq!(smooth.kind, NoiseKind::White);
     }
 
     #[test]
@@ -163,7 +206,7 @@ mod tests {
         // 95% small, 5% at 1.0: the median sees the small ones only
         let mut d = gaussian(19000, 0.02, 3);
         d.extend(std::iter::repeat_n(1.0, 1000));
-        let r = read_noise(&d, 0.03, 1.0);
+        let r = read_noise(&d, 0.03, 1.0, ROUGH);
         assert_eq!(r.kind, NoiseKind::Sparse);
         assert!(r.tail > 5.0);
         assert!((r.target - SPARSE_FACTOR * r.first_displacement).abs() < 1e-12);
@@ -172,16 +215,16 @@ mod tests {
     #[test]
     fn the_reading_is_unit_free_and_needs_measurable_noise() {
         let d = gaussian(5001, 0.3, 4);
-        let a = read_noise(&d, 0.1, 1.0);
+        let a = read_noise(&d, 0.1, 1.0, ROUGH);
         let scaled: Vec<f64> = d.iter().map(|x| x * 1024.0).collect();
-        let b = read_noise(&scaled, 0.1 * 1024.0, 1024.0);
+        let b = read_noise(&scaled, 0.1 * 1024.0, 1024.0, ROUGH);
         assert_eq!(a, b);
         // a noise-free input (σ̂ ≈ 0) keeps the white target whatever the filter did
-        let c = read_noise(&d, 0.001, 1.0);
+        let c = read_noise(&d, 0.001, 1.0, ROUGH);
         assert_eq!(c.kind, NoiseKind::White);
         assert_eq!(c.target, 0.001);
         // nothing moved
-        let z = read_noise(&[0.0; 10], 0.1, 1.0);
+        let z = read_noise(&[0.0; 10], 0.1, 1.0, ROUGH);
         assert_eq!((z.kind, z.tail), (NoiseKind::White, 1.0));
     }
 }

@@ -13,17 +13,25 @@
 //! turns from face to face; creases are a minority of the edges and do not move the median.
 //! It is the scale of the normal differences that a bilateral range kernel sees.
 
-use crate::mesh::Mesh;
+use crate::mesh::{Mesh, Topology};
+use glam::DVec3;
 
 /// The median normal distance [`s`](self) over the interior manifold edges of `mesh` whose two
 /// faces have positive area; 0 when there is no such edge.
 pub fn median_adjacent_normal_distance(mesh: &Mesh) -> f64 {
-    let topo = mesh.topology();
-    let normals: Vec<Option<glam::DVec3>> = (0..mesh.num_faces())
+    normal_spread(mesh.positions(), mesh.faces(), mesh.topology())
+}
+
+/// [`median_adjacent_normal_distance`] of the surface with vertices at `positions` over the
+/// connectivity `faces` / `topo` (those of the mesh they belong to).
+pub fn normal_spread(positions: &[DVec3], faces: &[[u32; 3]], topo: &Topology) -> f64 {
+    let normals: Vec<Option<DVec3>> = faces
+        .iter()
         .map(|f| {
-            let a = mesh.face_area_vector(f);
-            let l = a.length();
-            (l > 0.0 && l.is_finite()).then(|| a / l)
+            let [a, b, c] = f.map(|v| positions[v as usize]);
+            let n = (b - a).cross(c - a);
+            let l = n.length();
+            (l > 0.0 && l.is_finite()).then(|| n / l)
         })
         .collect();
     let mut d: Vec<f64> = (0..topo.edges.len())
