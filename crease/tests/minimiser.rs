@@ -359,6 +359,17 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
         let (at_sigma, rs) =
             bilateral_normal_filter_to_noise_level(&mesh, &opts, sigma_hat, &mut |_| true).unwrap();
         let reading = r.noise.expect("read at the first check");
+        // the result is the filter stopped at the target the reading settled on
+        let h = mesh.mean_edge_length();
+        let final_target = if reading.kind == NoiseKind::White && !reading.capped {
+            sigma_hat
+        } else {
+            reading.target * h
+        };
+        let (at_target, _) =
+            bilateral_normal_filter_to_noise_level(&mesh, &opts, final_target, &mut |_| true)
+                .unwrap();
+        assert_eq!(read.positions(), at_target.positions());
         assert_eq!(reading.kind, kind, "{reading:?}");
         let (a_read, a_sigma) = (
             mean_angle_deg(&read, &clean),
@@ -369,7 +380,9 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
             r.normal_iterations, rs.normal_iterations
         );
         if kind == NoiseKind::White {
-            // white noise: exactly the filter stopped at σ̂
+            // white noise on flat faces: the displacement levels off below either target and
+            // the filter runs all its iterations, as it does to σ̂
+            assert_eq!(r.normal_iterations, 40, "{reading:?}");
             assert_eq!(read.positions(), at_sigma.positions());
         } else {
             // σ̂ stops the filter too early on these: more iterations, closer normals
@@ -431,5 +444,55 @@ fn smooth_detail_is_not_read_as_correlated_noise() {
             "{name}: {n:?}"
         );
         assert_eq!(n.kind, NoiseKind::White, "{name}");
+    }
+}
+
+#[test]
+fn a_filter_converged_on_weak_noise_caps_its_target() {
+    use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
+    use crease::flow::init_sigma_s;
+    use crease::flow::noise_kind::{NoiseKind, CONVERGED_GROWTH, SPARSE_FACTOR};
+    use crease::flow::normal_spread::median_adjacent_normal_distance;
+    // at σ = 0.1 the noise estimate of a part with creases reads above the noise, and the
+    // filter's displacement has stopped growing by the second check: the target is capped at
+    // 1.1 × the first check's displacement; at σ = 0.3 the filter is still removing noise there
+    let clean = shapes::cad_part(0.06);
+    for (sigma, capped) in [(0.1, true), (0.3, false)] {
+        let noisy = shapes::add_normal_noise(&clean, sigma, 1);
+        let h = noisy.mean_edge_length();
+        let opts = BnfOptions {
+            normal_iterations: 40,
+            sigma_s: init_sigma_s(median_adjacent_normal_distance(&noisy)),
+            ..Default::default()
+        };
+        let sigma_hat = estimate_noise(&noisy);
+        let (read, r) =
+            bilateral_normal_filter_to_estimated_noise(&noisy, &opts, sigma_hat, &mut |_| true)
+                .unwrap();
+        let (_, rs) =
+            bilateral_normal_filter_to_noise_level(&noisy, &opts, sigma_hat, &mut |_| true)
+                .unwrap();
+        let n = r.noise.expect("read");
+        eprintln!(
+            "σ {sigma}: {n:?}; k {} vs {} at σ̂",
+            r.normal_iterations, rs.normal_iterations
+        );
+        assert_eq!(n.kind, NoiseKind::White);
+        let growth = n.growth.expect("second check done");
+        assert!((growth - (r.checks[1].1 / r.checks[0].1 - 1.0)).abs() < 1e-12);
+        assert_eq!(n.capped, capped, "{n:?}");
+        assert_eq!(growth < CONVERGED_GROWTH, capped, "{n:?}");
+        if capped {
+            assert!((n.target - SPARSE_FACTOR * n.first_displacement).abs() < 1e-12);
+            assert!(n.target < n.sigma_hat);
+            let (at, _) =
+                bilateral_normal_filter_to_noise_level(&noisy, &opts, n.target * h, &mut |_| true)
+                    .unwrap();
+            assert_eq!(read.positions(), at.positions());
+        } else {
+            assert_eq!(n.target, n.sigma_hat);
+        }
+        // a lower target never means more iterations
+        assert!(r.normal_iterations <= rs.normal_iterations);
     }
 }

@@ -640,9 +640,16 @@ fn filter(
                         );
                         read_noise(&lengths, sigma_hat, h, spread)
                     });
+                    let reading = match (report.checks.len(), report.noise.as_mut()) {
+                        (2, Some(n)) => {
+                            n.second_check(r / h);
+                            *n
+                        }
+                        _ => reading,
+                    };
                     report.target = Some(reading.target);
                     match reading.kind {
-                        NoiseKind::White => sigma_hat,
+                        NoiseKind::White if !reading.capped => sigma_hat,
                         _ => reading.target * h,
                     }
                 }

@@ -19,11 +19,21 @@
 //! white       otherwise                                    target = σ̂
 //! ```
 //!
+//! and on white noise, at the second check (one normal iteration later, displacement `d₂`):
+//!
+//! ```text
+//! white, converged   if d₂ / d₁ − 1 < 0.03        target = min(σ̂, 1.1 · d₁)
+//! ```
+//!
 //! (`tail` is 1.48 for displacements that are Gaussian along the normals: `1 / 0.6745`.) The
 //! `drop` condition tells correlated noise from smooth detail: the filter removes correlated
 //! noise's bumps and the normals between neighbours come much closer, while on a clean curved
 //! surface they turn by about as much after filtering as before (only the displacement grows,
-//! as the filter begins to flatten the surface into facets).
+//! as the filter begins to flatten the surface into facets). The cap on converged white noise
+//! corrects σ̂ where it reads high: at low noise the shape's own second differences (creases,
+//! corners, curved patches) are a noticeable part of the median, σ̂ comes out up to 28% above the
+//! noise (at σ = 0.1 on the shared pairs), and the filter then runs on, rounding creases, to reach a displacement the noise never
+//! had. Once the displacement has stopped growing, the filter has removed the noise.
 //!
 //! # Evidence
 //! Measured on 103 pairs (the 31 shared CNR pairs and a development set of 6 clean meshes ×
@@ -43,6 +53,13 @@
 //!   displacement of 1.45–1.9 `d₁` on correlated noise over CAD parts (1.1–1.75 over smooth
 //!   shapes) and 1.0–1.2 `d₁` on impulsive noise; the factors 1.6 and 1.1 are the middle of flat
 //!   optima (1.5–1.8 and 1.05–1.15 gave the same averages within 2%).
+//! - Growth `d₂ / d₁ − 1` on white noise: 0.009–0.018 at σ = 0.1 on CAD parts, 0.016–0.028 at
+//!   σ = 0.2, 0.039–0.057 at σ = 0.3 (still removing noise), 0.035–0.052 on the smooth meshes,
+//!   whose displacement keeps growing as they are flattened. The cap changed only pairs at
+//!   σ ≤ 0.2, all for the better (whole default, mean normal angle: fandisk 1.78° → 1.39°,
+//!   part_Lp 1.78° → 1.37°, sharp_sphere 3.93° → 3.20° at σ = 0.1; shared-set averages 1.944° →
+//!   1.795° at σ = 0.1, 2.701° → 2.600° at σ = 0.2, unchanged at 0.3); parts of flat faces only
+//!   (cube, Pyramid), whose displacement never grows past 1.1 `d₁`, keep all 40 iterations.
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
 //!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
@@ -90,6 +107,9 @@ pub const SPARSE_FACTOR: f64 = 1.1;
 pub const CORRELATED_FACTOR: f64 = 1.6;
 /// [`read_noise`]'s threshold on the drop of the normal spread for correlated noise.
 pub const CORRELATED_SPREAD_DROP: f64 = 1.5;
+/// Growth of the displacement over the iteration after the first check below which the filter
+/// has converged on white noise ([`NoiseReading::second_check`]).
+pub const CONVERGED_GROWTH: f64 = 0.03;
 /// Below this `σ̂` (relative to the mean edge length) the mesh is taken as free of dense noise.
 pub const MIN_NOISE: f64 = 0.005;
 
@@ -108,6 +128,35 @@ pub struct NoiseReading {
     pub spread: (f64, f64),
     /// The displacement target that follows.
     pub target: f64,
+    /// Growth of the displacement from the first check to the second, `d₂ / d₁ − 1` (once the
+    /// second check is done).
+    #[serde(default)]
+    pub growth: Option<f64>,
+    /// Whether the white target was capped at `1.1 d₁` because the filter had converged.
+    #[serde(default)]
+    pub capped: bool,
+}
+
+impl NoiseReading {
+    /// Updates a white reading at the second check, one normal iteration after the first,
+    /// where the displacement is `second` (relative to `h`): if it grew by less than
+    /// [`CONVERGED_GROWTH`] the filter has converged on the noise, and the target becomes
+    /// `min(σ̂, 1.1 d₁)` (see the module docs). Other kinds are left as they are.
+    pub fn second_check(&mut self, second: f64) {
+        if self.kind != NoiseKind::White
+            || self.first_displacement.is_nan()
+            || self.first_displacement <= 0.0
+        {
+            return;
+        }
+        let growth = second / self.first_displacement - 1.0;
+        self.growth = Some(growth);
+        let cap = SPARSE_FACTOR * self.first_displacement;
+        if self.sigma_hat >= MIN_NOISE && growth < CONVERGED_GROWTH && cap < self.target {
+            self.target = cap;
+            self.capped = true;
+        }
+    }
 }
 
 /// Reads the kind of noise from the per-vertex displacement lengths `|x_i − y_i|` of the free
@@ -157,6 +206,8 @@ pub fn read_noise(
         tail,
         spread,
         target: target / h,
+        growth: None,
+        capped: false,
     }
 }
 
@@ -210,6 +261,32 @@ mod tests {
         assert_eq!(r.kind, NoiseKind::Sparse);
         assert!(r.tail > 5.0);
         assert!((r.target - SPARSE_FACTOR * r.first_displacement).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_converged_white_reading_caps_its_target() {
+        let d = gaussian(5001, 0.1, 5);
+        let base = read_noise(&d, 0.13, 1.0, ROUGH);
+        assert_eq!((base.kind, base.target), (NoiseKind::White, 0.13));
+        let d1 = base.first_displacement;
+        // still growing: σ̂ stays
+        let mut growing = base;
+        growing.second_check(d1 * (1.0 + CONVERGED_GROWTH + 0.01));
+        assert_eq!((growing.target, growing.capped), (0.13, false));
+        // converged: capped at 1.1 d₁ when that is lower than σ̂
+        let mut converged = base;
+        converged.second_check(d1 * 1.01);
+        assert!(converged.capped);
+        assert!((converged.target - SPARSE_FACTOR * d1).abs() < 1e-12);
+        assert!((converged.growth.unwrap() - 0.01).abs() < 1e-9);
+        // never raised above σ̂, and other kinds are left alone
+        let mut low = read_noise(&d, 0.5 * d1, 1.0, ROUGH);
+        assert_eq!(low.kind, NoiseKind::Correlated);
+        low.second_check(d1);
+        assert_eq!((low.target, low.growth), (CORRELATED_FACTOR * d1, None));
+        let mut high = read_noise(&d, d1, 1.0, ROUGH);
+        high.second_check(d1);
+        assert_eq!((high.target, high.capped), (d1, false));
     }
 
     #[test]
