@@ -309,13 +309,42 @@ fn the_filter_widens_its_range_for_strong_noise_only() {
     }
 }
 
+/// The start's filter on `mesh` as the default sets it up (σ_s from the normal spread, up to 40
+/// normal iterations): its options, σ̂, and its results with the noise reading and with σ̂ as the
+/// only target.
+struct StartFilters {
+    opts: BnfOptions,
+    sigma_hat: f64,
+    read: (Mesh, crease::flow::bnf::BnfReport),
+    at_sigma: (Mesh, crease::flow::bnf::BnfReport),
+}
+
+fn start_filters(mesh: &Mesh) -> StartFilters {
+    use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
+    use crease::flow::init_sigma_s;
+    use crease::flow::normal_spread::median_adjacent_normal_distance;
+    let opts = BnfOptions {
+        normal_iterations: 40,
+        sigma_s: init_sigma_s(median_adjacent_normal_distance(mesh)),
+        ..Default::default()
+    };
+    let sigma_hat = estimate_noise(mesh);
+    let read =
+        bilateral_normal_filter_to_estimated_noise(mesh, &opts, sigma_hat, &mut |_| true).unwrap();
+    let at_sigma =
+        bilateral_normal_filter_to_noise_level(mesh, &opts, sigma_hat, &mut |_| true).unwrap();
+    StartFilters {
+        opts,
+        sigma_hat,
+        read,
+        at_sigma,
+    }
+}
+
 #[test]
 fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
     use crease::eval::{add_noise, NoiseOptions};
-    use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
-    use crease::flow::init_sigma_s;
     use crease::flow::noise_kind::NoiseKind;
-    use crease::flow::normal_spread::median_adjacent_normal_distance;
     let clean = shapes::cube(16);
     let noisy = |o: NoiseOptions| add_noise(&clean, &o).expect("noise").0;
     let cases = [
@@ -347,17 +376,12 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
         ),
     ];
     for (mesh, kind) in cases {
-        let opts = BnfOptions {
-            normal_iterations: 40,
-            sigma_s: init_sigma_s(median_adjacent_normal_distance(&mesh)),
-            ..Default::default()
-        };
-        let sigma_hat = estimate_noise(&mesh);
-        let (read, r) =
-            bilateral_normal_filter_to_estimated_noise(&mesh, &opts, sigma_hat, &mut |_| true)
-                .unwrap();
-        let (at_sigma, rs) =
-            bilateral_normal_filter_to_noise_level(&mesh, &opts, sigma_hat, &mut |_| true).unwrap();
+        let StartFilters {
+            opts,
+            sigma_hat,
+            read: (read, r),
+            at_sigma: (at_sigma, rs),
+        } = start_filters(&mesh);
         let reading = r.noise.expect("read at the first check");
         // the result is the filter stopped at the target the reading settled on
         let h = mesh.mean_edge_length();
@@ -399,12 +423,9 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
 
 #[test]
 fn smooth_detail_is_not_read_as_correlated_noise() {
-    use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
-    use crease::flow::init_sigma_s;
     use crease::flow::noise_kind::{
         NoiseKind, CORRELATED_RATIO, CORRELATED_SPREAD_DROP, MIN_NOISE,
     };
-    use crease::flow::normal_spread::median_adjacent_normal_distance;
     // clean, smoothly bumpy closed surfaces: the filter's first iterations displace them by
     // more than the (near zero) noise estimate, as correlated noise would, but leave their
     // normals about as spread as they were
@@ -423,15 +444,7 @@ fn smooth_detail_is_not_read_as_correlated_noise() {
         ("bumpy sphere", bumpy(0.03, 5.0, 3)),
         ("coarse torus", shapes::torus(2.0, 0.8, 24, 8)),
     ] {
-        let opts = BnfOptions {
-            normal_iterations: 40,
-            sigma_s: init_sigma_s(median_adjacent_normal_distance(&mesh)),
-            ..Default::default()
-        };
-        let sigma_hat = estimate_noise(&mesh);
-        let (_, r) =
-            bilateral_normal_filter_to_estimated_noise(&mesh, &opts, sigma_hat, &mut |_| true)
-                .unwrap();
+        let StartFilters { read: (_, r), .. } = start_filters(&mesh);
         let n = r.noise.expect("read");
         eprintln!("{name}: {n:?}");
         assert!(n.sigma_hat >= MIN_NOISE, "{name}: {n:?}");
@@ -449,10 +462,7 @@ fn smooth_detail_is_not_read_as_correlated_noise() {
 
 #[test]
 fn a_filter_converged_on_weak_noise_caps_its_target() {
-    use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
-    use crease::flow::init_sigma_s;
     use crease::flow::noise_kind::{NoiseKind, CONVERGED_GROWTH, SPARSE_FACTOR};
-    use crease::flow::normal_spread::median_adjacent_normal_distance;
     // at σ = 0.1 the noise estimate of a part with creases reads above the noise, and the
     // filter's displacement has stopped growing by the second check: the target is capped at
     // 1.1 × the first check's displacement; at σ = 0.3 the filter is still removing noise there
@@ -460,18 +470,12 @@ fn a_filter_converged_on_weak_noise_caps_its_target() {
     for (sigma, capped) in [(0.1, true), (0.3, false)] {
         let noisy = shapes::add_normal_noise(&clean, sigma, 1);
         let h = noisy.mean_edge_length();
-        let opts = BnfOptions {
-            normal_iterations: 40,
-            sigma_s: init_sigma_s(median_adjacent_normal_distance(&noisy)),
-            ..Default::default()
-        };
-        let sigma_hat = estimate_noise(&noisy);
-        let (read, r) =
-            bilateral_normal_filter_to_estimated_noise(&noisy, &opts, sigma_hat, &mut |_| true)
-                .unwrap();
-        let (_, rs) =
-            bilateral_normal_filter_to_noise_level(&noisy, &opts, sigma_hat, &mut |_| true)
-                .unwrap();
+        let StartFilters {
+            opts,
+            read: (read, r),
+            at_sigma: (_, rs),
+            ..
+        } = start_filters(&noisy);
         let n = r.noise.expect("read");
         eprintln!(
             "σ {sigma}: {n:?}; k {} vs {} at σ̂",
