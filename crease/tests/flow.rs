@@ -9,19 +9,8 @@ use crease::Mesh;
 use glam::DVec3;
 use std::f64::consts::PI;
 
-fn run(mesh: &Mesh, opts: &FlowOptions) -> (Mesh, crease::flow::FlowReport) {
-    curvature_flow(mesh, opts, &mut |_| true).expect("flow runs")
-}
-
-fn mean_angle_deg(a: &Mesh, b: &Mesh) -> f64 {
-    let na = a.face_normals();
-    let nb = b.face_normals();
-    na.iter()
-        .zip(&nb)
-        .map(|(x, y)| x.dot(*y).clamp(-1.0, 1.0).acos().to_degrees())
-        .sum::<f64>()
-        / na.len() as f64
-}
+mod common;
+use common::{mean_angle_deg, run};
 
 fn max_displacement(a: &Mesh, b: &Mesh) -> f64 {
     a.positions()

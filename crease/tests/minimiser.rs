@@ -6,26 +6,15 @@ use crease::flow::bnf::{
     bilateral_normal_filter, bilateral_normal_filter_to_noise_level, BnfOptions,
 };
 use crease::flow::{
-    curvature_flow, estimate_noise, mesh_energy, Descent, Energy, FlowOptions, FlowReport, Init,
-    StopReason, Strength,
+    curvature_flow, estimate_noise, mesh_energy, Descent, Energy, FlowOptions, Init, StopReason,
+    Strength,
 };
 use crease::shapes;
 use crease::Mesh;
 use std::f64::consts::PI;
 
-fn run(mesh: &Mesh, opts: &FlowOptions) -> (Mesh, FlowReport) {
-    curvature_flow(mesh, opts, &mut |_| true).expect("flow runs")
-}
-
-fn mean_angle_deg(a: &Mesh, b: &Mesh) -> f64 {
-    let na = a.face_normals();
-    let nb = b.face_normals();
-    na.iter()
-        .zip(&nb)
-        .map(|(x, y)| x.dot(*y).clamp(-1.0, 1.0).acos().to_degrees())
-        .sum::<f64>()
-        / na.len() as f64
-}
+mod common;
+use common::{mean_angle_deg, run};
 
 /// The paper's explicit scheme from the input, stopped by the discrepancy rule.
 fn explicit() -> FlowOptions {
