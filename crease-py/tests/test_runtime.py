@@ -86,6 +86,15 @@ def test_an_exception_in_progress_propagates(noisy_box):
         crease.denoise(v, f, progress=progress)
 
 
+@pytest.fixture
+def sigint_raises():
+    """Python's own SIGINT handler for the test's duration: a shell that starts a job in the
+    background without job control makes it ignore SIGINT, and Python then installs none."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 def _interrupt_after_start():
     """A progress callable and a thread that sends SIGINT once the run has started."""
     started = threading.Event()
@@ -103,7 +112,7 @@ def _interrupt_after_start():
 
 
 @pytest.mark.skipif(not hasattr(signal, "SIGINT") or os.name == "nt", reason="POSIX signals")
-def test_keyboard_interrupt_stops_the_run_and_returns_the_iterate(noisy_torus):
+def test_keyboard_interrupt_stops_the_run_and_returns_the_iterate(noisy_torus, sigint_raises):
     v, f = noisy_torus
     t0 = time.perf_counter()
     out, report = crease.denoise(v, f, wall_clock=60.0, progress=_interrupt_after_start(), **ENDLESS)
@@ -114,7 +123,7 @@ def test_keyboard_interrupt_stops_the_run_and_returns_the_iterate(noisy_torus):
 
 
 @pytest.mark.skipif(not hasattr(signal, "SIGINT") or os.name == "nt", reason="POSIX signals")
-def test_keyboard_interrupt_is_re_raised_when_asked(noisy_torus):
+def test_keyboard_interrupt_is_re_raised_when_asked(noisy_torus, sigint_raises):
     v, f = noisy_torus
     t0 = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
