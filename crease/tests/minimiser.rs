@@ -374,11 +374,7 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
         let reading = r.noise.expect("read at the first check");
         // the result is the filter stopped at the target the reading settled on
         let h = mesh.mean_edge_length();
-        let final_target = if reading.kind == NoiseKind::White && !reading.capped {
-            sigma_hat
-        } else {
-            reading.target * h
-        };
+        let final_target = reading.absolute_target(sigma_hat, h);
         let (at_target, _) =
             bilateral_normal_filter_to_noise_level(&mesh, &opts, final_target, &mut |_| true)
                 .unwrap();

@@ -35,7 +35,7 @@
 //! - Deterministic: every iteration is a parallel map over faces or vertices with per-element
 //!   sums in a fixed order, so results are bit-identical for any thread count.
 
-use super::noise_kind::{read_noise, NoiseKind, NoiseReading};
+use super::noise_kind::{read_noise, NoiseReading};
 use super::normal_spread::normal_spread;
 use crate::mesh::Mesh;
 use glam::DVec3;
@@ -641,17 +641,14 @@ fn filter(
                         read_noise(&lengths, sigma_hat, h, spread)
                     });
                     let reading = match (report.checks.len(), report.noise.as_mut()) {
-                        (2, Some(n)) => {
-                            n.second_check(r / h);
-                            *n
+                        (2, Some(second)) => {
+                            second.second_check(r / h);
+                            *second
                         }
                         _ => reading,
                     };
                     report.target = Some(reading.target);
-                    match reading.kind {
-                        NoiseKind::White if !reading.capped => sigma_hat,
-                        _ => reading.target * h,
-                    }
+                    reading.absolute_target(sigma_hat, h)
                 }
             };
             if r >= t {

@@ -138,6 +138,17 @@ pub struct NoiseReading {
 }
 
 impl NoiseReading {
+    /// The target as an absolute length for a mesh of mean edge length `h`; `sigma_hat` is the
+    /// absolute estimate the reading was made with, returned as it is (not rounded through
+    /// `h`) while it is the target, so the filter stops exactly where it does at `σ̂`.
+    pub fn absolute_target(&self, sigma_hat: f64, h: f64) -> f64 {
+        if self.kind == NoiseKind::White && !self.capped {
+            sigma_hat
+        } else {
+            self.target * h
+        }
+    }
+
     /// Updates a white reading at the second check, one normal iteration after the first,
     /// where the displacement is `second` (relative to `h`): if it grew by less than
     /// [`CONVERGED_GROWTH`] the filter has converged on the noise, and the target becomes
