@@ -90,6 +90,8 @@ pub struct GradientWorkspace {
     twin: Vec<u32>,
     contrib: Vec<DVec3>,
     blocks: Vec<(usize, usize)>,
+    /// Each star's energy term at the last evaluation (the terms the energy sums).
+    stars: Vec<f64>,
 }
 
 const BLOCK: usize = 256;
@@ -98,6 +100,12 @@ impl GradientWorkspace {
     /// A workspace for a topology (its buffers are built on first use).
     pub fn new(_topo: &Topology) -> Self {
         GradientWorkspace::default()
+    }
+
+    /// Each star's term of the energy at the last [`energy_and_gradient`] evaluation (empty
+    /// before the first): the values [`energy_of`] sums, bit for bit.
+    pub(crate) fn star_energies(&self) -> &[f64] {
+        &self.stars
     }
 
     /// Builds the buffers for `topo` unless they are built.
@@ -122,6 +130,7 @@ impl GradientWorkspace {
             .map(|b| (b * BLOCK, ((b + 1) * BLOCK).min(n)))
             .collect();
         self.contrib = vec![DVec3::ZERO; base[n]];
+        self.stars = vec![0.0; n];
         self.base = base;
         self.twin = twin;
     }
@@ -290,6 +299,22 @@ pub fn energy_of(p: &[DVec3], topo: &Topology, faces: &[[u32; 3]], energy: Energ
     sums.iter().sum::<f64>() + global_term(p, topo, faces, energy)
 }
 
+/// The energy from its star terms `stars` (each [`star_term`] at `p`, in vertex order): the
+/// same sum as [`energy_of`] in the same order, so the same bits, without evaluating a star.
+pub(crate) fn energy_from_stars(
+    stars: &[f64],
+    p: &[DVec3],
+    topo: &Topology,
+    faces: &[[u32; 3]],
+    energy: Energy,
+) -> f64 {
+    let sums: Vec<f64> = stars
+        .chunks(BLOCK)
+        .map(|block| block.iter().copied().sum::<f64>())
+        .collect();
+    sums.iter().sum::<f64>() + global_term(p, topo, faces, energy)
+}
+
 /// The part of the energy that no star carries: for E20, `π (m − 2|I|) − Σ_f D_f` (module
 /// docs); 0 for E19.
 fn global_term(p: &[DVec3], topo: &Topology, faces: &[[u32; 3]], energy: Energy) -> f64 {
@@ -332,21 +357,27 @@ pub fn energy_and_gradient(
     ws.prepare(topo);
     let base = &ws.base;
     // Split the slot buffer into per-block slices.
-    let mut slices: Vec<(usize, usize, &mut [DVec3])> = Vec::with_capacity(ws.blocks.len());
+    type Block<'a> = (usize, usize, &'a mut [DVec3], &'a mut [f64]);
+    let mut slices: Vec<Block> = Vec::with_capacity(ws.blocks.len());
     let mut rest: &mut [DVec3] = &mut ws.contrib;
+    let mut rest_stars: &mut [f64] = &mut ws.stars;
     for &(v0, v1) in &ws.blocks {
         let (head, tail) = rest.split_at_mut(base[v1] - base[v0]);
-        slices.push((v0, v1, head));
+        let (star_head, star_tail) = rest_stars.split_at_mut(v1 - v0);
+        slices.push((v0, v1, head, star_head));
         rest = tail;
+        rest_stars = star_tail;
     }
     let sums: Vec<f64> = slices
         .into_par_iter()
-        .map_init(StarBuffers::default, |buf, (v0, v1, slice)| {
+        .map_init(StarBuffers::default, |buf, (v0, v1, slice, stars)| {
             let mut e = 0.0;
             for v in v0..v1 {
                 let lo = base[v] - base[v0];
                 let hi = base[v + 1] - base[v0];
-                e += star_term(p, topo, faces, v, energy, buf, Some(&mut slice[lo..hi]));
+                let t = star_term(p, topo, faces, v, energy, buf, Some(&mut slice[lo..hi]));
+                stars[v - v0] = t;
+                e += t;
             }
             e
         })
@@ -452,6 +483,37 @@ mod tests {
         let open = shapes::add_normal_noise(&shapes::cone_patch(9, 0.4), 0.1, 2);
         let (_, g) = mesh_energy_gradient(&open, Energy::Tagc);
         assert!(g.iter().all(|x| x.is_finite()));
+    }
+
+    #[test]
+    fn star_terms_of_the_gradient_pass_sum_to_the_energy_bit_for_bit() {
+        // a mesh with interior, boundary and coincident-corner faces, more than one block
+        let mut m = shapes::add_normal_noise(&shapes::torus(1.0, 0.4, 40, 24), 0.3, 9);
+        let n = m.num_vertices();
+        let mut p = m.positions().to_vec();
+        p[7] = p[8];
+        m.set_positions(p);
+        let open = shapes::add_normal_noise(&shapes::cone_patch(12, 0.3), 0.2, 3);
+        for mesh in [&m, &open] {
+            for e in [Energy::Tagc, Energy::Naive] {
+                let (t, f) = (mesh.topology(), mesh.faces());
+                let mut ws = GradientWorkspace::new(t);
+                let mut g = Vec::new();
+                let eg = energy_and_gradient(mesh.positions(), t, f, e, &mut ws, &mut g);
+                let stars = ws.star_energies().to_vec();
+                assert_eq!(stars.len(), mesh.num_vertices());
+                let mut buf = StarBuffers::default();
+                for (v, &sv) in stars.iter().enumerate() {
+                    let direct = star_term(mesh.positions(), t, f, v, e, &mut buf, None);
+                    assert_eq!(sv.to_bits(), direct.to_bits(), "star {v}");
+                }
+                let from_stars = energy_from_stars(&stars, mesh.positions(), t, f, e);
+                let direct = energy_of(mesh.positions(), t, f, e);
+                assert_eq!(from_stars.to_bits(), direct.to_bits());
+                assert_eq!(eg.to_bits(), direct.to_bits());
+            }
+        }
+        assert!(n > 2 * BLOCK);
     }
 
     #[test]

@@ -130,13 +130,15 @@ pub(crate) struct SweepStats {
 
 /// One sweep over all colours. `disp[v]` is the proposed displacement of `v` (zero for fixed
 /// vertices); `max_factor[v] ≥ 1` bounds the factor of its move; `trust[v]` is its trust factor,
-/// updated in place.
+/// updated in place. `star_e[s]` is the energy term of star `s` at `x` ([`star_term`]); it is
+/// kept up to date as vertices move, so that on return it holds the terms at the new `x`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn sweep(
     x: &mut [DVec3],
     disp: &[DVec3],
     max_factor: &[f64],
     trust: &mut [f64],
+    star_e: &mut [f64],
     topo: &Topology,
     faces: &[[u32; 3]],
     energy: Energy,
@@ -144,23 +146,14 @@ pub(crate) fn sweep(
     coloring: &Coloring,
 ) -> SweepStats {
     let n = topo.num_vertices;
-    // energy of every star at the current positions, kept up to date as vertices move
-    let mut star_e: Vec<f64> = {
-        let xs: &[DVec3] = x;
-        (0..n)
-            .into_par_iter()
-            .map_init(StarBuffers::default, |b, s| {
-                star_term(xs, topo, faces, s, energy, b, None)
-            })
-            .collect()
-    };
+    debug_assert_eq!(star_e.len(), n);
     let mut moved_flag = vec![false; n];
     let mut moved = 0usize;
     let mut tried = 0usize;
     let mut largest_factor = 0.0f64;
     for class in &coloring.classes {
         let xs: &[DVec3] = x;
-        let se: &[f64] = &star_e;
+        let se: &[f64] = star_e;
         let tr: &[f64] = trust;
         let factor = |v: usize| tr[v].min(max_factor[v]);
         let results: Vec<(u32, Option<Accepted>)> = class

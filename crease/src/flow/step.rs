@@ -36,7 +36,9 @@
 
 use super::areas::{local_edge_lengths, vertex_areas, vertex_normals, AreaKind};
 use super::curvature_flow::{Descent, FlowError, Projection};
-use super::gradient::{energy_and_gradient, energy_of, Energy, GradientWorkspace};
+use super::gradient::{
+    energy_and_gradient, energy_from_stars, energy_of, Energy, GradientWorkspace,
+};
 use super::local_descent::{sweep, Coloring, Fidelity};
 use crate::mesh::{Topology, VertexKind};
 use glam::DVec3;
@@ -129,6 +131,9 @@ pub(super) struct Stepper {
     /// Remembered shrink factor `s` of the explicit step.
     pub dt_scale: f64,
     trust: Vec<f64>,
+    /// The star energy terms at the current iterate: those of its gradient evaluation or of the
+    /// sweep that reached it (a sweep starts from them and keeps them up to date).
+    stars: Vec<f64>,
     coloring: Option<Coloring>,
     rate_explicit: Option<f64>,
     rate_sweep: Option<f64>,
@@ -157,6 +162,7 @@ impl Stepper {
         let mut ws = GradientWorkspace::new(p.topo);
         let mut grad = Vec::new();
         let e = energy_and_gradient(x, p.topo, p.faces, p.energy, &mut ws, &mut grad);
+        let stars = ws.star_energies().to_vec();
         let s = Stepper {
             ws,
             grad,
@@ -170,6 +176,7 @@ impl Stepper {
             relaxed: (p.relaxation > 0.0).then(|| vec![DVec3::ZERO; n]),
             dt_scale: 1.0,
             trust: vec![1.0; n],
+            stars,
             coloring: None,
             rate_explicit: None,
             rate_sweep: None,
@@ -187,6 +194,8 @@ impl Stepper {
     fn velocities(&mut self, p: &Problem, x: &[DVec3]) {
         if !self.grad_current {
             energy_and_gradient(x, p.topo, p.faces, p.energy, &mut self.ws, &mut self.grad);
+            self.stars.clear();
+            self.stars.extend_from_slice(self.ws.star_energies());
             self.grad_current = true;
         }
         vertex_areas(x, p.faces, p.area, &mut self.areas);
@@ -384,6 +393,8 @@ impl Stepper {
                 }
                 if et < e_total - round_off {
                     self.grad_current = true;
+                    self.stars.clear();
+                    self.stars.extend_from_slice(self.ws.star_energies());
                     accepted = Some(Step {
                         dt,
                         curvature_energy: ec,
@@ -444,11 +455,14 @@ impl Stepper {
             f0: p.f0,
             areas0: p.areas0,
         };
+        // the star terms at `x` (from its gradient evaluation), updated to the trial's
+        let mut stars = self.stars.clone();
         let stats = sweep(
             &mut self.trial,
             &disp,
             &max_factor,
             &mut self.trust,
+            &mut stars,
             p.topo,
             p.faces,
             p.energy,
@@ -458,9 +472,15 @@ impl Stepper {
         if stats.moved == 0 {
             return Ok(None);
         }
-        // star energies + gradient + final energy, and ~7 stars per vertex that tried
+        // the gradient, the star terms at `x`, the trial's energy and ~7 stars per vertex that
+        // tried (the star terms now come with the gradient and the trial's energy from the
+        // updated terms, but the choice between the schemes was set with this count)
         let work = 3.0 + 7.0 * stats.tried as f64 / n as f64;
-        let ec = energy_of(&self.trial, p.topo, p.faces, p.energy);
+        let ec = energy_from_stars(&stars, &self.trial, p.topo, p.faces, p.energy);
+        debug_assert_eq!(
+            ec.to_bits(),
+            energy_of(&self.trial, p.topo, p.faces, p.energy).to_bits()
+        );
         let et = ec + p.fidelity(&self.trial);
         if !et.is_finite() {
             return Err(FlowError::NonFinite(self.step_no));
@@ -471,6 +491,7 @@ impl Stepper {
             return Ok(None);
         }
         self.grad_current = false;
+        self.stars = stars;
         Ok(Some(Step {
             dt: dt_sweep * stats.largest_factor,
             curvature_energy: ec,
