@@ -27,7 +27,7 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub init: Option<InitArg>,
     /// tagc, naive: stop when the energy fell by less than this fraction over the last 5 steps
-    /// [default: 0.01 for tagc with --init bnf, when no other strength is given].
+    /// [default: 0.05 for tagc with --init bnf, when no other strength is given].
     #[arg(long, conflicts_with_all = ["time", "discrepancy", "lambda"], value_parser = opts::positive)]
     pub settle: Option<f64>,
     /// tagc, naive: fidelity weight, in units of h⁻⁴ (h the mean edge length); descent to a
@@ -74,8 +74,8 @@ pub struct Args {
     /// centroid, shortened with the step; not counted by the discrepancy rule) [default: 0].
     #[arg(long, value_parser = opts::unit_interval)]
     pub relax: Option<f64>,
-    /// tagc, naive: step scheme [default: explicit for tagc, hybrid with --init none and for
-    /// naive].
+    /// tagc, naive: step scheme [default: hybrid; `--descent explicit --settle 0.01` is the
+    /// previous default after the filtering start].
     #[arg(long, value_enum)]
     pub descent: Option<DescentArg>,
     /// bnf: range parameter σ_s of the normal-difference Gaussian [default: 0.35].

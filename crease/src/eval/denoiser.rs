@@ -587,7 +587,7 @@ pub struct CurvatureFlowMethod(pub Energy);
 type Captured = (Vec<DVec3>, usize, f64, f64, f64);
 
 /// The settle fractions a tagc sweep tries.
-pub const SETTLE_GRID: [f64; 4] = [0.03, 0.01, 0.003, 0.001];
+pub const SETTLE_GRID: [f64; 5] = [0.1, 0.05, 0.02, 0.01, 0.003];
 
 /// The discrepancy factors a sweep tries.
 pub const DISCREPANCY_GRID: [f64; 5] = [0.6, 0.8, 1.0, 1.25, 1.6];
@@ -798,10 +798,7 @@ impl Method for CurvatureFlowMethod {
                 "descent",
                 Choice(&["hybrid", "explicit", "sweeps"]),
                 "",
-                match self.0 {
-                    Energy::Tagc => "explicit (hybrid with init = none)",
-                    Energy::Naive => "hybrid",
-                },
+                "hybrid",
                 "step scheme",
             ),
             spec(

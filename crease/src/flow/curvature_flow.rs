@@ -138,8 +138,13 @@ pub struct FlowOptions {
     /// edge length `ℓ_i` before the step, in every scheme (a sweep's trust factor lengthens a
     /// move up to the cap, never beyond; tangential relaxation comes on top). Default 0.02.
     pub max_displacement: f64,
-    /// How steps are taken. Default [`Descent::Explicit`] (the `Default` of the enum,
-    /// [`Descent::Hybrid`], is the scheme of [`FlowOptions::paper`]).
+    /// How steps are taken. Default [`Descent::Hybrid`] (also the scheme of
+    /// [`FlowOptions::paper`]). After the filtering start, explicit steps of the whole mesh
+    /// stall at the kinks the filter leaves (their trials are halved down to moves of 0.002
+    /// of an edge); the sweeps keep lowering E20 there. On the 31 shared pairs the hybrid
+    /// descent to a 5% settle reaches a lower E20 than explicit steps to a 1% settle on 29, and
+    /// better normals on average at every noise level (1.80 / 2.60 / 3.59° → 1.79 / 2.56 /
+    /// 3.47°), in about the same time (fewer, costlier steps); on 932k vertices 25% longer.
     pub descent: Descent,
     /// Which vertex sets the step: `dt` is chosen so that the vertex at this quantile of
     /// `|velocity| / ℓ_i` moves `max_displacement × ℓ_i`, and faster vertices are clipped to
@@ -174,8 +179,12 @@ pub struct FlowOptions {
 /// Default factor of the discrepancy rule.
 pub const DEFAULT_DISCREPANCY: f64 = 1.0;
 
-/// Default relative energy decrease of [`Strength::Settle`].
-pub const DEFAULT_SETTLE: f64 = 1e-2;
+/// Default relative energy decrease of [`Strength::Settle`]: 5% over [`SETTLE_WINDOW`] steps
+/// of the default hybrid descent (its sweeps lower the energy in fewer, larger steps; with
+/// explicit steps only, 1% was the default: `descent: Explicit, strength: Settle(0.01)`).
+/// Measured on the shared and development pairs: 3% gave averages within 1% of 5% and
+/// 15–30% more time at 100k–1M vertices.
+pub const DEFAULT_SETTLE: f64 = 5e-2;
 
 /// Most normal iterations of the [`Init::Bnf`] initialisation.
 pub const INIT_MAX_NORMAL_ITERATIONS: usize = 40;
@@ -234,7 +243,7 @@ impl Default for FlowOptions {
             init: Init::Bnf,
             strength: Strength::Settle(DEFAULT_SETTLE),
             max_displacement: 0.02,
-            descent: Descent::Explicit,
+            descent: Descent::Hybrid,
             step_quantile: 0.7,
             max_steps: 1000,
             tolerance: 1e-6,

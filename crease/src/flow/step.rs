@@ -29,8 +29,9 @@
 //! **Choice.** [`Descent::Explicit`]: explicit trials, up to 30 halvings. [`Descent::Sweeps`]: a
 //! sweep. [`Descent::Hybrid`]: the scheme with the larger recent energy decrease per unit of
 //! work (an exponential average over the steps; work in star evaluations, so the same on every
-//! machine), the other one every 8th step to keep its rate current; an explicit step tries up to
-//! 3 halvings and falls back to a sweep. Under both schemes with sweeps, a step that no sweep
+//! machine), the other one every 8th step to keep its rate current; the first step is explicit
+//! and the second a sweep (unless a sweep already stood in for the first), so that both rates
+//! are known early; an explicit step tries up to 3 halvings and falls back to a sweep. Under both schemes with sweeps, a step that no sweep
 //! can take falls back to explicit trials (continuing the halvings up to 30), so a run is only
 //! called stationary when neither lowers the energy.
 
@@ -328,10 +329,15 @@ impl Stepper {
     }
 
     /// The hybrid scheme's choice: explicit unless sweeps have lately done better per unit of
-    /// work, and the other scheme every 8th step.
+    /// work (a sweep at the second step if none was taken yet), and the other scheme every 8th
+    /// step.
     fn hybrid_prefers_explicit(&self, steps: usize) -> bool {
+        // the first step is explicit, the first step after it a sweep (unless one already
+        // stood in for an explicit step): both rates are known from the second step on, so a
+        // settle rule cannot end the run on stalled explicit steps before a sweep was tried
         let prefer_explicit = match (self.rate_explicit, self.rate_sweep) {
-            (_, None) | (None, _) => true,
+            (None, _) => true,
+            (Some(_), None) => false,
             (Some(a), Some(b)) => a >= b,
         };
         if steps % 8 == 7 {
