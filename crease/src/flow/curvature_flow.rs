@@ -142,9 +142,10 @@ pub struct FlowOptions {
     /// [`FlowOptions::paper`]). After the filtering start, explicit steps of the whole mesh
     /// stall at the kinks the filter leaves (their trials are halved down to moves of 0.002
     /// of an edge); the sweeps keep lowering E20 there. On the 31 shared pairs the hybrid
-    /// descent to a 5% settle reaches a lower E20 than explicit steps to a 1% settle on 29, and
-    /// better normals on average at every noise level (1.80 / 2.60 / 3.59° → 1.79 / 2.56 /
-    /// 3.47°), in about the same time (fewer, costlier steps); on 932k vertices 25% longer.
+    /// descent to a 5% settle reaches a lower E20 than explicit steps to a 1% settle on every
+    /// one, and better normals on average at every noise level (1.80 / 2.60 / 3.59° → 1.80 /
+    /// 2.57 / 3.46°); a sweep costs about 4× an explicit step, so runs take about 2.7× longer on
+    /// meshes of 5–25k vertices (where explicit steps settle in a few) and 1.2× at 100k–1M.
     pub descent: Descent,
     /// Which vertex sets the step: `dt` is chosen so that the vertex at this quantile of
     /// `|velocity| / ℓ_i` moves `max_displacement × ℓ_i`, and faster vertices are clipped to
@@ -182,8 +183,8 @@ pub const DEFAULT_DISCREPANCY: f64 = 1.0;
 /// Default relative energy decrease of [`Strength::Settle`]: 5% over [`SETTLE_WINDOW`] steps
 /// of the default hybrid descent (its sweeps lower the energy in fewer, larger steps; with
 /// explicit steps only, 1% was the default: `descent: Explicit, strength: Settle(0.01)`).
-/// Measured on the shared and development pairs: 3% gave averages within 1% of 5% and
-/// 15–30% more time at 100k–1M vertices.
+/// Measured on the shared and development pairs: 3% gave averages within 1% of 5%, and 13%
+/// more time on a 104k-vertex part.
 pub const DEFAULT_SETTLE: f64 = 5e-2;
 
 /// Most normal iterations of the [`Init::Bnf`] initialisation.
