@@ -135,6 +135,8 @@ pub(super) struct Stepper {
     /// The star energy terms at the current iterate: those of its gradient evaluation or of the
     /// sweep that reached it (a sweep starts from them and keeps them up to date).
     stars: Vec<f64>,
+    /// A sweep's copy of `stars`, updated to its trial (swapped in when the trial is accepted).
+    trial_stars: Vec<f64>,
     coloring: Option<Coloring>,
     rate_explicit: Option<f64>,
     rate_sweep: Option<f64>,
@@ -178,6 +180,7 @@ impl Stepper {
             dt_scale: 1.0,
             trust: vec![1.0; n],
             stars,
+            trial_stars: Vec::new(),
             coloring: None,
             rate_explicit: None,
             rate_sweep: None,
@@ -462,13 +465,14 @@ impl Stepper {
             areas0: p.areas0,
         };
         // the star terms at `x` (from its gradient evaluation), updated to the trial's
-        let mut stars = self.stars.clone();
+        self.trial_stars.clear();
+        self.trial_stars.extend_from_slice(&self.stars);
         let stats = sweep(
             &mut self.trial,
             &disp,
             &max_factor,
             &mut self.trust,
-            &mut stars,
+            &mut self.trial_stars,
             p.topo,
             p.faces,
             p.energy,
@@ -482,7 +486,7 @@ impl Stepper {
         // tried (the star terms now come with the gradient and the trial's energy from the
         // updated terms, but the choice between the schemes was set with this count)
         let work = 3.0 + 7.0 * stats.tried as f64 / n as f64;
-        let ec = energy_from_stars(&stars, &self.trial, p.topo, p.faces, p.energy);
+        let ec = energy_from_stars(&self.trial_stars, &self.trial, p.topo, p.faces, p.energy);
         debug_assert_eq!(
             ec.to_bits(),
             energy_of(&self.trial, p.topo, p.faces, p.energy).to_bits()
@@ -497,7 +501,7 @@ impl Stepper {
             return Ok(None);
         }
         self.grad_current = false;
-        self.stars = stars;
+        std::mem::swap(&mut self.stars, &mut self.trial_stars);
         Ok(Some(Step {
             dt: dt_sweep * stats.largest_factor,
             curvature_energy: ec,
