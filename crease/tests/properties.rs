@@ -197,3 +197,58 @@ fn denoise_output_is_finite_lower_energy_same_faces_fixed_boundary() {
         }
     }
 }
+
+/// Regression for the spatial renumbering the flow runs in: the result must not depend on how
+/// the input numbers its vertices and faces (before it, the sweeps' colouring and every sum ran
+/// in file order, so a renumbered input gave a different result).
+#[test]
+fn the_denoiser_does_not_depend_on_vertex_or_face_numbering() {
+    for seed in 0..3 {
+        let mut rng = StableRng::new(300 + seed);
+        let m = if seed == 2 {
+            random_open(&mut rng)
+        } else {
+            shapes::add_normal_noise(&shapes::cube(6 + seed as usize), 0.25, 40 + seed)
+        };
+        let (p, perm) = permuted(&m, &mut rng);
+        // and the faces in a random order, each keeping its corners
+        let mut faces = p.faces().to_vec();
+        for i in (1..faces.len()).rev() {
+            faces.swap(i, rng.below(i as u64 + 1) as usize);
+        }
+        let p = Mesh::new(p.positions().to_vec(), faces).unwrap();
+        let pins = [1u32, 5];
+        let opts = |pins: Vec<u32>| FlowOptions {
+            max_steps: 8,
+            pins,
+            ..FlowOptions::default()
+        };
+        let (a, ra) = curvature_flow(&m, &opts(pins.to_vec()), &mut |_| true).unwrap();
+        let pins_p: Vec<u32> = pins.iter().map(|&v| perm[v as usize] as u32).collect();
+        let (b, rb) = curvature_flow(&p, &opts(pins_p.clone()), &mut |_| true).unwrap();
+        assert!(
+            ra.steps_taken >= 2,
+            "seed {seed}: the run must reach a sweep"
+        );
+        assert_eq!(
+            ra.energy_final.to_bits(),
+            rb.energy_final.to_bits(),
+            "seed {seed}"
+        );
+        for (v, &pv) in perm.iter().enumerate() {
+            assert_eq!(
+                a.positions()[v],
+                b.positions()[pv],
+                "seed {seed} vertex {v}"
+            );
+        }
+        for &v in &pins {
+            assert_eq!(a.positions()[v as usize], m.positions()[v as usize]);
+        }
+        // the report speaks of the caller's numbering
+        assert_eq!(rb.options.pins, pins_p);
+        let mut init_pins = ra.init_report.map(|r| r.options.pins).unwrap_or_default();
+        init_pins.retain(|v| pins.contains(v));
+        assert!(init_pins.is_empty() || init_pins == pins, "{init_pins:?}");
+    }
+}

@@ -482,6 +482,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 positions: p.positions,
                 rms_displacement: p.rms_displacement.unwrap_or(0.0),
                 time: 0.0,
+                noise_estimate: f64::NAN,
             });
             return !cancel::requested();
         }

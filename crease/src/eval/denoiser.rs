@@ -898,8 +898,6 @@ impl Method for CurvatureFlowMethod {
         if let Err(e) = self.check_noise(mesh, &base) {
             return grid.iter().map(|_| Err(e.clone())).collect();
         }
-        let h = mesh.mean_edge_length();
-        let sigma = estimate_noise(mesh) / h;
         let all: Vec<usize> = (0..grid.len()).collect();
         starting(&all);
         let start = Instant::now();
@@ -907,7 +905,8 @@ impl Method for CurvatureFlowMethod {
         let mut captured: Vec<Option<Captured>> = vec![None; points.len()];
         let result = curvature_flow(mesh, &base, &mut |p| {
             for (k, (f, _)) in points.iter().enumerate() {
-                if captured[k].is_none() && p.rms_displacement >= f * sigma {
+                // the run's own σ̂ (it estimates it on its renumbered copy of the mesh)
+                if captured[k].is_none() && p.rms_displacement >= f * p.noise_estimate {
                     captured[k] = Some((
                         p.positions.to_vec(),
                         p.step,
@@ -938,7 +937,7 @@ impl Method for CurvatureFlowMethod {
             .zip(captured)
             .map(|((f, opts), cap)| {
                 let mut r = report.clone();
-                r.discrepancy_target = Some(f * sigma);
+                r.discrepancy_target = Some(f * report.noise_estimate);
                 let mesh_k = match cap {
                     Some((pos, step, energy, time, secs)) => {
                         r.steps_taken = step;

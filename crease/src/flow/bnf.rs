@@ -37,6 +37,7 @@
 
 use super::noise_kind::{read_noise, NoiseReading};
 use super::normal_spread::normal_spread;
+use crate::mesh::spatial_order::morton_order;
 use crate::mesh::Mesh;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -232,7 +233,7 @@ fn centroid(p: &[DVec3], f: &[u32; 3]) -> DVec3 {
 }
 
 /// `e^x` for `x ≤ 0`, to a relative error below 1e-15: Cody–Waite reduction `x = k ln 2 + r`,
-/// `|r| ≤ ln 2 / 2`, and the Taylor polynomial of `e^r` to degree 13 (remainder below
+/// `|r| ≤ ln 2 / 2`, and the Taylor polynomial of `e^r` to degree 13, evaluated by Estrin's scheme (remainder below
 /// `0.35¹⁴ / 14! ≈ 5e-18`). The range weights are most of the filter's work, and this is some
 /// four times cheaper than the library call; it is plain IEEE arithmetic, so the same on every
 /// platform. Arguments below −708 give 0.
@@ -248,27 +249,41 @@ fn exp_neg(x: f64) -> f64 {
     const SHIFT: f64 = 6_755_399_441_055_744.0;
     let k = (x * std::f64::consts::LOG2_E + SHIFT) - SHIFT;
     let r = (x - k * LN2_HI) - k * LN2_LO;
-    // Horner, from 1/13! down to 1/0!
+    // Estrin's scheme (pairs, then powers r², r⁴, r⁸): the same polynomial as Horner's rule in
+    // a dependency chain of depth 5 instead of 13, so that the evaluations of consecutive
+    // neighbours overlap in the pipeline.
     const C: [f64; 14] = [
-        1.0 / 6_227_020_800.0,
-        1.0 / 479_001_600.0,
-        1.0 / 39_916_800.0,
-        1.0 / 3_628_800.0,
-        1.0 / 362_880.0,
-        1.0 / 40_320.0,
-        1.0 / 5_040.0,
-        1.0 / 720.0,
-        1.0 / 120.0,
-        1.0 / 24.0,
-        1.0 / 6.0,
+        1.0,
+        1.0,
         0.5,
-        1.0,
-        1.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5_040.0,
+        1.0 / 40_320.0,
+        1.0 / 362_880.0,
+        1.0 / 3_628_800.0,
+        1.0 / 39_916_800.0,
+        1.0 / 479_001_600.0,
+        1.0 / 6_227_020_800.0,
     ];
-    let mut p = C[0];
-    for c in &C[1..] {
-        p = p * r + c;
-    }
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let q0 = C[0] + C[1] * r;
+    let q1 = C[2] + C[3] * r;
+    let q2 = C[4] + C[5] * r;
+    let q3 = C[6] + C[7] * r;
+    let q4 = C[8] + C[9] * r;
+    let q5 = C[10] + C[11] * r;
+    let q6 = C[12] + C[13] * r;
+    let s0 = q0 + q1 * r2;
+    let s1 = q2 + q3 * r2;
+    let s2 = q4 + q5 * r2;
+    let t0 = s0 + s1 * r4;
+    let t1 = s2 + q6 * r4;
+    let p = t0 + t1 * r8;
     // 2^k for k in [−1022, 0]
     p * f64::from_bits(((k as i64 + 1023) as u64) << 52)
 }
@@ -306,73 +321,42 @@ impl Kernel<'_> {
     }
 }
 
-/// The faces sorted by the Morton code (21 bits per axis) of their centroids within the
-/// centroids' bounding box, ties by index: `(order, inverse)`, `order[new] = old`.
-fn morton_order(centroids: &[DVec3]) -> (Vec<u32>, Vec<u32>) {
-    let (lo, hi) = centroids.iter().fold(
-        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-        |(lo, hi), c| (lo.min(*c), hi.max(*c)),
-    );
-    let extent = (hi - lo).max_element();
-    let scale = if extent > 0.0 && extent.is_finite() {
-        ((1u64 << 21) - 1) as f64 / extent
-    } else {
-        0.0
-    };
-    let spread = |v: u64| -> u64 {
-        let mut x = v & 0x1f_ffff;
-        x = (x | (x << 32)) & 0x001f_0000_0000_ffff;
-        x = (x | (x << 16)) & 0x001f_0000_ff00_00ff;
-        x = (x | (x << 8)) & 0x100f_00f0_0f00_f00f;
-        x = (x | (x << 4)) & 0x10c3_0c30_c30c_30c3;
-        x = (x | (x << 2)) & 0x1249_2492_4924_9249;
-        x
-    };
-    let mut keyed: Vec<(u64, u32)> = centroids
-        .par_iter()
-        .enumerate()
-        .map(|(i, c)| {
-            let q = |v: f64| -> u64 {
-                let t = (v * scale).floor();
-                if t.is_finite() && t > 0.0 {
-                    (t as u64).min((1 << 21) - 1)
-                } else {
-                    0
-                }
-            };
-            let d = *c - lo;
-            let key = spread(q(d.x)) | (spread(q(d.y)) << 1) | (spread(q(d.z)) << 2);
-            (key, i as u32)
-        })
-        .collect();
-    keyed.par_sort_unstable();
-    let order: Vec<u32> = keyed.iter().map(|&(_, i)| i).collect();
-    let mut inv = vec![0u32; order.len()];
-    for (new, &old) in order.iter().enumerate() {
-        inv[old as usize] = new as u32;
-    }
-    (order, inv)
+/// One vertex iteration of Sun et al. 2007 towards the face normals `normals` (Jacobi), from `x`
+/// into `out` (same length). Each face's centroid is formed where it is used, by [`centroid`]
+/// (the same bits): no array of centroids to write and read back in every iteration.
+fn vertex_update(mesh: &Mesh, fixed: &[bool], normals: &[DVec3], x: &[DVec3], out: &mut [DVec3]) {
+    let topo = mesh.topology();
+    let faces = mesh.faces();
+    out.par_iter_mut().enumerate().for_each(|(v, o)| {
+        let fv = topo.faces_of(v);
+        if fixed[v] || fv.is_empty() {
+            *o = x[v];
+            return;
+        }
+        let mut d = DVec3::ZERO;
+        for &f in fv {
+            let nf = normals[f as usize];
+            d += nf * nf.dot(centroid(x, &faces[f as usize]) - x[v]);
+        }
+        *o = x[v] + d / fv.len() as f64;
+    });
 }
 
-/// One vertex iteration of Sun et al. 2007 towards the face normals `normals` (Jacobi).
-fn vertex_update(mesh: &Mesh, fixed: &[bool], normals: &[DVec3], x: &[DVec3]) -> Vec<DVec3> {
-    let topo = mesh.topology();
-    let c: Vec<DVec3> = mesh.faces().par_iter().map(|f| centroid(x, f)).collect();
-    (0..x.len())
-        .into_par_iter()
-        .map(|v| {
-            let fv = topo.faces_of(v);
-            if fixed[v] || fv.is_empty() {
-                return x[v];
-            }
-            let mut d = DVec3::ZERO;
-            for &f in fv {
-                let nf = normals[f as usize];
-                d += nf * nf.dot(c[f as usize] - x[v]);
-            }
-            x[v] + d / fv.len() as f64
-        })
-        .collect()
+/// `iterations` vertex iterations from `x0` (two buffers, swapped).
+fn fit_vertices(
+    mesh: &Mesh,
+    fixed: &[bool],
+    normals: &[DVec3],
+    x0: &[DVec3],
+    iterations: usize,
+) -> Vec<DVec3> {
+    let mut x = x0.to_vec();
+    let mut next = vec![DVec3::ZERO; x.len()];
+    for _ in 0..iterations {
+        vertex_update(mesh, fixed, normals, &x, &mut next);
+        std::mem::swap(&mut x, &mut next);
+    }
+    x
 }
 
 /// RMS displacement of the free vertices between `a` and `b` (absolute; sequential sum).
@@ -619,10 +603,7 @@ fn filter(
         report.normal_iterations = it + 1;
         if let (Some(tk), true) = (target, schedule.contains(&(it + 1))) {
             let normals = unpermute(&normals_p);
-            let mut xk = p0.to_vec();
-            for _ in 0..opts.vertex_iterations {
-                xk = vertex_update(mesh, &fixed, &normals, &xk);
-            }
+            let xk = fit_vertices(mesh, &fixed, &normals, p0, opts.vertex_iterations);
             let r = rms_free(&xk, p0, &fixed);
             report.checks.push((it + 1, r / h));
             let t = match tk {
@@ -684,8 +665,10 @@ fn filter(
         x = xf;
     } else if !cancelled {
         let normals = unpermute(&normals_p);
+        let mut next = vec![DVec3::ZERO; x.len()];
         for it in 0..opts.vertex_iterations {
-            x = vertex_update(mesh, &fixed, &normals, &x);
+            vertex_update(mesh, &fixed, &normals, &x, &mut next);
+            std::mem::swap(&mut x, &mut next);
             report.vertex_iterations = it + 1;
             if !progress(&BnfProgress {
                 step: opts.normal_iterations + it + 1,

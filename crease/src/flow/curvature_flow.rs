@@ -49,6 +49,7 @@ use super::normal_spread::median_adjacent_normal_distance;
 use super::step::{Outcome, Problem, Stepper};
 use super::stop::StopRules;
 use super::untangle::{untangle, UntangleReport};
+use crate::mesh::spatial_order::SpatialOrder;
 use crate::mesh::{Mesh, VertexKind};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -367,6 +368,9 @@ pub struct Progress<'a> {
     /// Fraction of the way to the stopping criterion, when one can be estimated (time or
     /// discrepancy), in `[0, 1]`.
     pub fraction: Option<f64>,
+    /// The run's noise estimate σ̂ ([`FlowReport::noise_estimate`]), relative to the mean edge
+    /// length: the discrepancy rule stops at a multiple of it.
+    pub noise_estimate: f64,
 }
 
 /// Errors of the flow.
@@ -429,32 +433,45 @@ pub fn curvature_flow(
     // Run on the input scaled by 2^-k into a unit box ([`Mesh::pow2_normalised`]): every
     // quantity of the flow is relative to the mean edge length, so the result is the unscaled
     // run's, scaled back exactly, and no velocity (∝ 1/ℓ³) under- or overflows at any scale.
+    // And run it renumbered in spatial order ([`SpatialOrder`]): on a large mesh in a scattered
+    // file order every pass would wait on memory.
     let (unit, k) = mesh.pow2_normalised();
-    if k == 0 {
-        return flow_on(mesh, opts, progress);
-    }
-    let scaled = |p: &[DVec3]| -> Vec<DVec3> {
-        p.iter()
-            .map(|q| {
-                DVec3::new(
+    let ordered = SpatialOrder::of(&unit);
+    drop(unit);
+    let inner_opts = FlowOptions {
+        pins: ordered.to_new(&opts.pins),
+        ..opts.clone()
+    };
+    let back = |p: &[DVec3]| -> Vec<DVec3> {
+        let mut p = ordered.values_to_old(p);
+        if k != 0 {
+            p.par_iter_mut().for_each(|q| {
+                *q = DVec3::new(
                     crate::mesh::scale_pow2(q.x, k),
                     crate::mesh::scale_pow2(q.y, k),
                     crate::mesh::scale_pow2(q.z, k),
                 )
-            })
-            .collect()
+            });
+        }
+        p
     };
     let mut cb = |p: &Progress| {
-        let positions = scaled(p.positions);
+        let positions = back(p.positions);
         progress(&Progress {
             positions: &positions,
             ..*p
         })
     };
-    let (out, mut report) = flow_on(&unit, opts, &mut cb)?;
+    let (out, mut report) = flow_on(&ordered.mesh, &inner_opts, &mut cb)?;
+    report.options = opts.clone();
+    if let Some(init) = report.init_report.as_mut() {
+        let mut pins = ordered.to_old(&init.options.pins);
+        pins.sort_unstable();
+        init.options.pins = pins;
+    }
     report.mean_edge_length = crate::mesh::scale_pow2(report.mean_edge_length, k);
     let mut result = mesh.clone();
-    result.set_positions(scaled(out.positions()));
+    result.set_positions(back(out.positions()));
     Ok((result, report))
 }
 
@@ -548,6 +565,7 @@ fn flow_on(
                     max_steps: opts.max_steps,
                     energy: e_curv0,
                     fraction: None,
+                    noise_estimate: noise,
                 });
                 cancelled |= !go;
                 go
@@ -624,6 +642,7 @@ fn flow_on(
             max_steps: opts.max_steps,
             energy: e_total,
             fraction: rules.fraction(t, rms),
+            noise_estimate: noise,
         }) {
             report.stop_reason = StopReason::Cancelled;
             break;

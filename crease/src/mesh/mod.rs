@@ -33,6 +33,7 @@ mod attributes;
 pub mod io;
 mod orient;
 pub(crate) mod scale;
+pub(crate) mod spatial_order;
 mod topology;
 
 pub use attributes::{
