@@ -322,11 +322,22 @@ impl Kernel<'_> {
 }
 
 /// One vertex iteration of Sun et al. 2007 towards the face normals `normals` (Jacobi), from `x`
-/// into `out` (same length). Each face's centroid is formed where it is used, by [`centroid`]
-/// (the same bits): no array of centroids to write and read back in every iteration.
-fn vertex_update(mesh: &Mesh, fixed: &[bool], normals: &[DVec3], x: &[DVec3], out: &mut [DVec3]) {
+/// into `out` (same length); `c` is scratch for the face centroids (no allocation per
+/// iteration).
+fn vertex_update(
+    mesh: &Mesh,
+    fixed: &[bool],
+    normals: &[DVec3],
+    x: &[DVec3],
+    c: &mut Vec<DVec3>,
+    out: &mut [DVec3],
+) {
     let topo = mesh.topology();
-    let faces = mesh.faces();
+    mesh.faces()
+        .par_iter()
+        .map(|f| centroid(x, f))
+        .collect_into_vec(c);
+    let c: &[DVec3] = c;
     out.par_iter_mut().enumerate().for_each(|(v, o)| {
         let fv = topo.faces_of(v);
         if fixed[v] || fv.is_empty() {
@@ -336,7 +347,7 @@ fn vertex_update(mesh: &Mesh, fixed: &[bool], normals: &[DVec3], x: &[DVec3], ou
         let mut d = DVec3::ZERO;
         for &f in fv {
             let nf = normals[f as usize];
-            d += nf * nf.dot(centroid(x, &faces[f as usize]) - x[v]);
+            d += nf * nf.dot(c[f as usize] - x[v]);
         }
         *o = x[v] + d / fv.len() as f64;
     });
@@ -352,8 +363,9 @@ fn fit_vertices(
 ) -> Vec<DVec3> {
     let mut x = x0.to_vec();
     let mut next = vec![DVec3::ZERO; x.len()];
+    let mut c = Vec::new();
     for _ in 0..iterations {
-        vertex_update(mesh, fixed, normals, &x, &mut next);
+        vertex_update(mesh, fixed, normals, &x, &mut c, &mut next);
         std::mem::swap(&mut x, &mut next);
     }
     x
@@ -666,8 +678,9 @@ fn filter(
     } else if !cancelled {
         let normals = unpermute(&normals_p);
         let mut next = vec![DVec3::ZERO; x.len()];
+        let mut c = Vec::new();
         for it in 0..opts.vertex_iterations {
-            vertex_update(mesh, &fixed, &normals, &x, &mut next);
+            vertex_update(mesh, &fixed, &normals, &x, &mut c, &mut next);
             std::mem::swap(&mut x, &mut next);
             report.vertex_iterations = it + 1;
             if !progress(&BnfProgress {

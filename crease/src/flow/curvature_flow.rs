@@ -15,6 +15,11 @@
 //! `t = τ h⁴`; a fidelity weight `λ_user` means `λ = λ_user / h⁴`; the step bound is a fraction of
 //! the local edge length. Scaling the input therefore scales the output, whatever the options.
 //!
+//! **Numbering.** The flow runs on the mesh renumbered in Morton order
+//! (`mesh/spatial_order.rs`: vertices by position, faces by centroid) and maps the result
+//! back, so that neighbours are near in memory on large scans and the result does not depend on
+//! how the input numbers its vertices and faces.
+//!
 //! **Steps** (`flow/step.rs`). Each explicit step takes the `dt` for which the vertex at the
 //! `step_quantile` of `|velocity| / ℓ_i` moves `max_displacement × ℓ_i` (ℓ_i its local mean edge
 //! length); faster vertices are clipped to that displacement (a positive per-vertex rescaling, so
@@ -145,7 +150,7 @@ pub struct FlowOptions {
     /// of an edge); the sweeps keep lowering E20 there. On the 31 shared pairs the hybrid
     /// descent to a 5% settle reaches a lower E20 than explicit steps to a 1% settle on every
     /// one, and better normals on average at every noise level (1.80 / 2.60 / 3.59° → 1.80 /
-    /// 2.57 / 3.46°); a sweep costs about 4× an explicit step, so runs take about 2.7× longer on
+    /// 2.57 / 3.46°); a sweep costs about 4× an explicit step, so runs take about 2× longer on
     /// meshes of 5–25k vertices (where explicit steps settle in a few) and 1.2× at 100k–1M.
     pub descent: Descent,
     /// Which vertex sets the step: `dt` is chosen so that the vertex at this quantile of

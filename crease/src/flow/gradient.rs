@@ -28,7 +28,7 @@
 //! compute) and small elsewhere, and `π (m − 2|I|)` is exact (on a closed mesh it is `−2πχ`),
 //! so the sum has far less cancellation than `Σ (2π + Θ_i − 2Φ_i)` and half the `atan2` calls.
 //! A non-interior vertex's term is `−Θ_j`, so the energy of the stars around a moved vertex
-//! still gives the whole change of E20 ([`crate::flow::local_descent`]). The hull faces of each star are decided
+//! still gives the whole change of E20 (`flow/local_descent.rs`). The hull faces of each star are decided
 //! exactly ([`crate::curvature::star_hull`]); the energy is not differentiable where a star
 //! changes type, and there the gradient of the current type is used, as in the paper.
 //!
