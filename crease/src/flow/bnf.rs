@@ -233,8 +233,8 @@ fn centroid(p: &[DVec3], f: &[u32; 3]) -> DVec3 {
 }
 
 /// `e^x` for `x ≤ 0`, to a relative error below 1e-15: Cody–Waite reduction `x = k ln 2 + r`,
-/// `|r| ≤ ln 2 / 2`, and the Taylor polynomial of `e^r` to degree 13, evaluated by Estrin's scheme (remainder below
-/// `0.35¹⁴ / 14! ≈ 5e-18`). The range weights are most of the filter's work, and this is some
+/// `|r| ≤ ln 2 / 2`, and the Taylor polynomial of `e^r` to degree 13, evaluated by Estrin's
+/// scheme (remainder below `0.35¹⁴ / 14! ≈ 5e-18`). The range weights are most of the filter's work, and this is some
 /// four times cheaper than the library call; it is plain IEEE arithmetic, so the same on every
 /// platform. Arguments below −708 give 0.
 #[inline]
