@@ -224,13 +224,7 @@ pub fn vertex_curvatures(mesh: &Mesh) -> VertexCurvatures {
     let scaled: Vec<DVec3> = mesh
         .positions()
         .iter()
-        .map(|p| {
-            DVec3::new(
-                crate::mesh::scale_pow2(p.x, -k),
-                crate::mesh::scale_pow2(p.y, -k),
-                crate::mesh::scale_pow2(p.z, -k),
-            )
-        })
+        .map(|&p| crate::mesh::scale::scale_point_pow2(p, -k))
         .collect();
     curvatures_at(mesh, &scaled)
 }

@@ -37,7 +37,7 @@
 
 use super::noise_kind::{read_noise, NoiseReading};
 use super::normal_spread::normal_spread;
-use crate::mesh::spatial_order::morton_order;
+use crate::mesh::spatial_order::{centroid, morton_order};
 use crate::mesh::Mesh;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -226,10 +226,6 @@ fn morton_kernel(
             }
         });
     (offsets, neigh, spatial)
-}
-
-fn centroid(p: &[DVec3], f: &[u32; 3]) -> DVec3 {
-    (p[f[0] as usize] + p[f[1] as usize] + p[f[2] as usize]) / 3.0
 }
 
 /// `e^x` for `x ≤ 0`, to a relative error below 1e-15: Cody–Waite reduction `x = k ln 2 + r`,

@@ -450,13 +450,8 @@ pub fn curvature_flow(
     let back = |p: &[DVec3]| -> Vec<DVec3> {
         let mut p = ordered.values_to_old(p);
         if k != 0 {
-            p.par_iter_mut().for_each(|q| {
-                *q = DVec3::new(
-                    crate::mesh::scale_pow2(q.x, k),
-                    crate::mesh::scale_pow2(q.y, k),
-                    crate::mesh::scale_pow2(q.z, k),
-                )
-            });
+            p.par_iter_mut()
+                .for_each(|q| *q = crate::mesh::scale::scale_point_pow2(*q, k));
         }
         p
     };

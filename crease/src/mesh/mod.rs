@@ -285,11 +285,7 @@ impl Mesh {
         let mut out = self.clone();
         if k != 0 {
             for p in &mut out.positions {
-                *p = DVec3::new(
-                    scale_pow2(p.x, -k),
-                    scale_pow2(p.y, -k),
-                    scale_pow2(p.z, -k),
-                );
+                *p = scale::scale_point_pow2(*p, -k);
             }
         }
         (out, k)
@@ -299,7 +295,7 @@ impl Mesh {
     pub fn scale_by_pow2(&mut self, k: i32) {
         if k != 0 {
             for p in &mut self.positions {
-                *p = DVec3::new(scale_pow2(p.x, k), scale_pow2(p.y, k), scale_pow2(p.z, k));
+                *p = scale::scale_point_pow2(*p, k);
             }
         }
     }

@@ -39,6 +39,11 @@ pub fn scale_pow2(x: f64, k: i32) -> f64 {
     x * pow2(k)
 }
 
+/// `p · 2^k`, coordinate by coordinate ([`scale_pow2`]).
+pub(crate) fn scale_point_pow2(p: DVec3, k: i32) -> DVec3 {
+    DVec3::new(scale_pow2(p.x, k), scale_pow2(p.y, k), scale_pow2(p.z, k))
+}
+
 /// The binary exponent `e` with `2^(e−1) ≤ |x| < 2^e` (for finite non-zero `x`, subnormals
 /// included); 0 for zero.
 fn exponent(x: f64) -> i32 {

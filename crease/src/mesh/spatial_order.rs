@@ -21,6 +21,12 @@ use super::Mesh;
 use glam::DVec3;
 use rayon::prelude::*;
 
+/// The centroid of face `f` with positions `p`.
+#[inline]
+pub(crate) fn centroid(p: &[DVec3], f: &[u32; 3]) -> DVec3 {
+    (p[f[0] as usize] + p[f[1] as usize] + p[f[2] as usize]) / 3.0
+}
+
 /// A mesh renumbered in spatial order, and the maps between its numbering and the input's.
 pub(crate) struct SpatialOrder {
     /// The renumbered mesh (no file data: positions and faces only).
@@ -38,10 +44,7 @@ impl SpatialOrder {
         let p = mesh.positions();
         let (order, inverse) = morton_order(p);
         let faces = mesh.faces();
-        let centroids: Vec<DVec3> = faces
-            .par_iter()
-            .map(|f| (p[f[0] as usize] + p[f[1] as usize] + p[f[2] as usize]) / 3.0)
-            .collect();
+        let centroids: Vec<DVec3> = faces.par_iter().map(|f| centroid(p, f)).collect();
         let (face_order, _) = morton_order(&centroids);
         drop(centroids);
         let positions: Vec<DVec3> = order.par_iter().map(|&o| p[o as usize]).collect();
