@@ -444,12 +444,88 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
             assert!(r.normal_iterations > rs.normal_iterations);
             assert!(a_read < 0.9 * a_sigma, "{a_read} vs {a_sigma}");
         }
+        // flat faces: the range kernel is never widened
+        assert_eq!(r.widened_from, None);
         // the default flow starts from that filtering
         let (_, fr) = run(&mesh, &FlowOptions::default());
         let b = fr.init_report.expect("initialised");
         assert_eq!(b.noise.map(|n| n.kind), Some(kind));
         assert_eq!(b.normal_iterations, r.normal_iterations);
     }
+}
+
+#[test]
+fn sparse_noise_on_a_curved_surface_restarts_the_filter_with_a_wider_kernel() {
+    use crease::eval::{add_noise, NoiseOptions};
+    use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
+    use crease::flow::bnf::FIRST_CHECK;
+    use crease::flow::noise_kind::{NoiseKind, CURVED_SPREAD, SPARSE_CURVED_SIGMA_S};
+    // a sphere coarse enough that its faces turn by more than CURVED_SPREAD from one to the next
+    let clean = shapes::icosphere(3);
+    let (mesh, _) = add_noise(
+        &clean,
+        &NoiseOptions {
+            sigma: 0.6,
+            seed: 5,
+            impulsive: Some(0.2),
+            ..Default::default()
+        },
+    )
+    .expect("noise");
+    let StartFilters {
+        opts,
+        sigma_hat,
+        read: (read, r),
+        ..
+    } = start_filters(&mesh);
+    let reading = r.noise.expect("read");
+    eprintln!("{reading:?}, from σ_s {}", opts.sigma_s);
+    assert_eq!(reading.kind, NoiseKind::Sparse);
+    assert!(reading.spread.1 > CURVED_SPREAD, "{reading:?}");
+    assert!(opts.sigma_s < SPARSE_CURVED_SIGMA_S);
+    assert_eq!(r.widened_from, Some(opts.sigma_s));
+    assert_eq!(r.options.sigma_s, SPARSE_CURVED_SIGMA_S);
+    // the restart is exactly the filter run with the wider kernel from the start
+    let wide = BnfOptions {
+        sigma_s: SPARSE_CURVED_SIGMA_S,
+        ..opts.clone()
+    };
+    let (direct, d) =
+        bilateral_normal_filter_to_estimated_noise(&mesh, &wide, sigma_hat, &mut |_| true).unwrap();
+    assert_eq!(read.positions(), direct.positions());
+    assert_eq!((&r.checks, r.noise), (&d.checks, d.noise));
+    assert_eq!(d.widened_from, None);
+    // progress counts on through the restart, whose iterations are added to the total
+    let mut steps = Vec::new();
+    bilateral_normal_filter_to_estimated_noise(&mesh, &opts, sigma_hat, &mut |p| {
+        steps.push((p.step, p.total));
+        true
+    })
+    .unwrap();
+    assert!(
+        steps
+            .windows(2)
+            .all(|w| w[0].0 < w[1].0 && w[0].1 <= w[1].1),
+        "{steps:?}"
+    );
+    assert!(steps.iter().all(|&(s, t)| s <= t), "{steps:?}");
+    let restart = opts.normal_iterations + opts.vertex_iterations + FIRST_CHECK;
+    assert_eq!(steps.last().unwrap().1, restart, "{steps:?}");
+    // and the wider kernel leaves the sphere's normals closer to the clean ones
+    let narrow = bilateral_normal_filter_to_noise_level(
+        &mesh,
+        &opts,
+        reading.absolute_target(sigma_hat, mesh.mean_edge_length()),
+        &mut |_| true,
+    )
+    .unwrap()
+    .0;
+    let (a_wide, a_narrow) = (
+        mean_angle_deg(&read, &clean),
+        mean_angle_deg(&narrow, &clean),
+    );
+    eprintln!("wider kernel {a_wide:.3}°, narrow {a_narrow:.3}°");
+    assert!(a_wide < a_narrow, "{a_wide} vs {a_narrow}");
 }
 
 #[test]

@@ -422,8 +422,12 @@ fn start_summary(r: &crease::flow::FlowReport) -> String {
         }
         _ => String::new(),
     };
+    let widened = match b.widened_from {
+        Some(s) => format!(" widened from {s:.2} for a curved surface"),
+        None => String::new(),
+    };
     format!(
-        "bilateral start (σ_s {:.2}, {} normal iterations{noise}{unfolded}), then ",
+        "bilateral start (σ_s {:.3}{widened}, {} normal iterations{noise}{unfolded}), then ",
         b.options.sigma_s, b.normal_iterations
     )
 }

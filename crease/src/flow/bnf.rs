@@ -120,6 +120,11 @@ pub struct BnfReport {
     /// otherwise); `target` is then the target that followed from it.
     #[serde(default)]
     pub noise: Option<NoiseReading>,
+    /// The range parameter the filter started with when it started again with a wider one
+    /// ([`NoiseReading::widened_range`]; `options.sigma_s` is then the wider one), `None`
+    /// otherwise.
+    #[serde(default)]
+    pub widened_from: Option<f64>,
     /// Wall time, seconds.
     pub seconds: f64,
 }
@@ -441,8 +446,10 @@ pub fn bilateral_normal_filter_to_noise_level(
 /// (absolute length, from [`crate::flow::estimate_noise`]) is the target when the noise is
 /// dense and white; at the first check the filter reads whether it is
 /// ([`super::noise_kind`]), and on correlated or sparse noise, which `σ̂` underestimates, the
-/// target becomes a multiple of the displacement found at that check. The reading is in
-/// [`BnfReport::noise`].
+/// target becomes a multiple of the displacement found at that check. On sparse noise over a
+/// curved surface the filter then starts again from the input, once, with the wider range
+/// parameter of [`NoiseReading::widened_range`] and reads the noise again at that run's first
+/// check ([`BnfReport::widened_from`]). The reading is in [`BnfReport::noise`].
 ///
 /// # Errors
 /// As [`bilateral_normal_filter_to_noise_level`].
@@ -564,6 +571,7 @@ fn filter(
         checks: Vec::new(),
         reached_target: false,
         noise: None,
+        widened_from: None,
         seconds: 0.0,
     };
     if fixed_count == n {
@@ -571,11 +579,11 @@ fn filter(
         report.seconds = start.elapsed().as_secs_f64();
         return Ok((mesh.clone(), report));
     }
-    let total = opts.normal_iterations + opts.vertex_iterations;
+    let mut total = opts.normal_iterations + opts.vertex_iterations;
     let inv_2s2 = 1.0 / (2.0 * opts.sigma_s * opts.sigma_s);
     let mut x = p0.to_vec();
     let mut cancelled = false;
-    let kernel = Kernel {
+    let mut kernel = Kernel {
         offsets: &p_offsets,
         neigh: &p_neigh,
         spatial: &p_spatial,
@@ -594,7 +602,10 @@ fn filter(
     // the last check: (iterations, fitted positions, displacement)
     let mut previous: Option<(usize, Vec<DVec3>, f64)> = None;
     let mut fitted: Option<Vec<DVec3>> = None;
-    for it in 0..opts.normal_iterations {
+    // iterations done before a restart with a wider range kernel (progress only)
+    let mut offset = 0;
+    let mut it = 0;
+    while it < opts.normal_iterations {
         let next = kernel.filter(&normals_p);
         // per face in the original order, summed in that order
         let change: Vec<f64> = inv
@@ -637,6 +648,28 @@ fn filter(
                         _ => reading,
                     };
                     report.target = Some(reading.target);
+                    if let (None, Some(wider)) = (
+                        report.widened_from,
+                        reading.widened_range(report.options.sigma_s),
+                    ) {
+                        // start again from the input's normals with the wider kernel
+                        report.widened_from = Some(report.options.sigma_s);
+                        report.options.sigma_s = wider;
+                        kernel.inv_2s2 = 1.0 / (2.0 * wider * wider);
+                        let normals: Vec<DVec3> = (0..faces.len())
+                            .into_par_iter()
+                            .map(|f| mesh.face_area_vector(f).normalize_or_zero())
+                            .collect();
+                        normals_p = permute(&normals);
+                        report.normal_change_deg.clear();
+                        report.checks.clear();
+                        report.noise = None;
+                        report.normal_iterations = 0;
+                        offset += it + 1;
+                        total += it + 1;
+                        it = 0;
+                        continue;
+                    }
                     reading.absolute_target(sigma_hat, h)
                 }
             };
@@ -661,13 +694,14 @@ fn filter(
             previous = Some((it + 1, xk, r));
         }
         if !progress(&BnfProgress {
-            step: it + 1,
+            step: offset + it + 1,
             total,
             positions: &x,
         }) {
             cancelled = true;
             break;
         }
+        it += 1;
     }
     if let Some(xf) = fitted {
         x = xf;
@@ -680,7 +714,7 @@ fn filter(
             std::mem::swap(&mut x, &mut next);
             report.vertex_iterations = it + 1;
             if !progress(&BnfProgress {
-                step: opts.normal_iterations + it + 1,
+                step: offset + opts.normal_iterations + it + 1,
                 total,
                 positions: &x,
             }) {

@@ -101,7 +101,9 @@ pub enum Init {
     /// vertices held) with as many normal iterations, up to [`INIT_MAX_NORMAL_ITERATIONS`], as
     /// the discrepancy principle allows: it stops once the RMS displacement from the input
     /// reaches the estimated noise level σ̂, or on correlated or sparse noise, which σ̂
-    /// underestimates, a multiple of the displacement at its first check
+    /// underestimates, a multiple of the displacement at its first check (where sparse noise
+    /// on a curved surface starts the filter again with a wider `σ_s`,
+    /// [`crate::flow::noise_kind::NoiseReading::widened_range`])
     /// ([`crate::flow::bnf::bilateral_normal_filter_to_estimated_noise`],
     /// [`crate::flow::noise_kind`]); then the triangles left
     /// turned over are unfolded ([`crate::flow::untangle`]). Used when it lowers E20; otherwise

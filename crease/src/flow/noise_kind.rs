@@ -25,6 +25,13 @@
 //! white, converged   if d₂ / d₁ − 1 < 0.03        target = min(σ̂, 1.1 · d₁)
 //! ```
 //!
+//! On sparse noise the filter starts again, once, with a wider range kernel when the surface is
+//! curved:
+//!
+//! ```text
+//! sparse and s(y) > 0.05      σ_s ← max(σ_s, 0.425), filter and reading from the input again
+//! ```
+//!
 //! (`tail` is 1.48 for displacements that are Gaussian along the normals: `1 / 0.6745`.) The
 //! `drop` condition tells correlated noise from smooth detail: the filter removes correlated
 //! noise's bumps and the normals between neighbours come much closer, while on a clean curved
@@ -60,6 +67,20 @@
 //!   part_Lp 1.78° → 1.37°, sharp_sphere 3.93° → 3.20° at σ = 0.1; shared-set averages 1.944° →
 //!   1.795° at σ = 0.1, 2.701° → 2.600° at σ = 0.2, unchanged at 0.3); parts of flat faces only
 //!   (cube, Pyramid), whose displacement never grows past 1.1 `d₁`, keep all 40 iterations.
+//! - The filtered spread `s(y)` at the first check on sparse noise, where most vertices were
+//!   never displaced so that `s(y)` is the surface's own turn from face to face: 0.011–0.036 on
+//!   the CAD parts (fandisk, block, part_Lp), 0.060–0.100 on the curved ones (sharp_sphere,
+//!   fertility, rocker-arm); 0.05 lies between. The bilateral filter tuned per pair picks a wider
+//!   range kernel on all nine curved pairs (σ_s 0.5 on eight, against 0.35 on all nine CAD
+//!   pairs). With the restart at `σ_s` = 0.4 / 0.425 / 0.45 / 0.475 / 0.5 the whole default
+//!   averaged 3.94° / 3.91° / 3.93° / 3.97° / 4.02° over the 18 impulsive pairs (4.10° without;
+//!   0.6: 4.26°): 0.425 is the middle of the flat optimum. It changed only the nine curved pairs,
+//!   all for the better (sharp_sphere with 20% at 0.6 h 5.71° → 4.82°, rocker-arm 7.82° →
+//!   7.38°, fertility 4.71° → 4.53°). No shared pair and
+//!   no pair of Gaussian or correlated noise reads as sparse. On correlated noise `s(y)` also
+//!   holds the noise the filter has not yet removed, and the two groups overlap (0.038–0.075 on
+//!   the CAD parts, 0.073–0.117 on the curved ones): there a wider kernel lowered the curved
+//!   pairs' average and raised the CAD parts' at σ = 0.5 from 8.0° to 11.3°, so it is not used.
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
 //!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
@@ -112,6 +133,12 @@ pub const CORRELATED_SPREAD_DROP: f64 = 1.5;
 pub const CONVERGED_GROWTH: f64 = 0.03;
 /// Below this `σ̂` (relative to the mean edge length) the mesh is taken as free of dense noise.
 pub const MIN_NOISE: f64 = 0.005;
+/// Normal spread of the filtered surface at the first check above which a surface under sparse
+/// noise is curved ([`NoiseReading::widened_range`]).
+pub const CURVED_SPREAD: f64 = 0.05;
+/// The range parameter `σ_s` of the filter on a curved surface under sparse noise
+/// ([`NoiseReading::widened_range`]).
+pub const SPARSE_CURVED_SIGMA_S: f64 = 0.425;
 
 /// What [`read_noise`] found. Lengths relative to the mean edge length `h`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -138,6 +165,17 @@ pub struct NoiseReading {
 }
 
 impl NoiseReading {
+    /// The wider range parameter the filter should start again with, if any: on sparse noise
+    /// over a curved surface (filtered spread `s(y)` above [`CURVED_SPREAD`]) it is
+    /// [`SPARSE_CURVED_SIGMA_S`] when `sigma_s`, the one the reading was made with, is
+    /// smaller; `None` otherwise (see the module docs).
+    pub fn widened_range(&self, sigma_s: f64) -> Option<f64> {
+        (self.kind == NoiseKind::Sparse
+            && self.spread.1 > CURVED_SPREAD
+            && sigma_s < SPARSE_CURVED_SIGMA_S)
+            .then_some(SPARSE_CURVED_SIGMA_S)
+    }
+
     /// The target as an absolute length for a mesh of mean edge length `h`; `sigma_hat` is the
     /// absolute estimate the reading was made with, returned as it is (not rounded through
     /// `h`) while it is the target, so the filter stops exactly where it does at `σ̂`.
@@ -272,6 +310,28 @@ mod tests {
         assert_eq!(r.kind, NoiseKind::Sparse);
         assert!(r.tail > 5.0);
         assert!((r.target - SPARSE_FACTOR * r.first_displacement).abs() < 1e-12);
+    }
+
+    #[test]
+    fn only_sparse_noise_on_a_curved_surface_widens_the_range_kernel() {
+        let mut d = gaussian(19000, 0.02, 3);
+        d.extend(std::iter::repeat_n(1.0, 1000));
+        let curved = (0.15, CURVED_SPREAD + 0.01);
+        let flat = (0.15, CURVED_SPREAD - 0.01);
+        let r = read_noise(&d, 0.03, 1.0, curved);
+        assert_eq!(r.kind, NoiseKind::Sparse);
+        assert_eq!(r.widened_range(0.35), Some(SPARSE_CURVED_SIGMA_S));
+        // never narrower than the kernel it started with, and never widened twice
+        assert_eq!(r.widened_range(0.5), None);
+        assert_eq!(r.widened_range(SPARSE_CURVED_SIGMA_S), None);
+        assert_eq!(read_noise(&d, 0.03, 1.0, flat).widened_range(0.35), None);
+        // dense noise keeps its kernel, whatever the spread
+        let dense = gaussian(20001, 0.3, 2);
+        for sh in [0.1, 0.3] {
+            let w = read_noise(&dense, sh, 1.0, (0.5, 0.2));
+            assert_ne!(w.kind, NoiseKind::Sparse);
+            assert_eq!(w.widened_range(0.35), None);
+        }
     }
 
     #[test]
