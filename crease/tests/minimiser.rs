@@ -455,77 +455,130 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
 }
 
 #[test]
-fn sparse_noise_on_a_curved_surface_restarts_the_filter_with_a_wider_kernel() {
+fn sparse_or_correlated_noise_on_a_curved_surface_restarts_the_filter_with_a_wider_kernel() {
     use crease::eval::{add_noise, NoiseOptions};
     use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
     use crease::flow::bnf::FIRST_CHECK;
-    use crease::flow::noise_kind::{NoiseKind, CURVED_SPREAD, SPARSE_CURVED_SIGMA_S};
+    use crease::flow::noise_kind::{NoiseKind, CURVED_SIGMA_S, CURVED_SPREAD};
+    use crease::flow::normal_spread::normal_spread;
     // a sphere coarse enough that its faces turn by more than CURVED_SPREAD from one to the next
     let clean = shapes::icosphere(3);
-    let (mesh, _) = add_noise(
-        &clean,
-        &NoiseOptions {
-            sigma: 0.6,
-            seed: 5,
-            impulsive: Some(0.2),
-            ..Default::default()
-        },
-    )
-    .expect("noise");
-    let StartFilters {
-        opts,
-        sigma_hat,
-        read: (read, r),
-        ..
-    } = start_filters(&mesh);
-    let reading = r.noise.expect("read");
-    eprintln!("{reading:?}, from σ_s {}", opts.sigma_s);
-    assert_eq!(reading.kind, NoiseKind::Sparse);
-    assert!(reading.spread.1 > CURVED_SPREAD, "{reading:?}");
-    assert!(opts.sigma_s < SPARSE_CURVED_SIGMA_S);
-    assert_eq!(r.widened_from, Some(opts.sigma_s));
-    assert_eq!(r.options.sigma_s, SPARSE_CURVED_SIGMA_S);
-    // the restart is exactly the filter run with the wider kernel from the start
-    let wide = BnfOptions {
-        sigma_s: SPARSE_CURVED_SIGMA_S,
-        ..opts.clone()
-    };
-    let (direct, d) =
-        bilateral_normal_filter_to_estimated_noise(&mesh, &wide, sigma_hat, &mut |_| true).unwrap();
-    assert_eq!(read.positions(), direct.positions());
-    assert_eq!((&r.checks, r.noise), (&d.checks, d.noise));
-    assert_eq!(d.widened_from, None);
-    // progress counts on through the restart, whose iterations are added to the total
-    let mut steps = Vec::new();
-    bilateral_normal_filter_to_estimated_noise(&mesh, &opts, sigma_hat, &mut |p| {
-        steps.push((p.step, p.total));
-        true
-    })
-    .unwrap();
-    assert!(
-        steps
-            .windows(2)
-            .all(|w| w[0].0 < w[1].0 && w[0].1 <= w[1].1),
-        "{steps:?}"
-    );
-    assert!(steps.iter().all(|&(s, t)| s <= t), "{steps:?}");
-    let restart = opts.normal_iterations + opts.vertex_iterations + FIRST_CHECK;
-    assert_eq!(steps.last().unwrap().1, restart, "{steps:?}");
-    // and the wider kernel leaves the sphere's normals closer to the clean ones
-    let narrow = bilateral_normal_filter_to_noise_level(
-        &mesh,
-        &opts,
-        reading.absolute_target(sigma_hat, mesh.mean_edge_length()),
-        &mut |_| true,
-    )
-    .unwrap()
-    .0;
-    let (a_wide, a_narrow) = (
-        mean_angle_deg(&read, &clean),
-        mean_angle_deg(&narrow, &clean),
-    );
-    eprintln!("wider kernel {a_wide:.3}°, narrow {a_narrow:.3}°");
-    assert!(a_wide < a_narrow, "{a_wide} vs {a_narrow}");
+    let noisy = |o: NoiseOptions| add_noise(&clean, &o).expect("noise").0;
+    let cases = [
+        (
+            noisy(NoiseOptions {
+                sigma: 0.6,
+                seed: 5,
+                impulsive: Some(0.2),
+                ..Default::default()
+            }),
+            NoiseKind::Sparse,
+        ),
+        (
+            noisy(NoiseOptions {
+                sigma: 0.3,
+                seed: 5,
+                correlation: 2,
+                ..Default::default()
+            }),
+            NoiseKind::Correlated,
+        ),
+    ];
+    for (mesh, kind) in cases {
+        let StartFilters {
+            opts,
+            sigma_hat,
+            read: (read, r),
+            ..
+        } = start_filters(&mesh);
+        let reading = r.noise.expect("read");
+        eprintln!("{kind:?}: {reading:?}, from σ_s {}", opts.sigma_s);
+        assert!(opts.sigma_s < CURVED_SIGMA_S);
+        assert_eq!(r.widened_from, Some(opts.sigma_s), "{reading:?}");
+        assert_eq!(r.options.sigma_s, CURVED_SIGMA_S);
+        // the restart is exactly the filter run with the wider kernel from the start
+        let wide = BnfOptions {
+            sigma_s: CURVED_SIGMA_S,
+            ..opts.clone()
+        };
+        let (direct, d) =
+            bilateral_normal_filter_to_estimated_noise(&mesh, &wide, sigma_hat, &mut |_| true)
+                .unwrap();
+        assert_eq!(read.positions(), direct.positions());
+        assert_eq!((&r.checks, r.noise), (&d.checks, d.noise));
+        assert_eq!(d.widened_from, None);
+        // what the narrow kernel saw: the same kind, on a surface curved where it was looked at
+        let narrow_reading = match kind {
+            NoiseKind::Sparse => {
+                // at the first check
+                let (first, f) = bilateral_normal_filter(
+                    &mesh,
+                    &BnfOptions {
+                        normal_iterations: FIRST_CHECK,
+                        ..opts.clone()
+                    },
+                    &mut |_| true,
+                )
+                .unwrap();
+                let s = normal_spread(first.positions(), mesh.faces(), mesh.topology());
+                assert!(s > CURVED_SPREAD, "{s} {f:?}");
+                s
+            }
+            _ => {
+                // where the narrow filter, with the target the reading gives, stops
+                let k = (FIRST_CHECK..=opts.normal_iterations)
+                    .map(|k| {
+                        let o = BnfOptions {
+                            normal_iterations: k,
+                            ..opts.clone()
+                        };
+                        bilateral_normal_filter(&mesh, &o, &mut |_| true).unwrap().0
+                    })
+                    .map(|m| normal_spread(m.positions(), mesh.faces(), mesh.topology()))
+                    .fold(f64::INFINITY, f64::min);
+                // the spread only falls as the filter goes on; even its least is curved
+                assert!(k > CURVED_SPREAD, "{k}");
+                k
+            }
+        };
+        eprintln!("{kind:?}: narrow kernel's spread {narrow_reading:.4}");
+        // progress counts on through the restart, whose iterations are added to the total
+        let mut steps = Vec::new();
+        bilateral_normal_filter_to_estimated_noise(&mesh, &opts, sigma_hat, &mut |p| {
+            steps.push((p.step, p.total));
+            true
+        })
+        .unwrap();
+        assert!(
+            steps
+                .windows(2)
+                .all(|w| w[0].0 < w[1].0 && w[0].1 <= w[1].1),
+            "{steps:?}"
+        );
+        assert!(steps.iter().all(|&(s, t)| s <= t), "{steps:?}");
+        let plain = opts.normal_iterations + opts.vertex_iterations;
+        let last_total = steps.last().unwrap().1;
+        match kind {
+            NoiseKind::Sparse => assert_eq!(last_total, plain + FIRST_CHECK, "{steps:?}"),
+            _ => assert!(last_total > plain + FIRST_CHECK, "{steps:?}"),
+        }
+        // and the wider kernel leaves the sphere's normals closer to the clean ones than the
+        // narrow one run to the same displacement
+        let narrow = bilateral_normal_filter_to_noise_level(
+            &mesh,
+            &opts,
+            reading.absolute_target(sigma_hat, mesh.mean_edge_length()),
+            &mut |_| true,
+        )
+        .unwrap()
+        .0;
+        let (a_wide, a_narrow) = (
+            mean_angle_deg(&read, &clean),
+            mean_angle_deg(&narrow, &clean),
+        );
+        eprintln!("{kind:?}: wider kernel {a_wide:.3}°, narrow {a_narrow:.3}°");
+        assert!(a_wide < a_narrow, "{a_wide} vs {a_narrow}");
+    }
 }
 
 #[test]

@@ -121,8 +121,8 @@ pub struct BnfReport {
     #[serde(default)]
     pub noise: Option<NoiseReading>,
     /// The range parameter the filter started with when it started again with a wider one
-    /// ([`NoiseReading::widened_range`]; `options.sigma_s` is then the wider one), `None`
-    /// otherwise.
+    /// ([`NoiseReading::widened_range`], [`NoiseReading::widened_range_at_stop`];
+    /// `options.sigma_s` is then the wider one), `None` otherwise.
     #[serde(default)]
     pub widened_from: Option<f64>,
     /// Wall time, seconds.
@@ -446,10 +446,12 @@ pub fn bilateral_normal_filter_to_noise_level(
 /// (absolute length, from [`crate::flow::estimate_noise`]) is the target when the noise is
 /// dense and white; at the first check the filter reads whether it is
 /// ([`super::noise_kind`]), and on correlated or sparse noise, which `σ̂` underestimates, the
-/// target becomes a multiple of the displacement found at that check. On sparse noise over a
-/// curved surface the filter then starts again from the input, once, with the wider range
-/// parameter of [`NoiseReading::widened_range`] and reads the noise again at that run's first
-/// check ([`BnfReport::widened_from`]). The reading is in [`BnfReport::noise`].
+/// target becomes a multiple of the displacement found at that check. On a curved surface
+/// under sparse noise (seen at the first check, [`NoiseReading::widened_range`]) or under
+/// correlated noise (seen where the filter stops, [`NoiseReading::widened_range_at_stop`]) the
+/// filter then starts again from the input, once, with a wider range parameter, and reads the
+/// noise again at that run's first check ([`BnfReport::widened_from`]). The reading is in
+/// [`BnfReport::noise`].
 ///
 /// # Errors
 /// As [`bilateral_normal_filter_to_noise_level`].
@@ -605,6 +607,34 @@ fn filter(
     // iterations done before a restart with a wider range kernel (progress only)
     let mut offset = 0;
     let mut it = 0;
+    // Starts the filter again from the input's normals with the range parameter `$wider`,
+    // after the `it + 1` normal iterations done so far (once: see `NoiseReading::widened_range`).
+    macro_rules! restart_with {
+        ($wider:expr) => {{
+            let wider: f64 = $wider;
+            report.widened_from = Some(report.options.sigma_s);
+            report.options.sigma_s = wider;
+            kernel.inv_2s2 = 1.0 / (2.0 * wider * wider);
+            let normals: Vec<DVec3> = (0..faces.len())
+                .into_par_iter()
+                .map(|f| mesh.face_area_vector(f).normalize_or_zero())
+                .collect();
+            normals_p = permute(&normals);
+            report.normal_change_deg.clear();
+            report.checks.clear();
+            report.noise = None;
+            report.target = target.map(|t| match t {
+                Target::Fixed(t) | Target::Estimated(t) => t / h,
+            });
+            report.normal_iterations = 0;
+            report.reached_target = false;
+            previous = None;
+            offset += it + 1;
+            total += it + 1;
+            it = 0;
+            continue;
+        }};
+    }
     while it < opts.normal_iterations {
         let next = kernel.filter(&normals_p);
         // per face in the original order, summed in that order
@@ -652,46 +682,40 @@ fn filter(
                         report.widened_from,
                         reading.widened_range(report.options.sigma_s),
                     ) {
-                        // start again from the input's normals with the wider kernel
-                        report.widened_from = Some(report.options.sigma_s);
-                        report.options.sigma_s = wider;
-                        kernel.inv_2s2 = 1.0 / (2.0 * wider * wider);
-                        let normals: Vec<DVec3> = (0..faces.len())
-                            .into_par_iter()
-                            .map(|f| mesh.face_area_vector(f).normalize_or_zero())
-                            .collect();
-                        normals_p = permute(&normals);
-                        report.normal_change_deg.clear();
-                        report.checks.clear();
-                        report.noise = None;
-                        report.normal_iterations = 0;
-                        offset += it + 1;
-                        total += it + 1;
-                        it = 0;
-                        continue;
+                        restart_with!(wider);
                     }
                     reading.absolute_target(sigma_hat, h)
                 }
             };
-            if r >= t {
+            let stop = if r >= t {
+                report.reached_target = true;
                 match previous.take() {
                     Some((k, xp, rp)) if t - rp < r - t => {
                         report.normal_iterations = k;
                         report.normal_change_deg.truncate(k);
-                        fitted = Some(xp);
+                        Some(xp)
                     }
-                    _ => fitted = Some(xk),
+                    _ => Some(xk),
+                }
+            } else if it + 1 == opts.normal_iterations {
+                Some(xk)
+            } else {
+                previous = Some((it + 1, xk, r));
+                None
+            };
+            if let Some(xs) = stop {
+                if let (None, Some(reading)) = (report.widened_from, report.noise) {
+                    let spread = normal_spread(&xs, faces, topo);
+                    if let Some(wider) =
+                        reading.widened_range_at_stop(report.options.sigma_s, spread)
+                    {
+                        restart_with!(wider);
+                    }
                 }
                 report.vertex_iterations = opts.vertex_iterations;
-                report.reached_target = true;
+                fitted = Some(xs);
                 break;
             }
-            if it + 1 == opts.normal_iterations {
-                report.vertex_iterations = opts.vertex_iterations;
-                fitted = Some(xk);
-                break;
-            }
-            previous = Some((it + 1, xk, r));
         }
         if !progress(&BnfProgress {
             step: offset + it + 1,

@@ -25,11 +25,12 @@
 //! white, converged   if d₂ / d₁ − 1 < 0.03        target = min(σ̂, 1.1 · d₁)
 //! ```
 //!
-//! On sparse noise the filter starts again, once, with a wider range kernel when the surface is
-//! curved:
+//! On a curved surface the filter starts again from the input, once, with a wider range kernel
+//! (and reads the noise again at that run's first check):
 //!
 //! ```text
-//! sparse and s(y) > 0.05      σ_s ← max(σ_s, 0.425), filter and reading from the input again
+//! sparse,     s(y) > 0.05 at the first check          σ_s ← max(σ_s, 0.425)
+//! correlated, s(y) > 0.05 where the filter stops      σ_s ← max(σ_s, 0.425)
 //! ```
 //!
 //! (`tail` is 1.48 for displacements that are Gaussian along the normals: `1 / 0.6745`.) The
@@ -77,10 +78,17 @@
 //!   0.6: 4.26°): 0.425 is the middle of the flat optimum. It changed only the nine curved pairs,
 //!   all for the better (sharp_sphere with 20% at 0.6 h 5.71° → 4.82°, rocker-arm 7.82° →
 //!   7.38°, fertility 4.71° → 4.53°). No shared pair and
-//!   no pair of Gaussian or correlated noise reads as sparse. On correlated noise `s(y)` also
-//!   holds the noise the filter has not yet removed, and the two groups overlap (0.038–0.075 on
-//!   the CAD parts, 0.073–0.117 on the curved ones): there a wider kernel lowered the curved
-//!   pairs' average and raised the CAD parts' at σ = 0.5 from 8.0° to 11.3°, so it is not used.
+//!   no pair of Gaussian or correlated noise reads as sparse.
+//! - On correlated noise `s(y)` at the first check also holds the noise the filter has not yet
+//!   removed, and the two groups overlap there (0.038–0.075 on the CAD parts, 0.071–0.117 on the
+//!   curved ones: a threshold between them took the CAD parts at σ = 0.5 from 8.0° to 11.3°).
+//!   Where the filter stops (14–40 normal iterations) the noise is gone and they come apart:
+//!   0.024–0.044 on the CAD parts, 0.059–0.096 on the curved ones, on either side of the same
+//!   0.05. The restart there at `σ_s` = 0.425 / 0.5 / 0.6 averaged 7.74° / 7.72° / 7.96° over the
+//!   18 correlated pairs (8.09° without); 0.425, the value for sparse noise, changed the eight
+//!   curved pairs read as correlated, all for the better (fertility σ = 0.5 over 2 rings 9.97° →
+//!   8.82°, rocker-arm 13.94° → 12.51°, sharp_sphere σ = 0.3 over 2 rings 9.19° → 8.28°), and no
+//!   other pair.
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
 //!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
@@ -133,12 +141,13 @@ pub const CORRELATED_SPREAD_DROP: f64 = 1.5;
 pub const CONVERGED_GROWTH: f64 = 0.03;
 /// Below this `σ̂` (relative to the mean edge length) the mesh is taken as free of dense noise.
 pub const MIN_NOISE: f64 = 0.005;
-/// Normal spread of the filtered surface at the first check above which a surface under sparse
-/// noise is curved ([`NoiseReading::widened_range`]).
+/// Normal spread of the filtered surface above which it is curved: at the first check under
+/// sparse noise ([`NoiseReading::widened_range`]), where the filter stops under correlated
+/// noise ([`NoiseReading::widened_range_at_stop`]).
 pub const CURVED_SPREAD: f64 = 0.05;
-/// The range parameter `σ_s` of the filter on a curved surface under sparse noise
-/// ([`NoiseReading::widened_range`]).
-pub const SPARSE_CURVED_SIGMA_S: f64 = 0.425;
+/// The range parameter `σ_s` of the filter on a curved surface under sparse or correlated noise
+/// ([`NoiseReading::widened_range`], [`NoiseReading::widened_range_at_stop`]).
+pub const CURVED_SIGMA_S: f64 = 0.425;
 
 /// What [`read_noise`] found. Lengths relative to the mean edge length `h`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -167,13 +176,22 @@ pub struct NoiseReading {
 impl NoiseReading {
     /// The wider range parameter the filter should start again with, if any: on sparse noise
     /// over a curved surface (filtered spread `s(y)` above [`CURVED_SPREAD`]) it is
-    /// [`SPARSE_CURVED_SIGMA_S`] when `sigma_s`, the one the reading was made with, is
+    /// [`CURVED_SIGMA_S`] when `sigma_s`, the one the reading was made with, is
     /// smaller; `None` otherwise (see the module docs).
     pub fn widened_range(&self, sigma_s: f64) -> Option<f64> {
         (self.kind == NoiseKind::Sparse
             && self.spread.1 > CURVED_SPREAD
-            && sigma_s < SPARSE_CURVED_SIGMA_S)
-            .then_some(SPARSE_CURVED_SIGMA_S)
+            && sigma_s < CURVED_SIGMA_S)
+            .then_some(CURVED_SIGMA_S)
+    }
+
+    /// As [`Self::widened_range`], for correlated noise, where the filter stops: `spread` is the
+    /// normal spread of the filtered surface there. On correlated noise the spread at the first
+    /// check still holds the noise's bumps, and only the surface the filter leaves at its stop
+    /// shows the shape's own turning (see the module docs).
+    pub fn widened_range_at_stop(&self, sigma_s: f64, spread: f64) -> Option<f64> {
+        (self.kind == NoiseKind::Correlated && spread > CURVED_SPREAD && sigma_s < CURVED_SIGMA_S)
+            .then_some(CURVED_SIGMA_S)
     }
 
     /// The target as an absolute length for a mesh of mean edge length `h`; `sigma_hat` is the
@@ -313,6 +331,29 @@ mod tests {
     }
 
     #[test]
+    fn correlated_noise_widens_the_range_kernel_on_a_surface_curved_where_the_filter_stops() {
+        let dense = gaussian(20001, 0.3, 2);
+        let r = read_noise(&dense, 0.1, 1.0, ROUGH);
+        assert_eq!(r.kind, NoiseKind::Correlated);
+        assert_eq!(r.widened_range(0.35), None);
+        assert_eq!(
+            r.widened_range_at_stop(0.35, CURVED_SPREAD + 0.01),
+            Some(CURVED_SIGMA_S)
+        );
+        assert_eq!(r.widened_range_at_stop(0.35, CURVED_SPREAD - 0.01), None);
+        assert_eq!(r.widened_range_at_stop(CURVED_SIGMA_S, 0.2), None);
+        // white and sparse readings never widen at the stop
+        let w = read_noise(&dense, 0.3, 1.0, ROUGH);
+        assert_eq!(w.kind, NoiseKind::White);
+        assert_eq!(w.widened_range_at_stop(0.35, 0.2), None);
+        let mut d = gaussian(19000, 0.02, 3);
+        d.extend(std::iter::repeat_n(1.0, 1000));
+        let sp = read_noise(&d, 0.03, 1.0, (0.15, 0.01));
+        assert_eq!(sp.kind, NoiseKind::Sparse);
+        assert_eq!(sp.widened_range_at_stop(0.35, 0.2), None);
+    }
+
+    #[test]
     fn only_sparse_noise_on_a_curved_surface_widens_the_range_kernel() {
         let mut d = gaussian(19000, 0.02, 3);
         d.extend(std::iter::repeat_n(1.0, 1000));
@@ -320,10 +361,10 @@ mod tests {
         let flat = (0.15, CURVED_SPREAD - 0.01);
         let r = read_noise(&d, 0.03, 1.0, curved);
         assert_eq!(r.kind, NoiseKind::Sparse);
-        assert_eq!(r.widened_range(0.35), Some(SPARSE_CURVED_SIGMA_S));
+        assert_eq!(r.widened_range(0.35), Some(CURVED_SIGMA_S));
         // never narrower than the kernel it started with, and never widened twice
         assert_eq!(r.widened_range(0.5), None);
-        assert_eq!(r.widened_range(SPARSE_CURVED_SIGMA_S), None);
+        assert_eq!(r.widened_range(CURVED_SIGMA_S), None);
         assert_eq!(read_noise(&d, 0.03, 1.0, flat).widened_range(0.35), None);
         // dense noise keeps its kernel, whatever the spread
         let dense = gaussian(20001, 0.3, 2);
