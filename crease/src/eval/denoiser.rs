@@ -578,7 +578,7 @@ impl MethodReport for FlowReport {
     }
 }
 
-/// The curvature flows ([`crate::flow::curvature_flow`]): `tagc` (E20, the paper's model) and
+/// The curvature flows ([`crate::flow::curvature_flow()`]): `tagc` (E20, the paper's model) and
 /// `naive` (E19). Strength: one of `discrepancy` (× σ̂, the default rule), `time` (`t / h⁴`) or
 /// `lambda` (`λ h⁴`).
 pub struct CurvatureFlowMethod(pub Energy);

@@ -7,7 +7,7 @@
 //! - [`closest_point`], [`bvh`], [`nearest`]: nearest points on triangles, the bounding-volume
 //!   hierarchy and the vertex and surface indexes built on it.
 //! - [`denoiser`]: the registry of denoising methods ([`denoiser::Method`], [`denoiser::denoise`]).
-//! - [`bench`]: the pairs CSV and the benchmark runner.
+//! - [`bench`](mod@bench): the pairs CSV and the benchmark runner.
 
 pub mod bench;
 pub mod bvh;

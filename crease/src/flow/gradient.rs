@@ -29,7 +29,7 @@
 //! so the sum has far less cancellation than `Σ (2π + Θ_i − 2Φ_i)` and half the `atan2` calls.
 //! A non-interior vertex's term is `−Θ_j`, so the energy of the stars around a moved vertex
 //! still gives the whole change of E20 (`flow/local_descent.rs`). The hull faces of each star are decided
-//! exactly ([`crate::curvature::star_hull`]); the energy is not differentiable where a star
+//! exactly ([`crate::curvature::star_hull()`]); the energy is not differentiable where a star
 //! changes type, and there the gradient of the current type is used, as in the paper.
 //!
 //! The gradient is assembled deterministically: each star writes its contributions into its own

@@ -40,7 +40,8 @@ pub(crate) enum ObjItem {
     Faces(u32),
 }
 
-/// What an OBJ file carried beside positions and triangles (see the [module docs](self)).
+/// What an OBJ file carried beside positions and triangles (see the module docs of
+/// `mesh/io/obj.rs`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObjAttributes {
     pub(crate) items: Vec<ObjItem>,

@@ -26,7 +26,8 @@ use crate::Mesh;
 use glam::DVec3;
 use std::io::{Read, Write};
 
-/// What an OFF file carried beside positions and triangles (see the [module docs](self)).
+/// What an OFF file carried beside positions and triangles (see the module docs of
+/// `mesh/io/off.rs`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct OffAttributes {
     pub(crate) keyword: Vec<u8>,

@@ -57,7 +57,8 @@ enum Derived {
     FaceIndices,
 }
 
-/// What a PLY file carried beside positions and triangles (see the [module docs](self)).
+/// What a PLY file carried beside positions and triangles (see the module docs of
+/// `mesh/io/ply.rs`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlyAttributes {
     comments: Vec<Vec<u8>>,
