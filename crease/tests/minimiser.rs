@@ -376,17 +376,17 @@ fn start_filters(mesh: &Mesh) -> StartFilters {
     }
 }
 
-#[test]
-fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
+/// `clean` with noise of each kind the start reads, and that kind: white (σ 0.2 along the
+/// normals), correlated (σ 0.3 over 2 rings), sparse (20% of the vertices at σ 0.6).
+fn noisy_of_each_kind(clean: &Mesh, seed: u64) -> [(Mesh, crease::flow::noise_kind::NoiseKind); 3] {
     use crease::eval::{add_noise, NoiseOptions};
     use crease::flow::noise_kind::NoiseKind;
-    let clean = shapes::cube(16);
-    let noisy = |o: NoiseOptions| add_noise(&clean, &o).expect("noise").0;
-    let cases = [
+    let noisy = |o: NoiseOptions| add_noise(clean, &o).expect("noise").0;
+    [
         (
             noisy(NoiseOptions {
                 sigma: 0.2,
-                seed: 3,
+                seed,
                 ..Default::default()
             }),
             NoiseKind::White,
@@ -394,7 +394,7 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
         (
             noisy(NoiseOptions {
                 sigma: 0.3,
-                seed: 3,
+                seed,
                 correlation: 2,
                 ..Default::default()
             }),
@@ -403,13 +403,20 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
         (
             noisy(NoiseOptions {
                 sigma: 0.6,
-                seed: 3,
+                seed,
                 impulsive: Some(0.2),
                 ..Default::default()
             }),
             NoiseKind::Sparse,
         ),
-    ];
+    ]
+}
+
+#[test]
+fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
+    use crease::flow::noise_kind::NoiseKind;
+    let clean = shapes::cube(16);
+    let cases = noisy_of_each_kind(&clean, 3);
     for (mesh, kind) in cases {
         let StartFilters {
             opts,
@@ -456,34 +463,15 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
 
 #[test]
 fn sparse_or_correlated_noise_on_a_curved_surface_restarts_the_filter_with_a_wider_kernel() {
-    use crease::eval::{add_noise, NoiseOptions};
     use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
     use crease::flow::bnf::FIRST_CHECK;
     use crease::flow::noise_kind::{NoiseKind, CURVED_SIGMA_S, CURVED_SPREAD};
     use crease::flow::normal_spread::normal_spread;
     // a sphere coarse enough that its faces turn by more than CURVED_SPREAD from one to the next
     let clean = shapes::icosphere(3);
-    let noisy = |o: NoiseOptions| add_noise(&clean, &o).expect("noise").0;
-    let cases = [
-        (
-            noisy(NoiseOptions {
-                sigma: 0.6,
-                seed: 5,
-                impulsive: Some(0.2),
-                ..Default::default()
-            }),
-            NoiseKind::Sparse,
-        ),
-        (
-            noisy(NoiseOptions {
-                sigma: 0.3,
-                seed: 5,
-                correlation: 2,
-                ..Default::default()
-            }),
-            NoiseKind::Correlated,
-        ),
-    ];
+    let cases = noisy_of_each_kind(&clean, 5)
+        .into_iter()
+        .filter(|(_, kind)| *kind != NoiseKind::White);
     for (mesh, kind) in cases {
         let StartFilters {
             opts,

@@ -705,9 +705,10 @@ fn filter(
             };
             if let Some(xs) = stop {
                 if let (None, Some(reading)) = (report.widened_from, report.noise) {
-                    let spread = normal_spread(&xs, faces, topo);
-                    if let Some(wider) =
-                        reading.widened_range_at_stop(report.options.sigma_s, spread)
+                    if let Some(wider) = reading
+                        .widened_range_at_stop(report.options.sigma_s, || {
+                            normal_spread(&xs, faces, topo)
+                        })
                     {
                         restart_with!(wider);
                     }

@@ -185,12 +185,14 @@ impl NoiseReading {
             .then_some(CURVED_SIGMA_S)
     }
 
-    /// As [`Self::widened_range`], for correlated noise, where the filter stops: `spread` is the
-    /// normal spread of the filtered surface there. On correlated noise the spread at the first
-    /// check still holds the noise's bumps, and only the surface the filter leaves at its stop
-    /// shows the shape's own turning (see the module docs).
-    pub fn widened_range_at_stop(&self, sigma_s: f64, spread: f64) -> Option<f64> {
-        (self.kind == NoiseKind::Correlated && spread > CURVED_SPREAD && sigma_s < CURVED_SIGMA_S)
+    /// As [`Self::widened_range`], for correlated noise, where the filter stops: `spread` gives
+    /// the normal spread of the filtered surface there, and is called only on a correlated
+    /// reading whose `sigma_s` could be widened (other runs skip the pass over the edges). On
+    /// correlated noise the spread at the first check still holds the noise's bumps, and only
+    /// the surface the filter leaves at its stop shows the shape's own turning (see the module
+    /// docs).
+    pub fn widened_range_at_stop(&self, sigma_s: f64, spread: impl FnOnce() -> f64) -> Option<f64> {
+        (self.kind == NoiseKind::Correlated && sigma_s < CURVED_SIGMA_S && spread() > CURVED_SPREAD)
             .then_some(CURVED_SIGMA_S)
     }
 
@@ -337,20 +339,22 @@ mod tests {
         assert_eq!(r.kind, NoiseKind::Correlated);
         assert_eq!(r.widened_range(0.35), None);
         assert_eq!(
-            r.widened_range_at_stop(0.35, CURVED_SPREAD + 0.01),
+            r.widened_range_at_stop(0.35, || CURVED_SPREAD + 0.01),
             Some(CURVED_SIGMA_S)
         );
-        assert_eq!(r.widened_range_at_stop(0.35, CURVED_SPREAD - 0.01), None);
-        assert_eq!(r.widened_range_at_stop(CURVED_SIGMA_S, 0.2), None);
-        // white and sparse readings never widen at the stop
+        assert_eq!(r.widened_range_at_stop(0.35, || CURVED_SPREAD - 0.01), None);
+        // a kernel already as wide is left alone without measuring the spread
+        let unmeasured = || -> f64 { panic!("spread measured") };
+        assert_eq!(r.widened_range_at_stop(CURVED_SIGMA_S, unmeasured), None);
+        // white and sparse readings never widen at the stop, nor measure the spread
         let w = read_noise(&dense, 0.3, 1.0, ROUGH);
         assert_eq!(w.kind, NoiseKind::White);
-        assert_eq!(w.widened_range_at_stop(0.35, 0.2), None);
+        assert_eq!(w.widened_range_at_stop(0.35, unmeasured), None);
         let mut d = gaussian(19000, 0.02, 3);
         d.extend(std::iter::repeat_n(1.0, 1000));
         let sp = read_noise(&d, 0.03, 1.0, (0.15, 0.01));
         assert_eq!(sp.kind, NoiseKind::Sparse);
-        assert_eq!(sp.widened_range_at_stop(0.35, 0.2), None);
+        assert_eq!(sp.widened_range_at_stop(0.35, unmeasured), None);
     }
 
     #[test]
