@@ -462,17 +462,14 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
 }
 
 #[test]
-fn sparse_or_correlated_noise_on_a_curved_surface_restarts_the_filter_with_a_wider_kernel() {
+fn noise_of_every_kind_on_a_curved_surface_restarts_the_filter_with_a_wider_kernel() {
     use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
     use crease::flow::bnf::FIRST_CHECK;
     use crease::flow::noise_kind::{NoiseKind, CURVED_SIGMA_S, CURVED_SPREAD};
     use crease::flow::normal_spread::normal_spread;
     // a sphere coarse enough that its faces turn by more than CURVED_SPREAD from one to the next
     let clean = shapes::icosphere(3);
-    let cases = noisy_of_each_kind(&clean, 5)
-        .into_iter()
-        .filter(|(_, kind)| *kind != NoiseKind::White);
-    for (mesh, kind) in cases {
+    for (mesh, kind) in noisy_of_each_kind(&clean, 5) {
         let StartFilters {
             opts,
             sigma_hat,

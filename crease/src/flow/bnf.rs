@@ -448,7 +448,8 @@ pub fn bilateral_normal_filter_to_noise_level(
 /// ([`super::noise_kind`]), and on correlated or sparse noise, which `σ̂` underestimates, the
 /// target becomes a multiple of the displacement found at that check. On a curved surface
 /// under sparse noise (seen at the first check, [`NoiseReading::widened_range`]) or under
-/// correlated noise (seen where the filter stops, [`NoiseReading::widened_range_at_stop`]) the
+/// dense noise, white or correlated (seen where the filter stops,
+/// [`NoiseReading::widened_range_at_stop`]) the
 /// filter then starts again from the input, once, with a wider range parameter, and reads the
 /// noise again at that run's first check ([`BnfReport::widened_from`]). The reading is in
 /// [`BnfReport::noise`].

@@ -103,7 +103,9 @@ pub enum Init {
     /// reaches the estimated noise level σ̂, or on correlated or sparse noise, which σ̂
     /// underestimates, a multiple of the displacement at its first check (where sparse noise
     /// on a curved surface starts the filter again with a wider `σ_s`,
-    /// [`crate::flow::noise_kind::NoiseReading::widened_range`])
+    /// [`crate::flow::noise_kind::NoiseReading::widened_range`], and so does dense noise where
+    /// the filter stops on a curved surface,
+    /// [`crate::flow::noise_kind::NoiseReading::widened_range_at_stop`])
     /// ([`crate::flow::bnf::bilateral_normal_filter_to_estimated_noise`],
     /// [`crate::flow::noise_kind`]); then the triangles left
     /// turned over are unfolded ([`crate::flow::untangle`]). Used when it lowers E20; otherwise

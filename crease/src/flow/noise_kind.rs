@@ -29,8 +29,8 @@
 //! (and reads the noise again at that run's first check):
 //!
 //! ```text
-//! sparse,     s(y) > 0.05 at the first check          σ_s ← max(σ_s, 0.425)
-//! correlated, s(y) > 0.05 where the filter stops      σ_s ← max(σ_s, 0.425)
+//! sparse,            s(y) > 0.05 at the first check          σ_s ← max(σ_s, 0.425)
+//! white, correlated  s(y) > 0.05 where the filter stops      σ_s ← max(σ_s, 0.425)
 //! ```
 //!
 //! (`tail` is 1.48 for displacements that are Gaussian along the normals: `1 / 0.6745`.) The
@@ -142,10 +142,10 @@ pub const CONVERGED_GROWTH: f64 = 0.03;
 /// Below this `σ̂` (relative to the mean edge length) the mesh is taken as free of dense noise.
 pub const MIN_NOISE: f64 = 0.005;
 /// Normal spread of the filtered surface above which it is curved: at the first check under
-/// sparse noise ([`NoiseReading::widened_range`]), where the filter stops under correlated
-/// noise ([`NoiseReading::widened_range_at_stop`]).
+/// sparse noise ([`NoiseReading::widened_range`]), where the filter stops under dense (white or
+/// correlated) noise ([`NoiseReading::widened_range_at_stop`]).
 pub const CURVED_SPREAD: f64 = 0.05;
-/// The range parameter `σ_s` of the filter on a curved surface under sparse or correlated noise
+/// The range parameter `σ_s` of the filter on a curved surface
 /// ([`NoiseReading::widened_range`], [`NoiseReading::widened_range_at_stop`]).
 pub const CURVED_SIGMA_S: f64 = 0.425;
 
@@ -185,14 +185,15 @@ impl NoiseReading {
             .then_some(CURVED_SIGMA_S)
     }
 
-    /// As [`Self::widened_range`], for correlated noise, where the filter stops: `spread` gives
-    /// the normal spread of the filtered surface there, and is called only on a correlated
-    /// reading whose `sigma_s` could be widened (other runs skip the pass over the edges). On
-    /// correlated noise the spread at the first check still holds the noise's bumps, and only
-    /// the surface the filter leaves at its stop shows the shape's own turning (see the module
-    /// docs).
+    /// As [`Self::widened_range`], for dense (white or correlated) noise, where the filter
+    /// stops: `spread` gives the normal spread of the filtered surface there, and is called
+    /// only on a dense reading whose `sigma_s` could be widened (other runs skip the pass over
+    /// the edges). On dense noise the spread at the first check still holds the noise the
+    /// filter has not yet removed, and only the surface the filter leaves at its stop shows the
+    /// shape's own turning (see the module docs). Sparse readings are widened at the first
+    /// check or not at all.
     pub fn widened_range_at_stop(&self, sigma_s: f64, spread: impl FnOnce() -> f64) -> Option<f64> {
-        (self.kind == NoiseKind::Correlated && sigma_s < CURVED_SIGMA_S && spread() > CURVED_SPREAD)
+        (self.kind != NoiseKind::Sparse && sigma_s < CURVED_SIGMA_S && spread() > CURVED_SPREAD)
             .then_some(CURVED_SIGMA_S)
     }
 
@@ -333,23 +334,23 @@ mod tests {
     }
 
     #[test]
-    fn correlated_noise_widens_the_range_kernel_on_a_surface_curved_where_the_filter_stops() {
+    fn dense_noise_widens_the_range_kernel_on_a_surface_curved_where_the_filter_stops() {
         let dense = gaussian(20001, 0.3, 2);
-        let r = read_noise(&dense, 0.1, 1.0, ROUGH);
-        assert_eq!(r.kind, NoiseKind::Correlated);
-        assert_eq!(r.widened_range(0.35), None);
-        assert_eq!(
-            r.widened_range_at_stop(0.35, || CURVED_SPREAD + 0.01),
-            Some(CURVED_SIGMA_S)
-        );
-        assert_eq!(r.widened_range_at_stop(0.35, || CURVED_SPREAD - 0.01), None);
-        // a kernel already as wide is left alone without measuring the spread
         let unmeasured = || -> f64 { panic!("spread measured") };
-        assert_eq!(r.widened_range_at_stop(CURVED_SIGMA_S, unmeasured), None);
-        // white and sparse readings never widen at the stop, nor measure the spread
-        let w = read_noise(&dense, 0.3, 1.0, ROUGH);
-        assert_eq!(w.kind, NoiseKind::White);
-        assert_eq!(w.widened_range_at_stop(0.35, unmeasured), None);
+        // σ̂ 0.1: correlated (d₁ well above σ̂); σ̂ 0.3: white
+        for (sigma_hat, kind) in [(0.1, NoiseKind::Correlated), (0.3, NoiseKind::White)] {
+            let r = read_noise(&dense, sigma_hat, 1.0, ROUGH);
+            assert_eq!(r.kind, kind);
+            assert_eq!(r.widened_range(0.35), None);
+            assert_eq!(
+                r.widened_range_at_stop(0.35, || CURVED_SPREAD + 0.01),
+                Some(CURVED_SIGMA_S)
+            );
+            assert_eq!(r.widened_range_at_stop(0.35, || CURVED_SPREAD - 0.01), None);
+            // a kernel already as wide is left alone without measuring the spread
+            assert_eq!(r.widened_range_at_stop(CURVED_SIGMA_S, unmeasured), None);
+        }
+        // sparse readings never widen at the stop, nor measure the spread
         let mut d = gaussian(19000, 0.02, 3);
         d.extend(std::iter::repeat_n(1.0, 1000));
         let sp = read_noise(&d, 0.03, 1.0, (0.15, 0.01));
