@@ -89,6 +89,16 @@
 //!   curved pairs read as correlated, all for the better (fertility σ = 0.5 over 2 rings 9.97° →
 //!   8.82°, rocker-arm 13.94° → 12.51°, sharp_sphere σ = 0.3 over 2 rings 9.19° → 8.28°), and no
 //!   other pair.
+//! - On white noise `s(y)` where the filter stops is 0.002–0.028 on the CAD parts at σ ≤ 0.3
+//!   (22 shared and 9 development pairs), 0.038–0.041 on the finely tessellated sphere and
+//!   0.059–0.113 on the curved meshes (fertility, sharp_sphere, rocker-arm), where the filter
+//!   tuned per pair picks `σ_s` 0.5 on every white pair. The same restart (0.05, 0.425) changed
+//!   12 development pairs, all for the better (fertility σ = 0.3 5.06° → 4.48°, sharp_sphere
+//!   σ = 0.3 6.57° → 6.13°, two CAD parts at σ = 0.5 in random directions, whose surface still
+//!   holds noise there, by 0.04–0.07°), and the six shared fertility and sharp_sphere pairs
+//!   (sharp_sphere_n2 4.81° → 4.41°; 31-pair mean 2.583° → 2.524°, with 0.5 instead 2.530°).
+//!   On 32 held-out pairs (8 other meshes, seed 13) it restarted 5, on the two organic meshes:
+//!   4 better (spot σ = 0.2 7.61° → 6.73°), armadillo in random directions 10.46° → 10.53°.
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
 //!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
