@@ -645,3 +645,67 @@ fn a_filter_converged_on_weak_noise_caps_its_target() {
         assert!(r.normal_iterations <= rs.normal_iterations);
     }
 }
+
+#[test]
+fn strong_white_noise_on_flat_pieces_keeps_the_narrow_kernel_run_to_the_end() {
+    use crease::eval::{add_noise, NoiseOptions};
+    use crease::flow::noise_kind::{NoiseKind, CURVED_SPREAD, NARROW_SIGMA_S, STRONG_SIGMA_S};
+    use crease::flow::normal_spread::normal_spread;
+    // flat pieces (a cube) and a curved surface (a coarse sphere), both under strong white noise
+    for (clean, flat) in [(shapes::cube(16), true), (shapes::icosphere(3), false)] {
+        let noise = NoiseOptions {
+            sigma: 0.5,
+            seed: 7,
+            ..Default::default()
+        };
+        let mesh = add_noise(&clean, &noise).expect("noise").0;
+        let StartFilters {
+            opts,
+            sigma_hat,
+            read: (read, r),
+            ..
+        } = start_filters(&mesh);
+        assert!(opts.sigma_s >= STRONG_SIGMA_S, "{}", opts.sigma_s);
+        let reading = r.noise.expect("read");
+        assert_eq!(reading.kind, NoiseKind::White, "{reading:?}");
+        // the narrow kernel run to the end, from the input, with no target
+        let narrow_opts = BnfOptions {
+            sigma_s: NARROW_SIGMA_S,
+            ..opts.clone()
+        };
+        let (narrow, _) = bilateral_normal_filter(&mesh, &narrow_opts, &mut |_| true).unwrap();
+        let s = normal_spread(narrow.positions(), mesh.faces(), mesh.topology());
+        eprintln!(
+            "flat {flat}: σ_s {} → narrow spread {s:.4}, {r:?}",
+            opts.sigma_s
+        );
+        if flat {
+            assert!(s < CURVED_SPREAD, "{s}");
+            assert_eq!(r.narrowed_from, Some(opts.sigma_s));
+            assert_eq!(r.options.sigma_s, NARROW_SIGMA_S);
+            assert_eq!(r.normal_iterations, opts.normal_iterations);
+            assert_eq!(r.noise, Some(reading));
+            assert_eq!(read.positions(), narrow.positions());
+            // closer to the clean cube than the wide kernel stopped at the target
+            let target = reading.absolute_target(sigma_hat, mesh.mean_edge_length());
+            let (wide, w) =
+                bilateral_normal_filter_to_noise_level(&mesh, &opts, target, &mut |_| true)
+                    .unwrap();
+            assert!(w.normal_iterations < opts.normal_iterations);
+            let (a_narrow, a_wide) = (mean_angle_deg(&read, &clean), mean_angle_deg(&wide, &clean));
+            eprintln!("narrow {a_narrow:.2}° against wide {a_wide:.2}°");
+            assert!(a_narrow < 0.9 * a_wide, "{a_narrow} vs {a_wide}");
+        } else {
+            assert!(s >= CURVED_SPREAD, "{s}");
+            assert_eq!(r.narrowed_from, None);
+            assert_ne!(read.positions(), narrow.positions());
+        }
+        // the default flow starts from that filtering
+        let (_, fr) = run(&mesh, &FlowOptions::default());
+        let b = fr.init_report.expect("initialised");
+        assert_eq!(
+            (b.narrowed_from, b.normal_iterations),
+            (r.narrowed_from, r.normal_iterations)
+        );
+    }
+}

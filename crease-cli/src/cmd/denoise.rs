@@ -422,9 +422,10 @@ fn start_summary(r: &crease::flow::FlowReport) -> String {
         }
         _ => String::new(),
     };
-    let widened = match b.widened_from {
-        Some(s) => format!(" widened from {s:.2} for a curved surface"),
-        None => String::new(),
+    let widened = match (b.widened_from, b.narrowed_from) {
+        (Some(s), _) => format!(" widened from {s:.2} for a curved surface"),
+        (None, Some(s)) => format!(" instead of {s:.2}, run to the end on flat pieces"),
+        (None, None) => String::new(),
     };
     format!(
         "bilateral start (σ_s {:.3}{widened}, {} normal iterations{noise}{unfolded}), then ",

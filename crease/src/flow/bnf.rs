@@ -35,7 +35,7 @@
 //! - Deterministic: every iteration is a parallel map over faces or vertices with per-element
 //!   sums in a fixed order, so results are bit-identical for any thread count.
 
-use super::noise_kind::{read_noise, NoiseReading};
+use super::noise_kind::{keeps_narrow, read_noise, NoiseReading};
 use super::normal_spread::normal_spread;
 use crate::mesh::spatial_order::{centroid, morton_order};
 use crate::mesh::Mesh;
@@ -125,6 +125,12 @@ pub struct BnfReport {
     /// `options.sigma_s` is then the wider one), `None` otherwise.
     #[serde(default)]
     pub widened_from: Option<f64>,
+    /// The range parameter asked for when the narrow run of strong white noise was kept
+    /// instead of the run to the target ([`NoiseReading::narrowed_range`]; `options.sigma_s`
+    /// is then the narrow one, `normal_iterations` all of them and `widened_from` `None`),
+    /// `None` otherwise.
+    #[serde(default)]
+    pub narrowed_from: Option<f64>,
     /// Wall time, seconds.
     pub seconds: f64,
 }
@@ -451,8 +457,13 @@ pub fn bilateral_normal_filter_to_noise_level(
 /// dense noise, white or correlated (seen where the filter stops,
 /// [`NoiseReading::widened_range_at_stop`]) the
 /// filter then starts again from the input, once, with a wider range parameter, and reads the
-/// noise again at that run's first check ([`BnfReport::widened_from`]). The reading is in
-/// [`BnfReport::noise`].
+/// noise again at that run's first check ([`BnfReport::widened_from`]). On strong white noise
+/// (a kernel widened to [`super::noise_kind::STRONG_SIGMA_S`] or more by the caller) the filter
+/// also runs from the input with the narrow kernel for all `opts.normal_iterations`, and that
+/// result is returned instead when its surface is made of flat pieces
+/// ([`NoiseReading::narrowed_range`], [`BnfReport::narrowed_from`]): the wide kernel, stopped
+/// at `σ̂`, leaves noise in; run on, it rounds creases, where the narrow one, run to the end,
+/// removes the noise and keeps them. The reading is in [`BnfReport::noise`].
 ///
 /// # Errors
 /// As [`bilateral_normal_filter_to_noise_level`].
@@ -467,7 +478,44 @@ pub fn bilateral_normal_filter_to_estimated_noise(
             "the noise estimate must be finite and > 0, got {sigma_hat}"
         )));
     }
-    filter(mesh, opts, Some(Target::Estimated(sigma_hat)), progress)
+    let mut last = (0, 0);
+    let (out, report) = filter(mesh, opts, Some(Target::Estimated(sigma_hat)), &mut |p| {
+        last = (p.step, p.total);
+        progress(p)
+    })?;
+    // decided on the kernel asked for: a restart with a wider one does not count
+    let narrow = match (report.stop, report.noise) {
+        (BnfStop::Completed, Some(reading)) => reading.narrowed_range(opts.sigma_s),
+        _ => None,
+    };
+    let Some(narrow) = narrow else {
+        return Ok((out, report));
+    };
+    let narrow_opts = BnfOptions {
+        sigma_s: narrow,
+        ..opts.clone()
+    };
+    // progress counts on from the run to the target
+    let (done, total) = last;
+    let (b, mut br) = filter(mesh, &narrow_opts, None, &mut |p| {
+        progress(&BnfProgress {
+            step: done + p.step,
+            total: total + p.total,
+            positions: p.positions,
+        })
+    })?;
+    let seconds = report.seconds + br.seconds;
+    let keep = br.stop != BnfStop::Completed
+        || keeps_narrow(normal_spread(b.positions(), mesh.faces(), mesh.topology()));
+    if !keep {
+        return Ok((out, BnfReport { seconds, ..report }));
+    }
+    br.target = report.target;
+    br.checks = report.checks;
+    br.noise = report.noise;
+    br.narrowed_from = Some(opts.sigma_s);
+    br.seconds = seconds;
+    Ok((b, br))
 }
 
 /// The displacement target of [`filter`] (absolute).
@@ -575,6 +623,7 @@ fn filter(
         reached_target: false,
         noise: None,
         widened_from: None,
+        narrowed_from: None,
         seconds: 0.0,
     };
     if fixed_count == n {

@@ -33,6 +33,13 @@
 //! white, correlated  s(y) > 0.05 where the filter stops      σ_s ← max(σ_s, 0.425)
 //! ```
 //!
+//! and on strong white noise the filter also runs with the narrow kernel for all its iterations,
+//! from the input and with no target, and keeps that result on a part made of flat pieces:
+//!
+//! ```text
+//! white, σ_s ≥ 0.4   narrow run: σ_s = 0.35, every iteration    kept if s(y_narrow) < 0.05
+//! ```
+//!
 //! (`tail` is 1.48 for displacements that are Gaussian along the normals: `1 / 0.6745`.) The
 //! `drop` condition tells correlated noise from smooth detail: the filter removes correlated
 //! noise's bumps and the normals between neighbours come much closer, while on a clean curved
@@ -99,6 +106,26 @@
 //!   (sharp_sphere_n2 4.81° → 4.41°; 31-pair mean 2.583° → 2.524°, with 0.5 instead 2.530°).
 //!   On 32 held-out pairs (8 other meshes, seed 13) it restarted 5, on the two organic meshes:
 //!   4 better (spot σ = 0.2 7.61° → 6.73°), armadillo in random directions 10.46° → 10.53°.
+//! - Strong white noise (σ ≥ 0.4: the input's spread makes the start's `σ_s` 0.39–0.72, 0.41
+//!   or more on every part of flat pieces, against at most 0.387 at σ ≤ 0.3 on every white
+//!   pair measured, 91 of them): the wide kernel stopped at `σ̂`
+//!   (5–12 normal iterations) leaves noise in, and run on to 40 it rounds the creases (fandisk
+//!   σ = 0.5: 7.79° stopped, 13.70° run on); the narrow one stopped at `σ̂` keeps the noise
+//!   (σ = 0.7: 11.88° → 13.22°), but run to the end it removes it and keeps the creases
+//!   (6.47°). On smooth and curved meshes the narrow run facets the surface (spot σ = 0.4
+//!   11.70° → 12.86°, armadillo 11.33° → 13.29°), and its surface says so: `s(y)` after it is
+//!   0.010–0.046 on the parts of flat pieces at σ 0.4–0.5 and 0.054–0.18 on the curved ones
+//!   (and 0.078–0.10 on the CAD parts at σ = 0.7, whose noise it does not remove: kept out).
+//!   Kept below 0.05, it changed 5 of the 36 white development pairs, all for the better
+//!   (fandisk σ = 0.5 7.79° → 6.47°, block 0.5 in random directions 5.96° → 4.62°), no shared
+//!   pair, and on 52 held-out pairs (σ 0.4 and 0.6 on 8 other meshes, σ 0.4 and 0.6 on the
+//!   development meshes, 0.3 and 0.45 in random directions; seed 13) 17, of which 12 better
+//!   (Pyramid σ = 0.6 7.24° → 4.60°, joint 6.97° → 5.06°, sphere 5.63° → 3.98°, cube σ = 0.4
+//!   3.70° → 2.96°) and 5 worse (trim-star, whose thin ridges a longer filter rounds, σ = 0.4
+//!   7.00° → 7.33° and 0.6 10.38° → 10.77°; sphere σ = 0.4 2.505° → 2.514°, cube σ = 0.6 7.79°
+//!   → 7.83°, fandisk σ = 0.6 9.71° → 9.76°). Below 0.4 the narrow run is the start's own
+//!   kernel without the `σ̂` stop, and that stop is what keeps fine detail (trim-star σ = 0.1
+//!   3.43° → 5.20° without it).
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
 //!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
@@ -159,6 +186,15 @@ pub const CURVED_SPREAD: f64 = 0.05;
 /// ([`NoiseReading::widened_range`], [`NoiseReading::widened_range_at_stop`]).
 pub const CURVED_SIGMA_S: f64 = 0.425;
 
+/// The range parameter at or above which the filter, on white noise, also runs with the narrow
+/// kernel [`NARROW_SIGMA_S`] for all its iterations ([`NoiseReading::narrowed_range`]): the
+/// input's normals are so spread (strong noise) that the start widened its kernel by at least
+/// 0.05 beyond [`NARROW_SIGMA_S`].
+pub const STRONG_SIGMA_S: f64 = 0.4;
+/// The narrow range parameter of [`NoiseReading::narrowed_range`] (the start's smallest,
+/// [`crate::flow::INIT_MIN_SIGMA_S`]).
+pub const NARROW_SIGMA_S: f64 = 0.35;
+
 /// What [`read_noise`] found. Lengths relative to the mean edge length `h`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct NoiseReading {
@@ -207,6 +243,15 @@ impl NoiseReading {
             .then_some(CURVED_SIGMA_S)
     }
 
+    /// The narrow range parameter the filter should also run with, for all its iterations and
+    /// with no target, if any: on white noise filtered with a kernel `sigma_s` at least
+    /// [`STRONG_SIGMA_S`] wide, [`NARROW_SIGMA_S`]; `None` otherwise. That run's result is
+    /// kept if its surface turns by less than [`CURVED_SPREAD`] from face to face (a part made
+    /// of flat pieces, [`keeps_narrow`]), the target's otherwise (see the module docs).
+    pub fn narrowed_range(&self, sigma_s: f64) -> Option<f64> {
+        (self.kind == NoiseKind::White && sigma_s >= STRONG_SIGMA_S).then_some(NARROW_SIGMA_S)
+    }
+
     /// The target as an absolute length for a mesh of mean edge length `h`; `sigma_hat` is the
     /// absolute estimate the reading was made with, returned as it is (not rounded through
     /// `h`) while it is the target, so the filter stops exactly where it does at `σ̂`.
@@ -237,6 +282,12 @@ impl NoiseReading {
             self.capped = true;
         }
     }
+}
+
+/// Whether the result of the narrow run of [`NoiseReading::narrowed_range`], whose surface has
+/// the normal spread `spread`, is kept: a surface of flat pieces (below [`CURVED_SPREAD`]).
+pub fn keeps_narrow(spread: f64) -> bool {
+    spread < CURVED_SPREAD
 }
 
 /// Reads the kind of noise from the per-vertex displacement lengths `|x_i − y_i|` of the free
@@ -388,6 +439,27 @@ mod tests {
             assert_ne!(w.kind, NoiseKind::Sparse);
             assert_eq!(w.widened_range(0.35), None);
         }
+    }
+
+    #[test]
+    fn only_white_noise_under_a_widened_kernel_tries_the_narrow_one() {
+        let dense = gaussian(20001, 0.3, 2);
+        let w = read_noise(&dense, 0.3, 1.0, ROUGH);
+        assert_eq!(w.kind, NoiseKind::White);
+        assert_eq!(w.narrowed_range(STRONG_SIGMA_S), Some(NARROW_SIGMA_S));
+        assert_eq!(w.narrowed_range(0.6), Some(NARROW_SIGMA_S));
+        assert_eq!(w.narrowed_range(STRONG_SIGMA_S - 0.01), None);
+        assert_eq!(w.narrowed_range(NARROW_SIGMA_S), None);
+        let c = read_noise(&dense, 0.1, 1.0, ROUGH);
+        assert_eq!(c.kind, NoiseKind::Correlated);
+        assert_eq!(c.narrowed_range(0.6), None);
+        let mut d = gaussian(19000, 0.02, 3);
+        d.extend(std::iter::repeat_n(1.0, 1000));
+        let sp = read_noise(&d, 0.03, 1.0, ROUGH);
+        assert_eq!(sp.kind, NoiseKind::Sparse);
+        assert_eq!(sp.narrowed_range(0.6), None);
+        assert!(keeps_narrow(CURVED_SPREAD - 0.01));
+        assert!(!keeps_narrow(CURVED_SPREAD));
     }
 
     #[test]
