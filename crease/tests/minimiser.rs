@@ -647,27 +647,45 @@ fn a_filter_converged_on_weak_noise_caps_its_target() {
 }
 
 #[test]
-fn strong_white_noise_on_flat_pieces_keeps_the_narrow_kernel_run_to_the_end() {
+fn correlated_or_strong_white_noise_on_flat_pieces_keeps_the_narrow_kernel_run_to_the_end() {
     use crease::eval::{add_noise, NoiseOptions};
     use crease::flow::noise_kind::{NoiseKind, CURVED_SPREAD, NARROW_SIGMA_S, STRONG_SIGMA_S};
     use crease::flow::normal_spread::normal_spread;
-    // flat pieces (a cube) and a curved surface (a coarse sphere), both under strong white noise
-    for (clean, flat) in [(shapes::cube(16), true), (shapes::icosphere(3), false)] {
-        let noise = NoiseOptions {
-            sigma: 0.5,
+    let noisy = |clean: &Mesh, sigma: f64, correlation: usize| {
+        let o = NoiseOptions {
+            sigma,
             seed: 7,
+            correlation,
             ..Default::default()
         };
-        let mesh = add_noise(&clean, &noise).expect("noise").0;
+        add_noise(clean, &o).expect("noise").0
+    };
+    // flat pieces (a cube) and a curved surface (a coarse sphere), under strong white noise and
+    // under correlated noise
+    let (cube, sphere) = (shapes::cube(16), shapes::icosphere(3));
+    let cases = [
+        (&cube, noisy(&cube, 0.5, 0), NoiseKind::White, true),
+        (&cube, noisy(&cube, 0.5, 2), NoiseKind::Correlated, true),
+        (&sphere, noisy(&sphere, 0.5, 0), NoiseKind::White, false),
+        (
+            &sphere,
+            noisy(&sphere, 0.5, 2),
+            NoiseKind::Correlated,
+            false,
+        ),
+    ];
+    for (clean, mesh, kind, flat) in cases {
         let StartFilters {
             opts,
             sigma_hat,
             read: (read, r),
             ..
         } = start_filters(&mesh);
-        assert!(opts.sigma_s >= STRONG_SIGMA_S, "{}", opts.sigma_s);
         let reading = r.noise.expect("read");
-        assert_eq!(reading.kind, NoiseKind::White, "{reading:?}");
+        assert_eq!(reading.kind, kind, "{reading:?}");
+        if kind == NoiseKind::White {
+            assert!(opts.sigma_s >= STRONG_SIGMA_S, "{}", opts.sigma_s);
+        }
         // the narrow kernel run to the end, from the input, with no target
         let narrow_opts = BnfOptions {
             sigma_s: NARROW_SIGMA_S,
@@ -675,26 +693,30 @@ fn strong_white_noise_on_flat_pieces_keeps_the_narrow_kernel_run_to_the_end() {
         };
         let (narrow, _) = bilateral_normal_filter(&mesh, &narrow_opts, &mut |_| true).unwrap();
         let s = normal_spread(narrow.positions(), mesh.faces(), mesh.topology());
+        // the run to the target the reading gave, with the kernel asked for
+        let target = reading.absolute_target(sigma_hat, mesh.mean_edge_length());
+        let (to_target, t) =
+            bilateral_normal_filter_to_noise_level(&mesh, &opts, target, &mut |_| true).unwrap();
         eprintln!(
-            "flat {flat}: σ_s {} → narrow spread {s:.4}, {r:?}",
-            opts.sigma_s
+            "{kind:?} flat {flat}: σ_s {:.3}, {} iterations to the target, narrow spread {s:.4}",
+            opts.sigma_s, t.normal_iterations
         );
         if flat {
+            // the narrow run differs from the run to the target, and is kept
+            assert!(t.normal_iterations < opts.normal_iterations);
             assert!(s < CURVED_SPREAD, "{s}");
             assert_eq!(r.narrowed_from, Some(opts.sigma_s));
             assert_eq!(r.options.sigma_s, NARROW_SIGMA_S);
             assert_eq!(r.normal_iterations, opts.normal_iterations);
             assert_eq!(r.noise, Some(reading));
             assert_eq!(read.positions(), narrow.positions());
-            // closer to the clean cube than the wide kernel stopped at the target
-            let target = reading.absolute_target(sigma_hat, mesh.mean_edge_length());
-            let (wide, w) =
-                bilateral_normal_filter_to_noise_level(&mesh, &opts, target, &mut |_| true)
-                    .unwrap();
-            assert!(w.normal_iterations < opts.normal_iterations);
-            let (a_narrow, a_wide) = (mean_angle_deg(&read, &clean), mean_angle_deg(&wide, &clean));
-            eprintln!("narrow {a_narrow:.2}° against wide {a_wide:.2}°");
-            assert!(a_narrow < 0.9 * a_wide, "{a_narrow} vs {a_wide}");
+            // closer to the clean cube than the run to the target
+            let (a_narrow, a_target) = (
+                mean_angle_deg(&read, clean),
+                mean_angle_deg(&to_target, clean),
+            );
+            eprintln!("narrow {a_narrow:.2}° against {a_target:.2}° to the target");
+            assert!(a_narrow < 0.9 * a_target, "{a_narrow} vs {a_target}");
         } else {
             assert!(s >= CURVED_SPREAD, "{s}");
             assert_eq!(r.narrowed_from, None);

@@ -424,7 +424,7 @@ fn start_summary(r: &crease::flow::FlowReport) -> String {
     };
     let widened = match (b.widened_from, b.narrowed_from) {
         (Some(s), _) => format!(" widened from {s:.2} for a curved surface"),
-        (None, Some(s)) => format!(" instead of {s:.2}, run to the end on flat pieces"),
+        (None, Some(_)) => " run to the end on flat pieces, not to the target".to_string(),
         (None, None) => String::new(),
     };
     format!(

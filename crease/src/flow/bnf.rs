@@ -125,8 +125,8 @@ pub struct BnfReport {
     /// `options.sigma_s` is then the wider one), `None` otherwise.
     #[serde(default)]
     pub widened_from: Option<f64>,
-    /// The range parameter asked for when the narrow run of strong white noise was kept
-    /// instead of the run to the target ([`NoiseReading::narrowed_range`]; `options.sigma_s`
+    /// The range parameter asked for when the narrow run of correlated or strong white noise
+    /// was kept instead of the run to the target ([`NoiseReading::narrowed_range`]; `options.sigma_s`
     /// is then the narrow one, `normal_iterations` all of them and `widened_from` `None`),
     /// `None` otherwise.
     #[serde(default)]
@@ -457,13 +457,14 @@ pub fn bilateral_normal_filter_to_noise_level(
 /// dense noise, white or correlated (seen where the filter stops,
 /// [`NoiseReading::widened_range_at_stop`]) the
 /// filter then starts again from the input, once, with a wider range parameter, and reads the
-/// noise again at that run's first check ([`BnfReport::widened_from`]). On strong white noise
-/// (a kernel widened to [`super::noise_kind::STRONG_SIGMA_S`] or more by the caller) the filter
-/// also runs from the input with the narrow kernel for all `opts.normal_iterations`, and that
-/// result is returned instead when its surface is made of flat pieces
-/// ([`NoiseReading::narrowed_range`], [`BnfReport::narrowed_from`]): the wide kernel, stopped
-/// at `σ̂`, leaves noise in; run on, it rounds creases, where the narrow one, run to the end,
-/// removes the noise and keeps them. The reading is in [`BnfReport::noise`].
+/// noise again at that run's first check ([`BnfReport::widened_from`]). On correlated noise,
+/// and on strong white noise (a kernel widened to [`super::noise_kind::STRONG_SIGMA_S`] or
+/// more by the caller), the filter also runs from the input with the narrow kernel for all
+/// `opts.normal_iterations` (unless the run to the target was that run), and that result is
+/// returned instead when its surface is made of flat pieces ([`NoiseReading::narrowed_range`],
+/// [`BnfReport::narrowed_from`]): stopped at its target the filter leaves noise in (and a wide
+/// kernel run on rounds creases), where the narrow one, run to the end, removes the noise and
+/// keeps them. The reading is in [`BnfReport::noise`].
 ///
 /// # Errors
 /// As [`bilateral_normal_filter_to_noise_level`].
@@ -488,7 +489,11 @@ pub fn bilateral_normal_filter_to_estimated_noise(
         (BnfStop::Completed, Some(reading)) => reading.narrowed_range(opts.sigma_s),
         _ => None,
     };
-    let Some(narrow) = narrow else {
+    // the run to the target may have been that very run (the narrow kernel, every iteration)
+    let same = report.widened_from.is_none()
+        && Some(opts.sigma_s) == narrow
+        && report.normal_iterations == opts.normal_iterations;
+    let (Some(narrow), false) = (narrow, same) else {
         return Ok((out, report));
     };
     let narrow_opts = BnfOptions {

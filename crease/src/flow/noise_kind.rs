@@ -33,11 +33,13 @@
 //! white, correlated  s(y) > 0.05 where the filter stops      σ_s ← max(σ_s, 0.425)
 //! ```
 //!
-//! and on strong white noise the filter also runs with the narrow kernel for all its iterations,
-//! from the input and with no target, and keeps that result on a part made of flat pieces:
+//! and on correlated and strong white noise the filter also runs with the narrow kernel for all
+//! its iterations, from the input and with no target, and keeps that result on a part made of
+//! flat pieces:
 //!
 //! ```text
-//! white, σ_s ≥ 0.4   narrow run: σ_s = 0.35, every iteration    kept if s(y_narrow) < 0.05
+//! correlated,        narrow run: σ_s = 0.35, every iteration    kept if s(y_narrow) < 0.05
+//! white, σ_s ≥ 0.4
 //! ```
 //!
 //! (`tail` is 1.48 for displacements that are Gaussian along the normals: `1 / 0.6745`.) The
@@ -244,12 +246,17 @@ impl NoiseReading {
     }
 
     /// The narrow range parameter the filter should also run with, for all its iterations and
-    /// with no target, if any: on white noise filtered with a kernel `sigma_s` at least
-    /// [`STRONG_SIGMA_S`] wide, [`NARROW_SIGMA_S`]; `None` otherwise. That run's result is
-    /// kept if its surface turns by less than [`CURVED_SPREAD`] from face to face (a part made
-    /// of flat pieces, [`keeps_narrow`]), the target's otherwise (see the module docs).
+    /// with no target, if any: [`NARROW_SIGMA_S`] on correlated noise, and on white noise
+    /// filtered with a kernel `sigma_s` at least [`STRONG_SIGMA_S`] wide; `None` otherwise
+    /// (sparse noise, weaker white noise). That run's result is kept if its surface turns by
+    /// less than [`CURVED_SPREAD`] from face to face (a part made of flat pieces,
+    /// [`keeps_narrow`]), the target's otherwise (see the module docs).
     pub fn narrowed_range(&self, sigma_s: f64) -> Option<f64> {
-        (self.kind == NoiseKind::White && sigma_s >= STRONG_SIGMA_S).then_some(NARROW_SIGMA_S)
+        match self.kind {
+            NoiseKind::Correlated => Some(NARROW_SIGMA_S),
+            NoiseKind::White => (sigma_s >= STRONG_SIGMA_S).then_some(NARROW_SIGMA_S),
+            NoiseKind::Sparse => None,
+        }
     }
 
     /// The target as an absolute length for a mesh of mean edge length `h`; `sigma_hat` is the
@@ -442,7 +449,7 @@ mod tests {
     }
 
     #[test]
-    fn only_white_noise_under_a_widened_kernel_tries_the_narrow_one() {
+    fn correlated_noise_and_white_noise_under_a_widened_kernel_try_the_narrow_one() {
         let dense = gaussian(20001, 0.3, 2);
         let w = read_noise(&dense, 0.3, 1.0, ROUGH);
         assert_eq!(w.kind, NoiseKind::White);
@@ -452,7 +459,8 @@ mod tests {
         assert_eq!(w.narrowed_range(NARROW_SIGMA_S), None);
         let c = read_noise(&dense, 0.1, 1.0, ROUGH);
         assert_eq!(c.kind, NoiseKind::Correlated);
-        assert_eq!(c.narrowed_range(0.6), None);
+        assert_eq!(c.narrowed_range(NARROW_SIGMA_S), Some(NARROW_SIGMA_S));
+        assert_eq!(c.narrowed_range(0.6), Some(NARROW_SIGMA_S));
         let mut d = gaussian(19000, 0.02, 3);
         d.extend(std::iter::repeat_n(1.0, 1000));
         let sp = read_noise(&d, 0.03, 1.0, ROUGH);
