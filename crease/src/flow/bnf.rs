@@ -486,7 +486,9 @@ pub fn bilateral_normal_filter_to_estimated_noise(
     })?;
     // decided on the kernel asked for: a restart with a wider one does not count
     let narrow = match (report.stop, report.noise) {
-        (BnfStop::Completed, Some(reading)) => reading.narrowed_range(opts.sigma_s),
+        (BnfStop::Completed, Some(reading)) => {
+            reading.narrowed_range(opts.sigma_s, report.widened_from.is_some())
+        }
         _ => None,
     };
     // the run to the target may have been that very run (the narrow kernel, every iteration)

@@ -105,9 +105,10 @@ pub enum Init {
     /// on a curved surface starts the filter again with a wider `σ_s`,
     /// [`crate::flow::noise_kind::NoiseReading::widened_range`], and so does dense noise where
     /// the filter stops on a curved surface,
-    /// [`crate::flow::noise_kind::NoiseReading::widened_range_at_stop`]; and where strong white
-    /// noise widened `σ_s`, the narrow kernel run for every iteration is kept instead on a part
-    /// of flat pieces, [`crate::flow::noise_kind::NoiseReading::narrowed_range`])
+    /// [`crate::flow::noise_kind::NoiseReading::widened_range_at_stop`]; and on correlated
+    /// noise, or where strong white noise widened `σ_s`, the narrow kernel run for every
+    /// iteration is kept instead on a part of flat pieces,
+    /// [`crate::flow::noise_kind::NoiseReading::narrowed_range`])
     /// ([`crate::flow::bnf::bilateral_normal_filter_to_estimated_noise`],
     /// [`crate::flow::noise_kind`]); then the triangles left
     /// turned over are unfolded ([`crate::flow::untangle`]). Used when it lowers E20; otherwise

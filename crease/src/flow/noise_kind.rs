@@ -128,6 +128,17 @@
 //!   → 7.83°, fandisk σ = 0.6 9.71° → 9.76°). Below 0.4 the narrow run is the start's own
 //!   kernel without the `σ̂` stop, and that stop is what keeps fine detail (trim-star σ = 0.1
 //!   3.43° → 5.20° without it).
+//! - Correlated noise, whose target (1.6 `d₁`) stops the filter after 14–40 iterations: run to
+//!   the end, the narrow kernel (the start's own σ_s there) removes more of the noise on parts
+//!   of flat pieces, and the same check keeps it only there. It changed 6 of the 18 correlated
+//!   development pairs, all for the better (the CAD parts over 4 rings, and at σ = 0.5 over 2
+//!   rings: fandisk 8.20° → 7.43°, part_Lp 7.98° → 7.11°; over 2 rings at σ = 0.3 the filter
+//!   already ran to the end), and on 24 held-out pairs (σ 0.3 over 2 and 4 rings, 0.5 over 2, on
+//!   the 8 other meshes; seed 13) 13, of which 11 better (cube σ = 0.5 over 2 rings 8.23° →
+//!   6.69°, sphere 7.69° → 6.40°, smooth-feature 7.90° → 6.63°) and 2 worse (trim-star σ = 0.3
+//!   over 4 rings 8.10° → 8.61°, over 2 rings 7.70° → 7.77°). Sparse noise keeps its target:
+//!   the same run there changed the impulsive pairs both ways (fandisk 30% at 0.3 1.88° →
+//!   2.13°, cube 20% at 0.6 2.26° → 1.56°, trim-star 20% at 0.6 4.92° → 5.99°).
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
 //!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
@@ -246,14 +257,17 @@ impl NoiseReading {
     }
 
     /// The narrow range parameter the filter should also run with, for all its iterations and
-    /// with no target, if any: [`NARROW_SIGMA_S`] on correlated noise, and on white noise
-    /// filtered with a kernel `sigma_s` at least [`STRONG_SIGMA_S`] wide; `None` otherwise
-    /// (sparse noise, weaker white noise). That run's result is kept if its surface turns by
-    /// less than [`CURVED_SPREAD`] from face to face (a part made of flat pieces,
-    /// [`keeps_narrow`]), the target's otherwise (see the module docs).
-    pub fn narrowed_range(&self, sigma_s: f64) -> Option<f64> {
+    /// with no target, if any: [`NARROW_SIGMA_S`] on correlated noise unless the filter was
+    /// `widened` where it stopped (the noise removed, the surface was curved there:
+    /// [`Self::widened_range_at_stop`]), and on white noise filtered with a kernel `sigma_s` at
+    /// least [`STRONG_SIGMA_S`] wide (widened or not: strong white noise may not be gone where
+    /// the filter stops); `None` otherwise (sparse noise, weaker white noise). That run's
+    /// result is kept if its surface turns by less than [`CURVED_SPREAD`] from face to face (a
+    /// part made of flat pieces, [`keeps_narrow`]), the target's otherwise (see the module
+    /// docs).
+    pub fn narrowed_range(&self, sigma_s: f64, widened: bool) -> Option<f64> {
         match self.kind {
-            NoiseKind::Correlated => Some(NARROW_SIGMA_S),
+            NoiseKind::Correlated => (!widened).then_some(NARROW_SIGMA_S),
             NoiseKind::White => (sigma_s >= STRONG_SIGMA_S).then_some(NARROW_SIGMA_S),
             NoiseKind::Sparse => None,
         }
@@ -453,19 +467,29 @@ mod tests {
         let dense = gaussian(20001, 0.3, 2);
         let w = read_noise(&dense, 0.3, 1.0, ROUGH);
         assert_eq!(w.kind, NoiseKind::White);
-        assert_eq!(w.narrowed_range(STRONG_SIGMA_S), Some(NARROW_SIGMA_S));
-        assert_eq!(w.narrowed_range(0.6), Some(NARROW_SIGMA_S));
-        assert_eq!(w.narrowed_range(STRONG_SIGMA_S - 0.01), None);
-        assert_eq!(w.narrowed_range(NARROW_SIGMA_S), None);
+        assert_eq!(
+            w.narrowed_range(STRONG_SIGMA_S, false),
+            Some(NARROW_SIGMA_S)
+        );
+        assert_eq!(w.narrowed_range(0.6, false), Some(NARROW_SIGMA_S));
+        assert_eq!(w.narrowed_range(STRONG_SIGMA_S - 0.01, false), None);
+        assert_eq!(w.narrowed_range(NARROW_SIGMA_S, false), None);
         let c = read_noise(&dense, 0.1, 1.0, ROUGH);
         assert_eq!(c.kind, NoiseKind::Correlated);
-        assert_eq!(c.narrowed_range(NARROW_SIGMA_S), Some(NARROW_SIGMA_S));
-        assert_eq!(c.narrowed_range(0.6), Some(NARROW_SIGMA_S));
+        assert_eq!(
+            c.narrowed_range(NARROW_SIGMA_S, false),
+            Some(NARROW_SIGMA_S)
+        );
+        assert_eq!(c.narrowed_range(0.6, false), Some(NARROW_SIGMA_S));
+        // a correlated run widened where it stopped was on a curved surface; white ones may
+        // still hold noise there
+        assert_eq!(c.narrowed_range(CURVED_SIGMA_S, true), None);
+        assert_eq!(w.narrowed_range(0.6, true), Some(NARROW_SIGMA_S));
         let mut d = gaussian(19000, 0.02, 3);
         d.extend(std::iter::repeat_n(1.0, 1000));
         let sp = read_noise(&d, 0.03, 1.0, ROUGH);
         assert_eq!(sp.kind, NoiseKind::Sparse);
-        assert_eq!(sp.narrowed_range(0.6), None);
+        assert_eq!(sp.narrowed_range(0.6, false), None);
         assert!(keeps_narrow(CURVED_SPREAD - 0.01));
         assert!(!keeps_narrow(CURVED_SPREAD));
     }
