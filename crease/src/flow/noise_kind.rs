@@ -139,6 +139,12 @@
 //!   over 4 rings 8.10° → 8.61°, over 2 rings 7.70° → 7.77°). Sparse noise keeps its target:
 //!   the same run there changed the impulsive pairs both ways (fandisk 30% at 0.3 1.88° →
 //!   2.13°, cube 20% at 0.6 2.26° → 1.56°, trim-star 20% at 0.6 4.92° → 5.99°).
+//! - The narrow run's length is the start's own maximum (40). Over the 96 pairs of those
+//!   checks it applies to, 60 / 80 / 120 iterations averaged 7.48° / 7.50° / 7.56° against
+//!   7.59° with 40: longer runs gain at σ = 0.6 (cube 7.83° → 5.76° at 60) and lose on thin
+//!   ridges and at σ = 0.4 (trim-star over 2 rings 7.77° → 8.33°, Pyramid σ = 0.4 2.90° →
+//!   3.30°), for 1.5–3× the filter's cost; at σ = 0.7 even 120 leaves the CAD parts' surface
+//!   above 0.05 (0.059–0.062), so they keep the run to the target.
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
 //!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
