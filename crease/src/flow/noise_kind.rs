@@ -120,7 +120,7 @@
 //!   (and 0.078–0.10 on the CAD parts at σ = 0.7, whose noise it does not remove: kept out).
 //!   Kept below 0.05, it changed 5 of the 36 white development pairs, all for the better
 //!   (fandisk σ = 0.5 7.79° → 6.47°, block 0.5 in random directions 5.96° → 4.62°), no shared
-//!   pair, and on 52 held-out pairs (σ 0.4 and 0.6 on 8 other meshes, σ 0.4 and 0.6 on the
+//!   pair, and on 52 held-out pairs (σ 0.2, 0.4, 0.6 on 8 other meshes, σ 0.4 and 0.6 on the
 //!   development meshes, 0.3 and 0.45 in random directions; seed 13) 17, of which 12 better
 //!   (Pyramid σ = 0.6 7.24° → 4.60°, joint 6.97° → 5.06°, sphere 5.63° → 3.98°, cube σ = 0.4
 //!   3.70° → 2.96°) and 5 worse (trim-star, whose thin ridges a longer filter rounds, σ = 0.4
