@@ -422,13 +422,13 @@ fn start_summary(r: &crease::flow::FlowReport) -> String {
         }
         _ => String::new(),
     };
-    let widened = match (b.widened_from, b.narrowed_from) {
+    let kernel = match (b.widened_from, b.narrowed_from) {
         (Some(s), _) => format!(" widened from {s:.2} for a curved surface"),
         (None, Some(_)) => " run to the end on flat pieces, not to the target".to_string(),
         (None, None) => String::new(),
     };
     format!(
-        "bilateral start (σ_s {:.3}{widened}, {} normal iterations{noise}{unfolded}), then ",
+        "bilateral start (σ_s {:.3}{kernel}, {} normal iterations{noise}{unfolded}), then ",
         b.options.sigma_s, b.normal_iterations
     )
 }

@@ -210,9 +210,9 @@ pub const CURVED_SIGMA_S: f64 = 0.425;
 /// input's normals are so spread (strong noise) that the start widened its kernel by at least
 /// 0.05 beyond [`NARROW_SIGMA_S`].
 pub const STRONG_SIGMA_S: f64 = 0.4;
-/// The narrow range parameter of [`NoiseReading::narrowed_range`] (the start's smallest,
-/// [`crate::flow::INIT_MIN_SIGMA_S`]).
-pub const NARROW_SIGMA_S: f64 = 0.35;
+/// The narrow range parameter of [`NoiseReading::narrowed_range`]: the start's smallest,
+/// [`crate::flow::INIT_MIN_SIGMA_S`] (0.35).
+pub const NARROW_SIGMA_S: f64 = crate::flow::INIT_MIN_SIGMA_S;
 
 /// What [`read_noise`] found. Lengths relative to the mean edge length `h`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -377,6 +377,13 @@ mod tests {
     /// Normal spreads of a rough input whose filtered normals came much closer.
     const ROUGH: (f64, f64) = (0.15, 0.05);
 
+    /// 19000 small displacements and 1000 outliers of 1: what sparse (impulsive) noise leaves.
+    fn sparse_displacements() -> Vec<f64> {
+        let mut d = gaussian(19000, 0.02, 3);
+        d.extend(std::iter::repeat_n(1.0, 1000));
+        d
+    }
+
     fn gaussian(n: usize, sigma: f64, seed: u64) -> Vec<f64> {
         let mut rng = StableRng::new(seed);
         (0..n).map(|_| (sigma * rng.normal()).abs()).collect()
@@ -413,8 +420,7 @@ mod tests {
     #[test]
     fn a_few_large_outliers_are_sparse() {
         // 95% small, 5% at 1.0: the median sees the small ones only
-        let mut d = gaussian(19000, 0.02, 3);
-        d.extend(std::iter::repeat_n(1.0, 1000));
+        let d = sparse_displacements();
         let r = read_noise(&d, 0.03, 1.0, ROUGH);
         assert_eq!(r.kind, NoiseKind::Sparse);
         assert!(r.tail > 5.0);
@@ -439,8 +445,7 @@ mod tests {
             assert_eq!(r.widened_range_at_stop(CURVED_SIGMA_S, unmeasured), None);
         }
         // sparse readings never widen at the stop, nor measure the spread
-        let mut d = gaussian(19000, 0.02, 3);
-        d.extend(std::iter::repeat_n(1.0, 1000));
+        let d = sparse_displacements();
         let sp = read_noise(&d, 0.03, 1.0, (0.15, 0.01));
         assert_eq!(sp.kind, NoiseKind::Sparse);
         assert_eq!(sp.widened_range_at_stop(0.35, unmeasured), None);
@@ -448,8 +453,7 @@ mod tests {
 
     #[test]
     fn only_sparse_noise_on_a_curved_surface_widens_the_range_kernel() {
-        let mut d = gaussian(19000, 0.02, 3);
-        d.extend(std::iter::repeat_n(1.0, 1000));
+        let d = sparse_displacements();
         let curved = (0.15, CURVED_SPREAD + 0.01);
         let flat = (0.15, CURVED_SPREAD - 0.01);
         let r = read_noise(&d, 0.03, 1.0, curved);
@@ -491,8 +495,7 @@ mod tests {
         // still hold noise there
         assert_eq!(c.narrowed_range(CURVED_SIGMA_S, true), None);
         assert_eq!(w.narrowed_range(0.6, true), Some(NARROW_SIGMA_S));
-        let mut d = gaussian(19000, 0.02, 3);
-        d.extend(std::iter::repeat_n(1.0, 1000));
+        let d = sparse_displacements();
         let sp = read_noise(&d, 0.03, 1.0, ROUGH);
         assert_eq!(sp.kind, NoiseKind::Sparse);
         assert_eq!(sp.narrowed_range(0.6, false), None);
