@@ -333,7 +333,9 @@ fn the_filter_widens_its_range_for_strong_noise_only() {
     for (sigma, wider) in [(0.1, false), (0.3, false), (0.7, true)] {
         let noisy = shapes::add_normal_noise(&cube, sigma, 2);
         let (_, report) = run(&noisy, &FlowOptions::default());
-        let s = report.init_report.expect("initialised").options.sigma_s;
+        // the kernel asked for (a narrow run kept instead reports its own)
+        let b = report.init_report.expect("initialised");
+        let s = b.narrowed_from.unwrap_or(b.options.sigma_s);
         let spread = median_adjacent_normal_distance(&noisy);
         assert_eq!(s, init_sigma_s(spread));
         assert_eq!(
@@ -425,14 +427,28 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
             at_sigma: (at_sigma, rs),
         } = start_filters(&mesh);
         let reading = r.noise.expect("read at the first check");
-        // the result is the filter stopped at the target the reading settled on
+        // the result is the filter stopped at the target the reading settled on, or on
+        // correlated noise that run, when it had the narrow kernel for every iteration, with the
+        // narrow run's added vertex iterations (the cube is made of flat pieces: kept)
         let h = mesh.mean_edge_length();
         let final_target = reading.absolute_target(sigma_hat, h);
-        let (at_target, _) =
+        let (at_target, t) =
             bilateral_normal_filter_to_noise_level(&mesh, &opts, final_target, &mut |_| true)
                 .unwrap();
-        assert_eq!(read.positions(), at_target.positions());
         assert_eq!(reading.kind, kind, "{reading:?}");
+        let extra = reading.narrow_run().extra_vertex_iterations;
+        if kind == NoiseKind::Correlated && t.normal_iterations == opts.normal_iterations {
+            let polished = BnfOptions {
+                vertex_iterations: opts.vertex_iterations + extra,
+                ..opts.clone()
+            };
+            let (p, _) = bilateral_normal_filter(&mesh, &polished, &mut |_| true).unwrap();
+            assert_eq!(r.narrowed_from, Some(opts.sigma_s));
+            assert_eq!(read.positions(), p.positions());
+            assert!(mean_angle_deg(&read, &clean) < mean_angle_deg(&at_target, &clean));
+        } else {
+            assert_eq!(read.positions(), at_target.positions());
+        }
         let (a_read, a_sigma) = (
             mean_angle_deg(&read, &clean),
             mean_angle_deg(&at_sigma, &clean),
@@ -647,9 +663,13 @@ fn a_filter_converged_on_weak_noise_caps_its_target() {
 }
 
 #[test]
-fn correlated_or_strong_white_noise_on_flat_pieces_keeps_the_narrow_kernel_run_to_the_end() {
+fn correlated_or_strong_white_noise_on_flat_pieces_keeps_the_narrow_kernel_run() {
     use crease::eval::{add_noise, NoiseOptions};
-    use crease::flow::noise_kind::{NoiseKind, CURVED_SPREAD, NARROW_SIGMA_S, STRONG_SIGMA_S};
+    use crease::flow::bnf::FIRST_CHECK;
+    use crease::flow::noise_kind::{
+        NoiseKind, CORRELATED_EXTRA_VERTEX_ITERATIONS, CURVED_SPREAD, NARROW_SIGMA_S,
+        STRONG_SIGMA_S,
+    };
     use crease::flow::normal_spread::normal_spread;
     let noisy = |clean: &Mesh, sigma: f64, correlation: usize| {
         let o = NoiseOptions {
@@ -660,6 +680,7 @@ fn correlated_or_strong_white_noise_on_flat_pieces_keeps_the_narrow_kernel_run_t
         };
         add_noise(clean, &o).expect("noise").0
     };
+    let filtered = |m: &Mesh, o: &BnfOptions| bilateral_normal_filter(m, o, &mut |_| true).unwrap();
     // flat pieces (a cube) and a curved surface (a coarse sphere), under strong white noise and
     // under correlated noise
     let (cube, sphere) = (shapes::cube(16), shapes::icosphere(3));
@@ -683,20 +704,41 @@ fn correlated_or_strong_white_noise_on_flat_pieces_keeps_the_narrow_kernel_run_t
         } = start_filters(&mesh);
         let reading = r.noise.expect("read");
         assert_eq!(reading.kind, kind, "{reading:?}");
-        if kind == NoiseKind::White {
-            assert!(opts.sigma_s >= STRONG_SIGMA_S, "{}", opts.sigma_s);
-        }
-        // the narrow kernel run to the end, from the input, with no target
-        let narrow_opts = BnfOptions {
-            sigma_s: NARROW_SIGMA_S,
-            ..opts.clone()
-        };
-        let (narrow, _) = bilateral_normal_filter(&mesh, &narrow_opts, &mut |_| true).unwrap();
-        let s = normal_spread(narrow.positions(), mesh.faces(), mesh.topology());
+        let plan = reading.narrow_run();
         // the run to the target the reading gave, with the kernel asked for
         let target = reading.absolute_target(sigma_hat, mesh.mean_edge_length());
         let (to_target, t) =
             bilateral_normal_filter_to_noise_level(&mesh, &opts, target, &mut |_| true).unwrap();
+        let narrow_opts = BnfOptions {
+            sigma_s: NARROW_SIGMA_S,
+            ..opts.clone()
+        };
+        // the narrow run, as the reading's plan makes it: on strong white noise the filter
+        // again on the surface of the run to the target, for the iterations it left; on
+        // correlated noise from the input for every iteration, decided on its own vertex
+        // iterations and then given more (bit-identical to a run with them all)
+        let (narrow, decided_on) = if kind == NoiseKind::White {
+            assert!(opts.sigma_s >= STRONG_SIGMA_S, "{}", opts.sigma_s);
+            assert!(plan.continues && plan.extra_vertex_iterations == 0);
+            let o = BnfOptions {
+                normal_iterations: (opts.normal_iterations - t.normal_iterations).max(FIRST_CHECK),
+                ..narrow_opts.clone()
+            };
+            let n = filtered(&to_target, &o).0;
+            (n.clone(), n)
+        } else {
+            assert!(!plan.continues);
+            assert_eq!(
+                plan.extra_vertex_iterations,
+                CORRELATED_EXTRA_VERTEX_ITERATIONS
+            );
+            let o = BnfOptions {
+                vertex_iterations: opts.vertex_iterations + CORRELATED_EXTRA_VERTEX_ITERATIONS,
+                ..narrow_opts.clone()
+            };
+            (filtered(&mesh, &o).0, filtered(&mesh, &narrow_opts).0)
+        };
+        let s = normal_spread(decided_on.positions(), mesh.faces(), mesh.topology());
         eprintln!(
             "{kind:?} flat {flat}: σ_s {:.3}, {} iterations to the target, narrow spread {s:.4}",
             opts.sigma_s, t.normal_iterations
@@ -707,16 +749,47 @@ fn correlated_or_strong_white_noise_on_flat_pieces_keeps_the_narrow_kernel_run_t
             assert!(s < CURVED_SPREAD, "{s}");
             assert_eq!(r.narrowed_from, Some(opts.sigma_s));
             assert_eq!(r.options.sigma_s, NARROW_SIGMA_S);
-            assert_eq!(r.normal_iterations, opts.normal_iterations);
             assert_eq!(r.noise, Some(reading));
             assert_eq!(read.positions(), narrow.positions());
-            // closer to the clean cube than the run to the target
-            let (a_narrow, a_target) = (
+            let (normal_iterations, vertex_iterations) = if kind == NoiseKind::White {
+                (
+                    t.normal_iterations
+                        + (opts.normal_iterations - t.normal_iterations).max(FIRST_CHECK),
+                    2 * opts.vertex_iterations,
+                )
+            } else {
+                (
+                    opts.normal_iterations,
+                    opts.vertex_iterations + CORRELATED_EXTRA_VERTEX_ITERATIONS,
+                )
+            };
+            assert_eq!(
+                (r.normal_iterations, r.vertex_iterations),
+                (normal_iterations, vertex_iterations)
+            );
+            // closer to the clean cube than the run to the target, and than the narrow kernel
+            // run from the input for every iteration with the filter's own vertex iterations
+            let plain = filtered(&mesh, &narrow_opts).0;
+            let (a_narrow, a_target, a_plain) = (
                 mean_angle_deg(&read, clean),
                 mean_angle_deg(&to_target, clean),
+                mean_angle_deg(&plain, clean),
             );
-            eprintln!("narrow {a_narrow:.2}° against {a_target:.2}° to the target");
+            eprintln!(
+                "narrow {a_narrow:.2}° against {a_target:.2}° to the target, {a_plain:.2}° plain"
+            );
             assert!(a_narrow < 0.9 * a_target, "{a_narrow} vs {a_target}");
+            assert!(a_narrow < a_plain, "{a_narrow} vs {a_plain}");
+            // the report measures the displacement from the input (closed: every vertex free)
+            let sum: f64 = (read.positions().iter().zip(mesh.positions()))
+                .map(|(a, b)| (*a - *b).length_squared())
+                .sum();
+            let rms = (sum / mesh.num_vertices() as f64).sqrt() / mesh.mean_edge_length();
+            assert!(
+                (r.rms_displacement - rms).abs() < 1e-9 * rms,
+                "{} vs {rms}",
+                r.rms_displacement
+            );
         } else {
             assert!(s >= CURVED_SPREAD, "{s}");
             assert_eq!(r.narrowed_from, None);

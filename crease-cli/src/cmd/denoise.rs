@@ -423,8 +423,8 @@ fn start_summary(r: &crease::flow::FlowReport) -> String {
         _ => String::new(),
     };
     let kernel = match (b.widened_from, b.narrowed_from) {
-        (Some(s), _) => format!(" widened from {s:.2} for a curved surface"),
-        (None, Some(_)) => " run to the end on flat pieces, not to the target".to_string(),
+        (_, Some(_)) => " run on over flat pieces, past the target".to_string(),
+        (Some(s), None) => format!(" widened from {s:.2} for a curved surface"),
         (None, None) => String::new(),
     };
     format!(

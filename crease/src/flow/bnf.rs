@@ -126,9 +126,12 @@ pub struct BnfReport {
     #[serde(default)]
     pub widened_from: Option<f64>,
     /// The range parameter asked for when the narrow run of correlated or strong white noise
-    /// was kept instead of the run to the target ([`NoiseReading::narrowed_range`]; `options.sigma_s`
-    /// is then the narrow one, `normal_iterations` all of them and `widened_from` `None`),
-    /// `None` otherwise.
+    /// was kept instead of the run to the target ([`NoiseReading::narrowed_range`],
+    /// [`NoiseReading::narrow_run`]; `options` are then the narrow run's, and
+    /// `normal_iterations`, `vertex_iterations` and `normal_change_deg` count every iteration
+    /// that made the result: on strong white noise those of the run to the target and of the
+    /// narrow run that continued from it (whose spatial kernel comes from that run's surface),
+    /// on correlated noise the narrow run's with its added vertex iterations), `None` otherwise.
     #[serde(default)]
     pub narrowed_from: Option<f64>,
     /// Wall time, seconds.
@@ -415,7 +418,7 @@ pub fn bilateral_normal_filter(
     opts: &BnfOptions,
     progress: &mut dyn FnMut(&BnfProgress) -> bool,
 ) -> Result<(Mesh, BnfReport), BnfError> {
-    filter(mesh, opts, None, progress)
+    filter(mesh, opts, None, progress).map(|f| (f.mesh, f.report))
 }
 
 /// Bilateral normal filtering whose number of normal iterations is set by the discrepancy
@@ -445,7 +448,7 @@ pub fn bilateral_normal_filter_to_noise_level(
             "the target displacement must be finite and > 0, got {target}"
         )));
     }
-    filter(mesh, opts, Some(Target::Fixed(target)), progress)
+    filter(mesh, opts, Some(Target::Fixed(target)), progress).map(|f| (f.mesh, f.report))
 }
 
 /// [`bilateral_normal_filter_to_noise_level`] for a target estimated from the mesh: `sigma_hat`
@@ -459,12 +462,17 @@ pub fn bilateral_normal_filter_to_noise_level(
 /// filter then starts again from the input, once, with a wider range parameter, and reads the
 /// noise again at that run's first check ([`BnfReport::widened_from`]). On correlated noise,
 /// and on strong white noise (a kernel widened to [`super::noise_kind::STRONG_SIGMA_S`] or
-/// more by the caller), the filter also runs from the input with the narrow kernel for all
-/// `opts.normal_iterations` (unless the run to the target was that run), and that result is
-/// returned instead when its surface is made of flat pieces ([`NoiseReading::narrowed_range`],
-/// [`BnfReport::narrowed_from`]): stopped at its target the filter leaves noise in (and a wide
-/// kernel run on rounds creases), where the narrow one, run to the end, removes the noise and
-/// keeps them. The reading is in [`BnfReport::noise`].
+/// more by the caller), the filter also makes a narrow run ([`NoiseReading::narrowed_range`],
+/// [`NoiseReading::narrow_run`]): on strong white noise it runs again, with the narrow kernel,
+/// on the result of the run to the target, for the normal iterations that run left of
+/// `opts.normal_iterations` (at least [`FIRST_CHECK`]); on correlated noise it runs from the
+/// input for all of them (or is the run to the target, when that run had the narrow kernel
+/// for all of them). Its result is returned instead when its surface is made of flat pieces
+/// ([`super::noise_kind::keeps_narrow`], [`BnfReport::narrowed_from`]), on correlated noise
+/// after [`super::noise_kind::CORRELATED_EXTRA_VERTEX_ITERATIONS`] more vertex iterations
+/// towards the same normals: stopped at its target the filter leaves noise in (and a wide
+/// kernel run on rounds creases), where the narrow one, run on, removes the noise and keeps
+/// them. The reading is in [`BnfReport::noise`].
 ///
 /// # Errors
 /// As [`bilateral_normal_filter_to_noise_level`].
@@ -480,46 +488,109 @@ pub fn bilateral_normal_filter_to_estimated_noise(
         )));
     }
     let mut last = (0, 0);
-    let (out, report) = filter(mesh, opts, Some(Target::Estimated(sigma_hat)), &mut |p| {
+    let first = filter(mesh, opts, Some(Target::Estimated(sigma_hat)), &mut |p| {
         last = (p.step, p.total);
         progress(p)
     })?;
     // decided on the kernel asked for: a restart with a wider one does not count
-    let narrow = match (report.stop, report.noise) {
-        (BnfStop::Completed, Some(reading)) => {
-            reading.narrowed_range(opts.sigma_s, report.widened_from.is_some())
-        }
-        _ => None,
+    let (Some(narrow), Some(reading)) = (
+        match (first.report.stop, first.report.noise) {
+            (BnfStop::Completed, Some(reading)) => {
+                reading.narrowed_range(opts.sigma_s, first.report.widened_from.is_some())
+            }
+            _ => None,
+        },
+        first.report.noise,
+    ) else {
+        return Ok((first.mesh, first.report));
     };
+    let plan = reading.narrow_run();
     // the run to the target may have been that very run (the narrow kernel, every iteration)
-    let same = report.widened_from.is_none()
-        && Some(opts.sigma_s) == narrow
-        && report.normal_iterations == opts.normal_iterations;
-    let (Some(narrow), false) = (narrow, same) else {
-        return Ok((out, report));
+    let same = !plan.continues
+        && first.report.widened_from.is_none()
+        && opts.sigma_s == narrow
+        && first.report.normal_iterations == opts.normal_iterations;
+    let run = if same {
+        first.clone()
+    } else {
+        let (from, normal_iterations) = if plan.continues {
+            let left = opts
+                .normal_iterations
+                .saturating_sub(first.report.normal_iterations);
+            (&first.mesh, left.max(FIRST_CHECK))
+        } else {
+            (mesh, opts.normal_iterations)
+        };
+        let narrow_opts = BnfOptions {
+            sigma_s: narrow,
+            normal_iterations,
+            ..opts.clone()
+        };
+        // progress counts on from the run to the target
+        let (done, total) = last;
+        filter(from, &narrow_opts, None, &mut |p| {
+            progress(&BnfProgress {
+                step: done + p.step,
+                total: total + p.total,
+                positions: p.positions,
+            })
+        })?
     };
-    let narrow_opts = BnfOptions {
-        sigma_s: narrow,
-        ..opts.clone()
+    let seconds = if same {
+        first.report.seconds
+    } else {
+        first.report.seconds + run.report.seconds
     };
-    // progress counts on from the run to the target
-    let (done, total) = last;
-    let (b, mut br) = filter(mesh, &narrow_opts, None, &mut |p| {
-        progress(&BnfProgress {
-            step: done + p.step,
-            total: total + p.total,
-            positions: p.positions,
-        })
-    })?;
-    let seconds = report.seconds + br.seconds;
-    let keep = br.stop != BnfStop::Completed
-        || keeps_narrow(normal_spread(b.positions(), mesh.faces(), mesh.topology()));
+    let cancelled = run.report.stop != BnfStop::Completed;
+    let keep = cancelled
+        || keeps_narrow(normal_spread(
+            run.mesh.positions(),
+            mesh.faces(),
+            mesh.topology(),
+        ));
     if !keep {
-        return Ok((out, BnfReport { seconds, ..report }));
+        return Ok((
+            first.mesh,
+            BnfReport {
+                seconds,
+                ..first.report
+            },
+        ));
     }
-    br.target = report.target;
-    br.checks = report.checks;
-    br.noise = report.noise;
+    let Filtered {
+        mesh: mut b,
+        report: mut br,
+        normals,
+        fixed,
+    } = run;
+    if plan.extra_vertex_iterations > 0 && !cancelled {
+        let x = fit_vertices(
+            mesh,
+            &fixed,
+            &normals,
+            b.positions(),
+            plan.extra_vertex_iterations,
+        );
+        b.set_positions(x);
+        br.vertex_iterations += plan.extra_vertex_iterations;
+    }
+    if plan.continues && !same {
+        // one filtering of the input: the run to the target, then the narrow run from it
+        br.normal_iterations += first.report.normal_iterations;
+        br.vertex_iterations += first.report.vertex_iterations;
+        let mut change = first.report.normal_change_deg.clone();
+        change.extend_from_slice(&br.normal_change_deg);
+        br.normal_change_deg = change;
+        br.widened_from = first.report.widened_from;
+    }
+    br.mean_edge_length = first.report.mean_edge_length;
+    br.sigma_c = first.report.sigma_c;
+    br.mean_neighbourhood = first.report.mean_neighbourhood;
+    br.rms_displacement = rms_free(b.positions(), mesh.positions(), &fixed) / br.mean_edge_length;
+    br.target = first.report.target;
+    br.checks = first.report.checks;
+    br.reached_target = first.report.reached_target;
+    br.noise = first.report.noise;
     br.narrowed_from = Some(opts.sigma_s);
     br.seconds = seconds;
     Ok((b, br))
@@ -562,7 +633,7 @@ fn filter(
     opts: &BnfOptions,
     target: Option<Target>,
     progress: &mut dyn FnMut(&BnfProgress) -> bool,
-) -> Result<(Mesh, BnfReport), BnfError> {
+) -> Result<Filtered, BnfError> {
     if !(opts.sigma_s.is_finite() && opts.sigma_s > 0.0) {
         return Err(BnfError::InvalidOption(format!(
             "sigma_s must be finite and > 0, got {}",
@@ -636,7 +707,12 @@ fn filter(
     if fixed_count == n {
         report.stop = BnfStop::NothingToMove;
         report.seconds = start.elapsed().as_secs_f64();
-        return Ok((mesh.clone(), report));
+        return Ok(Filtered {
+            mesh: mesh.clone(),
+            report,
+            normals: normals0,
+            fixed,
+        });
     }
     let mut total = opts.normal_iterations + opts.vertex_iterations;
     let inv_2s2 = 1.0 / (2.0 * opts.sigma_s * opts.sigma_s);
@@ -658,9 +734,9 @@ fn filter(
         Some(_) if opts.normal_iterations > 0 => check_schedule(opts.normal_iterations),
         _ => Vec::new(),
     };
-    // the last check: (iterations, fitted positions, displacement)
-    let mut previous: Option<(usize, Vec<DVec3>, f64)> = None;
-    let mut fitted: Option<Vec<DVec3>> = None;
+    // the last check: (iterations, fitted positions, displacement, the normals fitted to)
+    let mut previous: Option<(usize, Vec<DVec3>, f64, Vec<DVec3>)> = None;
+    let mut fitted: Option<(Vec<DVec3>, Vec<DVec3>)> = None;
     // iterations done before a restart with a wider range kernel (progress only)
     let mut offset = 0;
     let mut it = 0;
@@ -747,20 +823,20 @@ fn filter(
             let stop = if r >= t {
                 report.reached_target = true;
                 match previous.take() {
-                    Some((k, xp, rp)) if t - rp < r - t => {
+                    Some((k, xp, rp, np)) if t - rp < r - t => {
                         report.normal_iterations = k;
                         report.normal_change_deg.truncate(k);
-                        Some(xp)
+                        Some((xp, np))
                     }
-                    _ => Some(xk),
+                    _ => Some((xk, normals)),
                 }
             } else if it + 1 == opts.normal_iterations {
-                Some(xk)
+                Some((xk, normals))
             } else {
-                previous = Some((it + 1, xk, r));
+                previous = Some((it + 1, xk, r, normals));
                 None
             };
-            if let Some(xs) = stop {
+            if let Some((xs, ns)) = stop {
                 if let (None, Some(reading)) = (report.widened_from, report.noise) {
                     if let Some(wider) = reading
                         .widened_range_at_stop(report.options.sigma_s, || {
@@ -771,7 +847,7 @@ fn filter(
                     }
                 }
                 report.vertex_iterations = opts.vertex_iterations;
-                fitted = Some(xs);
+                fitted = Some((xs, ns));
                 break;
             }
         }
@@ -785,10 +861,14 @@ fn filter(
         }
         it += 1;
     }
-    if let Some(xf) = fitted {
+    let fitted_at_check = fitted.is_some();
+    let normals = if let Some((xf, nf)) = fitted {
         x = xf;
-    } else if !cancelled {
-        let normals = unpermute(&normals_p);
+        nf
+    } else {
+        unpermute(&normals_p)
+    };
+    if !fitted_at_check && !cancelled {
         let mut next = vec![DVec3::ZERO; x.len()];
         let mut c = Vec::new();
         for it in 0..opts.vertex_iterations {
@@ -812,7 +892,22 @@ fn filter(
     report.seconds = start.elapsed().as_secs_f64();
     let mut out = mesh.clone();
     out.set_positions(x);
-    Ok((out, report))
+    Ok(Filtered {
+        mesh: out,
+        report,
+        normals,
+        fixed,
+    })
+}
+
+/// A run of [`filter`]: the result, its report, the face normals its vertices were fitted to
+/// and the vertices it held fixed.
+#[derive(Clone)]
+struct Filtered {
+    mesh: Mesh,
+    report: BnfReport,
+    normals: Vec<DVec3>,
+    fixed: Vec<bool>,
 }
 
 #[cfg(test)]

@@ -106,9 +106,11 @@ pub enum Init {
     /// [`crate::flow::noise_kind::NoiseReading::widened_range`], and so does dense noise where
     /// the filter stops on a curved surface,
     /// [`crate::flow::noise_kind::NoiseReading::widened_range_at_stop`]; and on correlated
-    /// noise, or where strong white noise widened `σ_s`, the narrow kernel run for every
-    /// iteration is kept instead on a part of flat pieces,
-    /// [`crate::flow::noise_kind::NoiseReading::narrowed_range`])
+    /// noise, or where strong white noise widened `σ_s`, a run with the narrow kernel is kept
+    /// instead on a part of flat pieces: from the input for every iteration on correlated
+    /// noise, continuing from the run to the target on white noise,
+    /// [`crate::flow::noise_kind::NoiseReading::narrowed_range`],
+    /// [`crate::flow::noise_kind::NoiseReading::narrow_run`])
     /// ([`crate::flow::bnf::bilateral_normal_filter_to_estimated_noise`],
     /// [`crate::flow::noise_kind`]); then the triangles left
     /// turned over are unfolded ([`crate::flow::untangle`]). Used when it lowers E20; otherwise

@@ -145,6 +145,32 @@
 //!   ridges and at σ = 0.4 (trim-star over 2 rings 7.77° → 8.33°, Pyramid σ = 0.4 2.90° →
 //!   3.30°), for 1.5–3× the filter's cost; at σ = 0.7 even 120 leaves the CAD parts' surface
 //!   above 0.05 (0.059–0.062), so they keep the run to the target.
+//! - How the narrow run is made ([`NoiseReading::narrow_run`]). On strong white noise it
+//!   continues from the run to the target: the filter runs again, with the narrow kernel, on the
+//!   surface the wide one left (its noise removed, its creases rounded), for the normal
+//!   iterations left of the 40 (at least 5), so that the narrow kernel sharpens the creases
+//!   instead of reading the noise as detail; at σ = 0.7 that run removes the noise the run from
+//!   the input kept, and the CAD parts pass the keep test (spread 0.078–0.10 before). On correlated noise the run to the target had the
+//!   narrow kernel already, and what held the result back was the vertex update: Sun et al.'s
+//!   iteration flattens long bumps slowly, and 10 iterations leave the vertices well short of
+//!   the filtered normals; a kept result gets 40 more (50 in all; the keep test is made before
+//!   them, on the filter's own 10, since with more iterations a faceted curved surface also
+//!   turns little from face to face and would pass it). Measured on 237 pairs (the 72
+//!   development pairs, the 31 shared ones and the 134 held-out pairs of the earlier checks,
+//!   seeds 11 and 13), against the narrow run from the input with 10 vertex iterations:
+//!   continuing on white noise with the iterations left 5.91° over the 60 pairs along the
+//!   normals (6.64° before; with 40 more iterations instead of the ones left 5.91° too, but
+//!   trim-star and σ = 0.4 worse; with 20 or 40 vertex iterations, curved meshes passed the
+//!   keep test and lost up to 4°); on correlated noise, 20 / 30 / 50 / 100 vertex iterations
+//!   6.70° / 6.48° / 6.31° / 6.20° over 63 pairs (7.25° before), continuing from the run to the
+//!   target with 50 6.41°. The chosen pair changed 72 of the 237 pairs, 66 better (cube σ = 0.6
+//!   along the normals 7.83° → 3.61°, σ = 0.3 over 2 rings 3.88° → 1.77°, fandisk σ = 0.7 11.88°
+//!   → 7.91°) and 6 worse (trim-star over 2 and 4 rings at σ = 0.3 by 0.36–0.99°, whose thin
+//!   ridges more iterations round; fandisk and part_Lp at σ = 0.4 by 0.11° and 0.15°); no shared
+//!   pair. On a further held-out set made for this check (seed 17, noise levels used nowhere
+//!   else: σ 0.45 and 0.65 along the normals, 0.4 in random directions, 0.4 over 2 and 3 rings,
+//!   0.6 over 2 rings, on 11 meshes: 66 pairs) it changed 38 pairs, all for the better
+//!   (correlated 8.62° → 7.33°, along the normals 7.80° → 6.07°; cube σ = 0.65 9.87° → 3.66°).
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
 //!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
@@ -214,6 +240,23 @@ pub const STRONG_SIGMA_S: f64 = 0.4;
 /// [`crate::flow::INIT_MIN_SIGMA_S`] (0.35).
 pub const NARROW_SIGMA_S: f64 = crate::flow::INIT_MIN_SIGMA_S;
 
+/// Vertex iterations added, on correlated noise, to a narrow run whose result is kept
+/// ([`NarrowRun::extra_vertex_iterations`]): 50 in all with the filter's 10.
+pub const CORRELATED_EXTRA_VERTEX_ITERATIONS: usize = 40;
+
+/// How the narrow run of [`NoiseReading::narrowed_range`] is made ([`NoiseReading::narrow_run`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NarrowRun {
+    /// Whether it continues from the result of the run to the target (the filter run again on
+    /// that surface, for the normal iterations the run to the target left of the filter's
+    /// budget, at least [`crate::flow::bnf::FIRST_CHECK`]), rather than starting from the input
+    /// for all of them.
+    pub continues: bool,
+    /// Vertex iterations added, towards the same normals, once its result is kept (the decision
+    /// is made on the filter's own vertex iterations).
+    pub extra_vertex_iterations: usize,
+}
+
 /// What [`read_noise`] found. Lengths relative to the mean edge length `h`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct NoiseReading {
@@ -276,6 +319,26 @@ impl NoiseReading {
             NoiseKind::Correlated => (!widened).then_some(NARROW_SIGMA_S),
             NoiseKind::White => (sigma_s >= STRONG_SIGMA_S).then_some(NARROW_SIGMA_S),
             NoiseKind::Sparse => None,
+        }
+    }
+
+    /// How the narrow run is made (see the module docs): on strong white noise it continues from
+    /// the run to the target (the wide kernel has removed the noise there, the narrow one then
+    /// sharpens the creases it rounded), with no added vertex iterations; on correlated noise it
+    /// starts from the input (the run to the target had the same kernel) and its result, when
+    /// kept, gets [`CORRELATED_EXTRA_VERTEX_ITERATIONS`] more vertex iterations (the vertex
+    /// update flattens the noise's long bumps slowly, so that 10 iterations leave the vertices
+    /// well short of the filtered normals).
+    pub fn narrow_run(&self) -> NarrowRun {
+        match self.kind {
+            NoiseKind::Correlated => NarrowRun {
+                continues: false,
+                extra_vertex_iterations: CORRELATED_EXTRA_VERTEX_ITERATIONS,
+            },
+            NoiseKind::White | NoiseKind::Sparse => NarrowRun {
+                continues: true,
+                extra_vertex_iterations: 0,
+            },
         }
     }
 
@@ -499,6 +562,22 @@ mod tests {
         let sp = read_noise(&d, 0.03, 1.0, ROUGH);
         assert_eq!(sp.kind, NoiseKind::Sparse);
         assert_eq!(sp.narrowed_range(0.6, false), None);
+        // strong white noise continues from the run to the target; correlated noise starts
+        // from the input and polishes a kept result with more vertex iterations
+        assert_eq!(
+            w.narrow_run(),
+            NarrowRun {
+                continues: true,
+                extra_vertex_iterations: 0
+            }
+        );
+        assert_eq!(
+            c.narrow_run(),
+            NarrowRun {
+                continues: false,
+                extra_vertex_iterations: CORRELATED_EXTRA_VERTEX_ITERATIONS
+            }
+        );
         assert!(keeps_narrow(CURVED_SPREAD - 0.01));
         assert!(!keeps_narrow(CURVED_SPREAD));
     }
