@@ -563,11 +563,14 @@ pub fn bilateral_normal_filter_to_estimated_noise(
         normals,
         fixed,
     } = run;
-    if plan.extra_vertex_iterations > 0 && !cancelled {
+    if let (Some(normals), true) = (
+        normals.as_deref(),
+        plan.extra_vertex_iterations > 0 && !cancelled,
+    ) {
         let x = fit_vertices(
             mesh,
             &fixed,
-            &normals,
+            normals,
             b.positions(),
             plan.extra_vertex_iterations,
         );
@@ -710,7 +713,7 @@ fn filter(
         return Ok(Filtered {
             mesh: mesh.clone(),
             report,
-            normals: normals0,
+            normals: Some(normals0),
             fixed,
         });
     }
@@ -734,9 +737,12 @@ fn filter(
         Some(_) if opts.normal_iterations > 0 => check_schedule(opts.normal_iterations),
         _ => Vec::new(),
     };
-    // the last check: (iterations, fitted positions, displacement, the normals fitted to)
-    let mut previous: Option<(usize, Vec<DVec3>, f64, Vec<DVec3>)> = None;
-    let mut fitted: Option<(Vec<DVec3>, Vec<DVec3>)> = None;
+    // the last check: (iterations, fitted positions, displacement)
+    let mut previous: Option<(usize, Vec<DVec3>, f64)> = None;
+    // the positions fitted at the check the filter stopped at, and the normals they were fitted
+    // to if that was the last iteration and the reading may add vertex iterations to them
+    // (`NarrowRun::extra_vertex_iterations`; they are not kept otherwise: memory on large scans)
+    let mut fitted: Option<(Vec<DVec3>, Option<Vec<DVec3>>)> = None;
     // iterations done before a restart with a wider range kernel (progress only)
     let mut offset = 0;
     let mut it = 0;
@@ -823,20 +829,25 @@ fn filter(
             let stop = if r >= t {
                 report.reached_target = true;
                 match previous.take() {
-                    Some((k, xp, rp, np)) if t - rp < r - t => {
+                    Some((k, xp, rp)) if t - rp < r - t => {
                         report.normal_iterations = k;
                         report.normal_change_deg.truncate(k);
-                        Some((xp, np))
+                        Some((xp, None))
                     }
-                    _ => Some((xk, normals)),
+                    _ => Some((xk, Some(normals))),
                 }
             } else if it + 1 == opts.normal_iterations {
-                Some((xk, normals))
+                Some((xk, Some(normals)))
             } else {
-                previous = Some((it + 1, xk, r, normals));
+                previous = Some((it + 1, xk, r));
                 None
             };
             if let Some((xs, ns)) = stop {
+                let wanted = it + 1 == opts.normal_iterations
+                    && report
+                        .noise
+                        .is_some_and(|n| n.narrow_run().extra_vertex_iterations > 0);
+                let ns = ns.filter(|_| wanted);
                 if let (None, Some(reading)) = (report.widened_from, report.noise) {
                     if let Some(wider) = reading
                         .widened_range_at_stop(report.options.sigma_s, || {
@@ -861,30 +872,33 @@ fn filter(
         }
         it += 1;
     }
-    let fitted_at_check = fitted.is_some();
-    let normals = if let Some((xf, nf)) = fitted {
-        x = xf;
-        nf
-    } else {
-        unpermute(&normals_p)
-    };
-    if !fitted_at_check && !cancelled {
-        let mut next = vec![DVec3::ZERO; x.len()];
-        let mut c = Vec::new();
-        for it in 0..opts.vertex_iterations {
-            vertex_update(mesh, &fixed, &normals, &x, &mut c, &mut next);
-            std::mem::swap(&mut x, &mut next);
-            report.vertex_iterations = it + 1;
-            if !progress(&BnfProgress {
-                step: offset + opts.normal_iterations + it + 1,
-                total,
-                positions: &x,
-            }) {
-                cancelled = true;
-                break;
-            }
+    let normals = match fitted {
+        Some((xf, nf)) => {
+            x = xf;
+            nf
         }
-    }
+        None => {
+            let normals = unpermute(&normals_p);
+            if !cancelled {
+                let mut next = vec![DVec3::ZERO; x.len()];
+                let mut c = Vec::new();
+                for it in 0..opts.vertex_iterations {
+                    vertex_update(mesh, &fixed, &normals, &x, &mut c, &mut next);
+                    std::mem::swap(&mut x, &mut next);
+                    report.vertex_iterations = it + 1;
+                    if !progress(&BnfProgress {
+                        step: offset + opts.normal_iterations + it + 1,
+                        total,
+                        positions: &x,
+                    }) {
+                        cancelled = true;
+                        break;
+                    }
+                }
+            }
+            Some(normals)
+        }
+    };
     if cancelled {
         report.stop = BnfStop::Cancelled;
     }
@@ -901,12 +915,13 @@ fn filter(
 }
 
 /// A run of [`filter`]: the result, its report, the face normals its vertices were fitted to
-/// and the vertices it held fixed.
+/// (when they are kept: after every normal iteration, and for a run to a target only on a
+/// reading that may add vertex iterations) and the vertices it held fixed.
 #[derive(Clone)]
 struct Filtered {
     mesh: Mesh,
     report: BnfReport,
-    normals: Vec<DVec3>,
+    normals: Option<Vec<DVec3>>,
     fixed: Vec<bool>,
 }
 
