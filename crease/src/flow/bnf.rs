@@ -510,8 +510,9 @@ pub fn bilateral_normal_filter_to_estimated_noise(
         && first.report.widened_from.is_none()
         && opts.sigma_s == narrow
         && first.report.normal_iterations == opts.normal_iterations;
+    // the narrow run (`None`: it was the run to the target)
     let run = if same {
-        first.clone()
+        None
     } else {
         let (from, normal_iterations) = if plan.continues {
             let left = opts
@@ -528,23 +529,20 @@ pub fn bilateral_normal_filter_to_estimated_noise(
         };
         // progress counts on from the run to the target
         let (done, total) = last;
-        filter(from, &narrow_opts, None, &mut |p| {
+        Some(filter(from, &narrow_opts, None, &mut |p| {
             progress(&BnfProgress {
                 step: done + p.step,
                 total: total + p.total,
                 positions: p.positions,
             })
-        })?
+        })?)
     };
-    let seconds = if same {
-        first.report.seconds
-    } else {
-        first.report.seconds + run.report.seconds
-    };
-    let cancelled = run.report.stop != BnfStop::Completed;
+    let seconds = first.report.seconds + run.as_ref().map_or(0.0, |r| r.report.seconds);
+    let narrow_run = run.as_ref().unwrap_or(&first);
+    let cancelled = narrow_run.report.stop != BnfStop::Completed;
     let keep = cancelled
         || keeps_narrow(normal_spread(
-            run.mesh.positions(),
+            narrow_run.mesh.positions(),
             mesh.faces(),
             mesh.topology(),
         ));
@@ -557,12 +555,14 @@ pub fn bilateral_normal_filter_to_estimated_noise(
             },
         ));
     }
+    // the run to the target's report (small: its per-iteration changes and checks)
+    let first_report = first.report.clone();
     let Filtered {
         mesh: mut b,
         report: mut br,
         normals,
         fixed,
-    } = run;
+    } = run.unwrap_or(first);
     if let (Some(normals), true) = (
         normals.as_deref(),
         plan.extra_vertex_iterations > 0 && !cancelled,
@@ -579,21 +579,21 @@ pub fn bilateral_normal_filter_to_estimated_noise(
     }
     if plan.continues && !same {
         // one filtering of the input: the run to the target, then the narrow run from it
-        br.normal_iterations += first.report.normal_iterations;
-        br.vertex_iterations += first.report.vertex_iterations;
-        let mut change = first.report.normal_change_deg.clone();
+        br.normal_iterations += first_report.normal_iterations;
+        br.vertex_iterations += first_report.vertex_iterations;
+        let mut change = first_report.normal_change_deg.clone();
         change.extend_from_slice(&br.normal_change_deg);
         br.normal_change_deg = change;
-        br.widened_from = first.report.widened_from;
+        br.widened_from = first_report.widened_from;
     }
-    br.mean_edge_length = first.report.mean_edge_length;
-    br.sigma_c = first.report.sigma_c;
-    br.mean_neighbourhood = first.report.mean_neighbourhood;
+    br.mean_edge_length = first_report.mean_edge_length;
+    br.sigma_c = first_report.sigma_c;
+    br.mean_neighbourhood = first_report.mean_neighbourhood;
     br.rms_displacement = rms_free(b.positions(), mesh.positions(), &fixed) / br.mean_edge_length;
-    br.target = first.report.target;
-    br.checks = first.report.checks;
-    br.reached_target = first.report.reached_target;
-    br.noise = first.report.noise;
+    br.target = first_report.target;
+    br.checks = first_report.checks;
+    br.reached_target = first_report.reached_target;
+    br.noise = first_report.noise;
     br.narrowed_from = Some(opts.sigma_s);
     br.seconds = seconds;
     Ok((b, br))
@@ -917,7 +917,6 @@ fn filter(
 /// A run of [`filter`]: the result, its report, the face normals its vertices were fitted to
 /// (when they are kept: after every normal iteration, and for a run to a target only on a
 /// reading that may add vertex iterations) and the vertices it held fixed.
-#[derive(Clone)]
 struct Filtered {
     mesh: Mesh,
     report: BnfReport,
