@@ -436,7 +436,7 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
             bilateral_normal_filter_to_noise_level(&mesh, &opts, final_target, &mut |_| true)
                 .unwrap();
         assert_eq!(reading.kind, kind, "{reading:?}");
-        let extra = reading.narrow_run().extra_vertex_iterations;
+        let extra = reading.narrow_run(opts.sigma_s).extra_vertex_iterations;
         if kind == NoiseKind::Correlated && t.normal_iterations == opts.normal_iterations {
             let polished = BnfOptions {
                 vertex_iterations: opts.vertex_iterations + extra,
@@ -704,7 +704,7 @@ fn correlated_or_strong_white_noise_on_flat_pieces_keeps_the_narrow_kernel_run()
         } = start_filters(&mesh);
         let reading = r.noise.expect("read");
         assert_eq!(reading.kind, kind, "{reading:?}");
-        let plan = reading.narrow_run();
+        let plan = reading.narrow_run(opts.sigma_s);
         // the run to the target the reading gave, with the kernel asked for
         let target = reading.absolute_target(sigma_hat, mesh.mean_edge_length());
         let (to_target, t) =
@@ -802,5 +802,61 @@ fn correlated_or_strong_white_noise_on_flat_pieces_keeps_the_narrow_kernel_run()
             (b.narrowed_from, b.normal_iterations),
             (r.narrowed_from, r.normal_iterations)
         );
+    }
+}
+
+#[test]
+fn white_noise_with_a_correlated_part_on_flat_pieces_keeps_the_narrow_kernel_run() {
+    use crease::eval::{add_noise, NoiseOptions};
+    use crease::flow::noise_kind::{
+        NoiseKind, CORRELATED_EXTRA_VERTEX_ITERATIONS, MIXED_MAX_ITERATIONS, MIXED_RATIO,
+        NARROW_SIGMA_S,
+    };
+    // correlated noise (0.3 h over 3 rings) with white noise (0.1 h) on top, as a scanner's
+    let mixed = |clean: &Mesh, seed: u64| {
+        let correlated = NoiseOptions {
+            sigma: 0.3,
+            seed,
+            correlation: 3,
+            ..Default::default()
+        };
+        let c = add_noise(clean, &correlated).expect("noise").0;
+        let white = NoiseOptions {
+            sigma: 0.1,
+            seed: seed + 1,
+            ..Default::default()
+        };
+        add_noise(&c, &white).expect("noise").0
+    };
+    let cube = shapes::cube(24);
+    for seed in [3, 5] {
+        let mesh = mixed(&cube, seed);
+        let StartFilters {
+            opts,
+            sigma_hat,
+            read: (read, r),
+            at_sigma: (at_sigma, rs),
+        } = start_filters(&mesh);
+        let reading = r.noise.expect("read");
+        // σ̂ sees the white part: the reading is white and the filter reaches it at once
+        assert_eq!(reading.kind, NoiseKind::White, "{reading:?}");
+        assert!(rs.normal_iterations <= MIXED_MAX_ITERATIONS, "{rs:?}");
+        assert_eq!(opts.sigma_s, NARROW_SIGMA_S);
+        // kept: the narrow kernel from the input for every iteration, with the added vertex
+        // iterations (bit-identical to one run with them all)
+        assert_eq!(r.narrowed_from, Some(opts.sigma_s), "{r:?}");
+        let all = BnfOptions {
+            vertex_iterations: opts.vertex_iterations + CORRELATED_EXTRA_VERTEX_ITERATIONS,
+            ..opts.clone()
+        };
+        let (whole, _) = bilateral_normal_filter(&mesh, &all, &mut |_| true).unwrap();
+        assert_eq!(read.positions(), whole.positions());
+        assert!(r.rms_displacement > MIXED_RATIO * sigma_hat / mesh.mean_edge_length());
+        // and much better than the filter stopped at σ̂, which left the correlated part in
+        let (kept, stopped) = (
+            mean_angle_deg(&read, &cube),
+            mean_angle_deg(&at_sigma, &cube),
+        );
+        assert!(kept < 0.7 * stopped, "{kept} against {stopped}");
     }
 }

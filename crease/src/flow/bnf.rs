@@ -35,7 +35,7 @@
 //! - Deterministic: every iteration is a parallel map over faces or vertices with per-element
 //!   sums in a fixed order, so results are bit-identical for any thread count.
 
-use super::noise_kind::{keeps_narrow, read_noise, NoiseReading};
+use super::noise_kind::{keeps_narrow, read_noise, NoiseKind, NoiseReading, MIXED_MAX_ITERATIONS};
 use super::normal_spread::normal_spread;
 use crate::mesh::spatial_order::{centroid, morton_order};
 use crate::mesh::Mesh;
@@ -462,13 +462,18 @@ pub fn bilateral_normal_filter_to_noise_level(
 /// filter then starts again from the input, once, with a wider range parameter, and reads the
 /// noise again at that run's first check ([`BnfReport::widened_from`]). On correlated noise,
 /// and on strong white noise (a kernel widened to [`super::noise_kind::STRONG_SIGMA_S`] or
-/// more by the caller), the filter also makes a narrow run ([`NoiseReading::narrowed_range`],
-/// [`NoiseReading::narrow_run`]): on strong white noise it runs again, with the narrow kernel,
-/// on the result of the run to the target, for the normal iterations that run left of
-/// `opts.normal_iterations` (at least [`FIRST_CHECK`]); on correlated noise it runs from the
-/// input for all of them (or is the run to the target, when that run had the narrow kernel
-/// for all of them). Its result is returned instead when its surface is made of flat pieces
-/// ([`super::noise_kind::keeps_narrow`], [`BnfReport::narrowed_from`]), on correlated noise
+/// more by the caller), and on weaker white noise that looks partly correlated (the target
+/// reached within [`super::noise_kind::MIXED_MAX_ITERATIONS`] normal iterations, the normal
+/// spread's drop at the first check below [`super::noise_kind::MIXED_DROP`]), the filter also
+/// makes a narrow run ([`NoiseReading::narrowed_range`], [`NoiseReading::narrow_run`]): on
+/// strong white noise it runs again, with the narrow kernel, on the result of the run to the
+/// target, for the normal iterations that run left of `opts.normal_iterations` (at least
+/// [`FIRST_CHECK`]); on correlated and partly correlated noise it runs from the input for all
+/// of them (or is the run to the target, when that run had the narrow kernel for all of
+/// them). Its result is returned instead when its surface is made of flat pieces
+/// ([`super::noise_kind::keeps_narrow`], [`BnfReport::narrowed_from`]) and, on partly
+/// correlated noise, its displacement exceeds [`super::noise_kind::MIXED_RATIO`] `σ̂`
+/// ([`NoiseReading::keeps_narrow_displacement`]), on correlated and partly correlated noise
 /// after [`super::noise_kind::CORRELATED_EXTRA_VERTEX_ITERATIONS`] more vertex iterations
 /// towards the same normals: stopped at its target the filter leaves noise in (and a wide
 /// kernel run on rounds creases), where the narrow one, run on, removes the noise and keeps
@@ -495,16 +500,18 @@ pub fn bilateral_normal_filter_to_estimated_noise(
     // decided on the kernel asked for: a restart with a wider one does not count
     let (Some(narrow), Some(reading)) = (
         match (first.report.stop, first.report.noise) {
-            (BnfStop::Completed, Some(reading)) => {
-                reading.narrowed_range(opts.sigma_s, first.report.widened_from.is_some())
-            }
+            (BnfStop::Completed, Some(reading)) => reading.narrowed_range(
+                opts.sigma_s,
+                first.report.widened_from.is_some(),
+                first.report.normal_iterations,
+            ),
             _ => None,
         },
         first.report.noise,
     ) else {
         return Ok((first.mesh, first.report));
     };
-    let plan = reading.narrow_run();
+    let plan = reading.narrow_run(opts.sigma_s);
     // the run to the target may have been that very run (the narrow kernel, every iteration)
     let same = !plan.continues
         && first.report.widened_from.is_none()
@@ -541,10 +548,17 @@ pub fn bilateral_normal_filter_to_estimated_noise(
     let narrow_run = run.as_ref().unwrap_or(&first);
     let cancelled = narrow_run.report.stop != BnfStop::Completed;
     let keep = cancelled
-        || keeps_narrow(normal_spread(
+        || (keeps_narrow(normal_spread(
             narrow_run.mesh.positions(),
             mesh.faces(),
             mesh.topology(),
+        )) && reading.keeps_narrow_displacement(
+            opts.sigma_s,
+            rms_free(
+                narrow_run.mesh.positions(),
+                mesh.positions(),
+                &narrow_run.fixed,
+            ) / first.report.mean_edge_length,
         ));
     if !keep {
         return Ok((
@@ -846,7 +860,12 @@ fn filter(
                 let wanted = it + 1 == opts.normal_iterations
                     && report
                         .noise
-                        .is_some_and(|n| n.narrow_run().extra_vertex_iterations > 0);
+                        // this very run may be the narrow run, to be polished: on correlated
+                        // noise, or on white noise that stopped within `MIXED_MAX_ITERATIONS`
+                        .is_some_and(|n| {
+                            n.narrow_run(report.options.sigma_s).extra_vertex_iterations > 0
+                                && (n.kind == NoiseKind::Correlated || it < MIXED_MAX_ITERATIONS)
+                        });
                 let ns = ns.filter(|_| wanted);
                 if let (None, Some(reading)) = (report.widened_from, report.noise) {
                     if let Some(wider) = reading

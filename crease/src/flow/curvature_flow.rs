@@ -106,9 +106,10 @@ pub enum Init {
     /// [`crate::flow::noise_kind::NoiseReading::widened_range`], and so does dense noise where
     /// the filter stops on a curved surface,
     /// [`crate::flow::noise_kind::NoiseReading::widened_range_at_stop`]; and on correlated
-    /// noise, or where strong white noise widened `σ_s`, a run with the narrow kernel is kept
-    /// instead on a part of flat pieces: from the input for every iteration on correlated
-    /// noise, continuing from the run to the target on white noise,
+    /// noise, where strong white noise widened `σ_s`, or on white noise with a correlated part,
+    /// a run with the narrow kernel is kept instead on a part of flat pieces: from the input
+    /// for every iteration on correlated and partly correlated noise, continuing from the run
+    /// to the target on strong white noise,
     /// [`crate::flow::noise_kind::NoiseReading::narrowed_range`],
     /// [`crate::flow::noise_kind::NoiseReading::narrow_run`])
     /// ([`crate::flow::bnf::bilateral_normal_filter_to_estimated_noise`],

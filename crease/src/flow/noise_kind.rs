@@ -40,7 +40,15 @@
 //! ```text
 //! correlated,        narrow run: σ_s = 0.35, every iteration    kept if s(y_narrow) < 0.05
 //! white, σ_s ≥ 0.4
+//! white, σ_s < 0.4, σ̂ reached within 8 iterations,            kept if s(y_narrow) < 0.05
+//!   drop < 9.3 (partly correlated)                              and d_narrow > 1.1 σ̂
 //! ```
+//!
+//! where `d_narrow` is the narrow run's RMS displacement from the input. The last line is white
+//! noise with a correlated part, as a scanner's: `σ̂` sees the white part only, the filter
+//! reaches it at once and stops with the correlated part left in; that part survives the
+//! first iterations (the normal spread drops less than under white noise alone) and the
+//! narrow run, run on, removes it (its displacement exceeds `σ̂`).
 //!
 //! (`tail` is 1.48 for displacements that are Gaussian along the normals: `1 / 0.6745`.) The
 //! `drop` condition tells correlated noise from smooth detail: the filter removes correlated
@@ -171,6 +179,36 @@
 //!   else: σ 0.45 and 0.65 along the normals, 0.4 in random directions, 0.4 over 2 and 3 rings,
 //!   0.6 over 2 rings, on 11 meshes: 66 pairs) it changed 38 pairs, all for the better
 //!   (correlated 8.62° → 7.33°, along the normals 7.80° → 6.07°; cube σ = 0.65 9.87° → 3.66°).
+//! - White noise with a correlated part ([`MIXED_MAX_ITERATIONS`], [`MIXED_DROP`],
+//!   [`MIXED_RATIO`]). Such noise was made as white noise added to correlated noise (0.25 h
+//!   smoothed over 2 rings plus 0.15 h white along the normals on 5 meshes, seed 23; with
+//!   `crease noise --correlation R` and then `crease noise` on its result, 0.2 h over 2 rings
+//!   plus 0.2 h and 0.3 h over 3 rings plus 0.1 h along the normals, 0.35 h over 2 rings plus
+//!   0.15 h in random directions on 10 meshes, seeds 29 and 31: 35 pairs). Where its white part is the larger at the finest scale it reads as white
+//!   (`d₁ / σ̂` 0.92–1.33), and stopped at `σ̂` the filter left the correlated part in (cube
+//!   6.89°, fandisk 6.13°, block 6.65°). On the parts of flat pieces the filter reached `σ̂`
+//!   within 5–8 iterations there, the drop at the first check was 4.0–9.2 and the narrow
+//!   run's displacement 1.12–2.01 `σ̂`. On the same parts white noise alone along the normals
+//!   reaches `σ̂` after
+//!   10–40 iterations (trim-star σ = 0.1: 7, with a drop of 10.4), and its narrow run, when
+//!   kept, lost up to 4° (trim-star) and 1.2° (fandisk σ = 0.1); in random directions it reaches
+//!   `σ̂` within 5–7 iterations, with drops of 9.5–18 on most parts (sphere 6.9, block 9.0,
+//!   whose narrow run displaced 1.07 `σ̂`). The three conditions kept the narrow run on 16 of
+//!   the 35 pairs (the others read as correlated already, are curved, or, part_Lp with its
+//!   white part in random directions, were widened where the filter stopped), 14 better (cube 6.89°
+//!   → 2.06°, sphere 6.60° → 2.51°, joint 5.69° → 2.19°, fandisk 6.13° → 3.94°, part_Lp 6.68° →
+//!   4.53°) and trim-star's two worse, whose thin ridges the run rounds (6.96° → 8.40°, 8.42° →
+//!   8.56°); mean 7.38° → 6.38° over the 30 pairs of seeds 29 and 31. Of the 237 pairs of the
+//!   earlier checks they changed one (sphere σ = 0.3 in random directions 2.62° → 2.12°): no
+//!   development or shared pair. Held out, made after the rule was fixed (seeds 37, 41, 43:
+//!   0.25 h over 2 rings plus 0.25 h white, 0.4 h over 3 rings plus 0.2 h, 0.2 h over 4 rings
+//!   plus 0.1 h in random directions, and white noise alone at σ 0.25 and 0.35 along the
+//!   normals and 0.35 in random directions, on 14 meshes: 84 pairs), they changed 16 pairs, 14
+//!   better (cube 6.11° → 1.83°, joint 6.30° → 2.31°, sphere 6.42° → 2.32°, fandisk 6.30° →
+//!   4.15°, part_Lp 6.17° → 4.46°) and 2 worse, both white noise in random directions (trim-star
+//!   5.55° → 8.14°, part_Lp 3.40° → 3.81°); mean 6.52° → 6.14°. Curved and organic meshes keep
+//!   the run to the target (their spread where it stops widens the kernel, or the narrow run's
+//!   surface is not flat).
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
 //!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
@@ -244,6 +282,19 @@ pub const NARROW_SIGMA_S: f64 = crate::flow::INIT_MIN_SIGMA_S;
 /// ([`NarrowRun::extra_vertex_iterations`]): 50 in all with the filter's 10.
 pub const CORRELATED_EXTRA_VERTEX_ITERATIONS: usize = 40;
 
+/// On weaker white noise, the last normal iteration at which reaching the target still lets
+/// the filter try the narrow run ([`NoiseReading::narrowed_range`]): the target `σ̂` was
+/// reached at one of the first four checks (5, 6, 7, 8).
+pub const MIXED_MAX_ITERATIONS: usize = 8;
+/// On weaker white noise, the drop `s(x) / s(y)` of the normal spread at the first check below
+/// which part of the roughness survived the filter's first iterations, as a correlated part of
+/// the noise does ([`NoiseReading::narrowed_range`]).
+pub const MIXED_DROP: f64 = 9.3;
+/// On weaker white noise, the displacement of the narrow run, in units of `σ̂`, above which its
+/// result may be kept ([`NoiseReading::keeps_narrow_displacement`]): the filter found more noise
+/// than the estimate sees.
+pub const MIXED_RATIO: f64 = 1.1;
+
 /// How the narrow run of [`NoiseReading::narrowed_range`] is made ([`NoiseReading::narrow_run`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct NarrowRun {
@@ -314,12 +365,40 @@ impl NoiseReading {
     /// result is kept if its surface turns by less than [`CURVED_SPREAD`] from face to face (a
     /// part made of flat pieces, [`keeps_narrow`]), the target's otherwise (see the module
     /// docs).
-    pub fn narrowed_range(&self, sigma_s: f64, widened: bool) -> Option<f64> {
+    ///
+    /// On weaker white noise (a kernel narrower than [`STRONG_SIGMA_S`]) the narrow run is
+    /// tried too when the noise looks partly correlated (white noise with a correlated part, as
+    /// a scanner's): the run to the target was not `widened` and reached `σ̂` within
+    /// [`MIXED_MAX_ITERATIONS`] normal iterations (`normal_iterations`, those it ran), and the
+    /// drop of the normal spread at the first check is below [`MIXED_DROP`]. Its result must
+    /// then also have moved the surface by more than [`MIXED_RATIO`] `σ̂`
+    /// ([`Self::keeps_narrow_displacement`]).
+    pub fn narrowed_range(
+        &self,
+        sigma_s: f64,
+        widened: bool,
+        normal_iterations: usize,
+    ) -> Option<f64> {
         match self.kind {
             NoiseKind::Correlated => (!widened).then_some(NARROW_SIGMA_S),
-            NoiseKind::White => (sigma_s >= STRONG_SIGMA_S).then_some(NARROW_SIGMA_S),
+            NoiseKind::White if sigma_s >= STRONG_SIGMA_S => Some(NARROW_SIGMA_S),
+            NoiseKind::White => (!widened
+                && self.sigma_hat >= MIN_NOISE
+                && normal_iterations <= MIXED_MAX_ITERATIONS
+                && self.spread.0 < MIXED_DROP * self.spread.1)
+                .then_some(NARROW_SIGMA_S),
             NoiseKind::Sparse => None,
         }
+    }
+
+    /// Whether the narrow run's result, whose RMS displacement from the input is `displacement`
+    /// (relative to `h`), may be kept, beside [`keeps_narrow`]: on weaker white noise (the
+    /// reading made with a kernel `sigma_s` below [`STRONG_SIGMA_S`]) only if it exceeds
+    /// [`MIXED_RATIO`] `σ̂`; always on the other kinds.
+    pub fn keeps_narrow_displacement(&self, sigma_s: f64, displacement: f64) -> bool {
+        self.kind != NoiseKind::White
+            || sigma_s >= STRONG_SIGMA_S
+            || displacement > MIXED_RATIO * self.sigma_hat
     }
 
     /// How the narrow run is made (see the module docs): on strong white noise it continues from
@@ -329,13 +408,18 @@ impl NoiseReading {
     /// kept, gets [`CORRELATED_EXTRA_VERTEX_ITERATIONS`] more vertex iterations (the vertex
     /// update flattens the noise's long bumps slowly, so that 10 iterations leave the vertices
     /// well short of the filtered normals).
-    pub fn narrow_run(&self) -> NarrowRun {
+    ///
+    /// On weaker white noise that looks partly correlated (`sigma_s` below [`STRONG_SIGMA_S`],
+    /// see [`Self::narrowed_range`]) it is made as on correlated noise: the run to the target
+    /// had the narrow kernel already.
+    pub fn narrow_run(&self, sigma_s: f64) -> NarrowRun {
+        let strong_white = self.kind == NoiseKind::White && sigma_s >= STRONG_SIGMA_S;
         match self.kind {
-            NoiseKind::Correlated => NarrowRun {
+            NoiseKind::Correlated | NoiseKind::White if !strong_white => NarrowRun {
                 continues: false,
                 extra_vertex_iterations: CORRELATED_EXTRA_VERTEX_ITERATIONS,
             },
-            NoiseKind::White | NoiseKind::Sparse => NarrowRun {
+            _ => NarrowRun {
                 continues: true,
                 extra_vertex_iterations: 0,
             },
@@ -541,38 +625,38 @@ mod tests {
         let w = read_noise(&dense, 0.3, 1.0, ROUGH);
         assert_eq!(w.kind, NoiseKind::White);
         assert_eq!(
-            w.narrowed_range(STRONG_SIGMA_S, false),
+            w.narrowed_range(STRONG_SIGMA_S, false, 40),
             Some(NARROW_SIGMA_S)
         );
-        assert_eq!(w.narrowed_range(0.6, false), Some(NARROW_SIGMA_S));
-        assert_eq!(w.narrowed_range(STRONG_SIGMA_S - 0.01, false), None);
-        assert_eq!(w.narrowed_range(NARROW_SIGMA_S, false), None);
+        assert_eq!(w.narrowed_range(0.6, false, 40), Some(NARROW_SIGMA_S));
+        assert_eq!(w.narrowed_range(STRONG_SIGMA_S - 0.01, false, 40), None);
+        assert_eq!(w.narrowed_range(NARROW_SIGMA_S, false, 40), None);
         let c = read_noise(&dense, 0.1, 1.0, ROUGH);
         assert_eq!(c.kind, NoiseKind::Correlated);
         assert_eq!(
-            c.narrowed_range(NARROW_SIGMA_S, false),
+            c.narrowed_range(NARROW_SIGMA_S, false, 40),
             Some(NARROW_SIGMA_S)
         );
-        assert_eq!(c.narrowed_range(0.6, false), Some(NARROW_SIGMA_S));
+        assert_eq!(c.narrowed_range(0.6, false, 40), Some(NARROW_SIGMA_S));
         // a correlated run widened where it stopped was on a curved surface; white ones may
         // still hold noise there
-        assert_eq!(c.narrowed_range(CURVED_SIGMA_S, true), None);
-        assert_eq!(w.narrowed_range(0.6, true), Some(NARROW_SIGMA_S));
+        assert_eq!(c.narrowed_range(CURVED_SIGMA_S, true, 40), None);
+        assert_eq!(w.narrowed_range(0.6, true, 40), Some(NARROW_SIGMA_S));
         let d = sparse_displacements();
         let sp = read_noise(&d, 0.03, 1.0, ROUGH);
         assert_eq!(sp.kind, NoiseKind::Sparse);
-        assert_eq!(sp.narrowed_range(0.6, false), None);
+        assert_eq!(sp.narrowed_range(0.6, false, 40), None);
         // strong white noise continues from the run to the target; correlated noise starts
         // from the input and polishes a kept result with more vertex iterations
         assert_eq!(
-            w.narrow_run(),
+            w.narrow_run(0.6),
             NarrowRun {
                 continues: true,
                 extra_vertex_iterations: 0
             }
         );
         assert_eq!(
-            c.narrow_run(),
+            c.narrow_run(NARROW_SIGMA_S),
             NarrowRun {
                 continues: false,
                 extra_vertex_iterations: CORRELATED_EXTRA_VERTEX_ITERATIONS
@@ -580,6 +664,49 @@ mod tests {
         );
         assert!(keeps_narrow(CURVED_SPREAD - 0.01));
         assert!(!keeps_narrow(CURVED_SPREAD));
+    }
+
+    #[test]
+    fn weaker_white_noise_that_looks_partly_correlated_tries_the_narrow_run() {
+        let dense = gaussian(20001, 0.3, 2);
+        // the normal spread dropped by 3 at the first check: roughness survived the filter
+        let w = read_noise(&dense, 0.3, 1.0, ROUGH);
+        assert_eq!(w.kind, NoiseKind::White);
+        let weak = NARROW_SIGMA_S;
+        for its in 5..=MIXED_MAX_ITERATIONS {
+            assert_eq!(w.narrowed_range(weak, false, its), Some(NARROW_SIGMA_S));
+        }
+        // the target reached later, a widened run, or a drop as white noise's: no narrow run
+        assert_eq!(
+            w.narrowed_range(weak, false, MIXED_MAX_ITERATIONS + 1),
+            None
+        );
+        assert_eq!(w.narrowed_range(weak, true, 5), None);
+        let smooth = (MIXED_DROP * 0.05 + 1e-9, 0.05);
+        assert_eq!(
+            read_noise(&dense, 0.3, 1.0, smooth).narrowed_range(weak, false, 5),
+            None
+        );
+        let below = (MIXED_DROP * 0.05 - 1e-9, 0.05);
+        assert!(read_noise(&dense, 0.3, 1.0, below)
+            .narrowed_range(weak, false, 5)
+            .is_some());
+        // no measurable noise: nothing to read
+        let clean = read_noise(&dense, 0.001, 1.0, ROUGH);
+        assert_eq!(clean.narrowed_range(weak, false, 5), None);
+        // made as on correlated noise, and kept only past MIXED_RATIO σ̂
+        assert_eq!(
+            w.narrow_run(weak),
+            read_noise(&dense, 0.1, 1.0, ROUGH).narrow_run(weak)
+        );
+        assert!(!w.narrow_run(weak).continues);
+        assert!(w.keeps_narrow_displacement(weak, MIXED_RATIO * 0.3 + 1e-9));
+        assert!(!w.keeps_narrow_displacement(weak, MIXED_RATIO * 0.3 - 1e-9));
+        // strong white noise and correlated noise have no such condition
+        assert!(w.keeps_narrow_displacement(STRONG_SIGMA_S, 0.0));
+        let c = read_noise(&dense, 0.1, 1.0, ROUGH);
+        assert_eq!(c.kind, NoiseKind::Correlated);
+        assert!(c.keeps_narrow_displacement(weak, 0.0));
     }
 
     #[test]
