@@ -66,7 +66,6 @@ pub struct HullScratch {
     /// Face angles of the star, kept here for the per-vertex curvature code.
     pub(crate) alpha: Vec<f64>,
     d: Vec<DVec3>,
-    vis: Vec<bool>,
     tmp: Vec<u32>,
 }
 
@@ -81,7 +80,15 @@ const O3D_ERRBOUND_A: f64 = (7.0 + 56.0 * EPS) * EPS;
 /// filter evaluated inline; when the filter cannot decide, the exact adaptive `orient3d` is called.
 #[inline(always)]
 fn left(ring: &[DVec3], d: &[DVec3], v: DVec3, a: usize, b: usize, c: usize) -> f64 {
-    let (da, db, dc) = (d[a], d[b], d[c]);
+    left_of(d[a], d[b], d[c], || {
+        orient3d(c3(ring[a]), c3(ring[b]), c3(ring[c]), c3(v))
+    })
+}
+
+/// [`left`] on the differences `da, db, dc` themselves, with `exact` the adaptive predicate
+/// on the points they came from (called only when the filter cannot decide).
+#[inline(always)]
+fn left_of(da: DVec3, db: DVec3, dc: DVec3, exact: impl FnOnce() -> f64) -> f64 {
     let bdxcdy = db.x * dc.y;
     let cdxbdy = dc.x * db.y;
     let cdxady = dc.x * da.y;
@@ -96,7 +103,7 @@ fn left(ring: &[DVec3], d: &[DVec3], v: DVec3, a: usize, b: usize, c: usize) -> 
     if det > errbound || -det > errbound {
         return det;
     }
-    orient3d(c3(ring[a]), c3(ring[b]), c3(ring[c]), c3(v))
+    exact()
 }
 
 /// Exact collinearity of `v`, `a`, `b` (all three coordinate projections collinear).
@@ -217,18 +224,36 @@ fn cone_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullSc
             continue;
         }
         let h = hull.len();
-        scratch.vis.clear();
+        let dc = scratch.d[c];
+        // Edge j runs from hull[j − 1] to hull[j] (cyclically). The visible edges (those that
+        // see `c` strictly) form one cyclic run `first ..= last`, found from where visibility
+        // changes between consecutive edges.
         let mut any_visible = false;
         let mut any_inner = false;
+        let (mut first, mut last) = (usize::MAX, usize::MAX);
         let mut prev = hull[h - 1] as usize;
-        // Edge j runs from hull[j − 1] to hull[j] (cyclically); vis[j] is its visibility.
-        for &cur in hull.iter() {
+        let mut d_prev = scratch.d[prev];
+        let mut vis_prev = false;
+        let mut vis_first = false;
+        for (j, &cur) in hull.iter().enumerate() {
             let cur = cur as usize;
-            let s = left(ring, &scratch.d, v, prev, cur, c);
-            any_visible |= s < 0.0;
+            let d_cur = scratch.d[cur];
+            let s = left_of(d_prev, d_cur, dc, || {
+                orient3d(c3(ring[prev]), c3(ring[cur]), c3(ring[c]), c3(v))
+            });
+            let vis = s < 0.0;
+            any_visible |= vis;
             any_inner |= s > 0.0;
-            scratch.vis.push(s < 0.0);
+            if j == 0 {
+                vis_first = vis;
+            } else if vis && !vis_prev {
+                first = j;
+            } else if !vis && vis_prev {
+                last = j - 1;
+            }
+            vis_prev = vis;
             prev = cur;
+            d_prev = d_cur;
         }
         if !any_inner {
             return false; // −d_c lies in the cone: the cone contains a line
@@ -236,24 +261,27 @@ fn cone_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullSc
         if !any_visible {
             continue; // inside the cone or on its boundary: not extreme
         }
-        // Visible edges form one cyclic run; the hull vertices strictly inside it are removed and
-        // `c` is inserted in their place. Edge j is (hull[j−1], hull[j]).
-        let first = (0..h)
-            .find(|&j| scratch.vis[j] && !scratch.vis[(j + h - 1) % h])
-            .expect("a proper subset of the edges is visible");
-        let mut last = first;
-        while scratch.vis[(last + 1) % h] {
-            last = (last + 1) % h;
+        // the turn from the last edge to the first
+        if vis_first && !vis_prev {
+            first = 0;
+        } else if !vis_first && vis_prev {
+            last = h - 1;
         }
-        // Keep hull[last], hull[last+1], …, hull[first−1] (cyclically), then c.
+        debug_assert!(
+            first < h && last < h,
+            "a proper subset of the edges is visible"
+        );
+        // The hull vertices strictly inside the run are removed and `c` takes their place:
+        // keep hull[last], hull[last + 1], …, hull[first − 1] (cyclically), then c.
         scratch.tmp.clear();
+        let end = if first == 0 { h - 1 } else { first - 1 };
         let mut t = last;
         loop {
             scratch.tmp.push(hull[t]);
-            if t == (first + h - 1) % h {
+            if t == end {
                 break;
             }
-            t = (t + 1) % h;
+            t = if t + 1 == h { 0 } else { t + 1 };
         }
         scratch.tmp.push(c as u32);
         std::mem::swap(hull, &mut scratch.tmp);
