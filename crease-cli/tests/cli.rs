@@ -596,6 +596,43 @@ fn denoise_says_why_it_stopped_and_its_report_stands_alone() {
 }
 
 #[test]
+fn denoise_says_which_noise_the_start_read() {
+    // a cube under correlated noise, then the same with white noise on top (as a scanner's)
+    let dir = tempfile::tempdir().unwrap();
+    let clean = dir.path().join("clean.obj");
+    write_mesh(&clean, &shapes::cube(24)).unwrap();
+    let correlated = dir.path().join("correlated.obj");
+    let mixed = dir.path().join("mixed.obj");
+    let noise = |from: &Path, to: &Path, extra: &[&str]| {
+        let mut a = vec!["noise", s(from), "-o", s(to), "-q"];
+        a.extend_from_slice(extra);
+        let r = crease(&a, None);
+        assert!(r.status.success(), "{}", err(&r));
+    };
+    noise(
+        &clean,
+        &correlated,
+        &["--sigma", "0.3", "--correlation", "3", "--seed", "3"],
+    );
+    noise(&correlated, &mixed, &["--sigma", "0.1", "--seed", "4"]);
+    let out = dir.path().join("out.obj");
+    let summary = |input: &Path| {
+        let r = crease(&["denoise", s(input), "-o", s(&out)], None);
+        assert!(r.status.success(), "{}", err(&r));
+        String::from_utf8_lossy(&r.stdout).into_owned()
+    };
+    let c = summary(&correlated);
+    assert!(c.contains("noise read as correlated"), "{c}");
+    assert!(c.contains("run on over flat pieces"), "{c}");
+    let m = summary(&mixed);
+    assert!(
+        m.contains("noise read as white with a correlated part"),
+        "{m}"
+    );
+    assert!(m.contains("run on over flat pieces"), "{m}");
+}
+
+#[test]
 fn load_warnings_say_what_the_command_does_with_boundaries() {
     let dir = tempfile::tempdir().unwrap();
     let open = dir.path().join("open.obj");

@@ -416,9 +416,14 @@ fn start_summary(r: &crease::flow::FlowReport) -> String {
         ),
         _ => String::new(),
     };
-    let noise = match b.noise {
-        Some(n) if n.kind != crease::flow::noise_kind::NoiseKind::White => {
+    let noise = match (b.noise, b.narrowed_from) {
+        (Some(n), _) if n.kind != crease::flow::noise_kind::NoiseKind::White => {
             format!(", noise read as {}", n.kind.name())
+        }
+        // a white reading's narrow run from a kernel narrower than the strong-noise one: the
+        // noise looked partly correlated (`NoiseReading::narrowed_range`)
+        (Some(_), Some(s)) if s < crease::flow::noise_kind::STRONG_SIGMA_S => {
+            ", noise read as white with a correlated part".to_string()
         }
         _ => String::new(),
     };
