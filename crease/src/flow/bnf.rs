@@ -35,7 +35,7 @@
 //! - Deterministic: every iteration is a parallel map over faces or vertices with per-element
 //!   sums in a fixed order, so results are bit-identical for any thread count.
 
-use super::noise_kind::{keeps_narrow, read_noise, NoiseKind, NoiseReading, MIXED_MAX_ITERATIONS};
+use super::noise_kind::{keeps_narrow, read_noise, NoiseReading};
 use super::normal_spread::normal_spread;
 use crate::mesh::spatial_order::{centroid, morton_order};
 use crate::mesh::Mesh;
@@ -552,14 +552,13 @@ pub fn bilateral_normal_filter_to_estimated_noise(
             narrow_run.mesh.positions(),
             mesh.faces(),
             mesh.topology(),
-        )) && reading.keeps_narrow_displacement(
-            opts.sigma_s,
+        )) && reading.keeps_narrow_displacement(opts.sigma_s, || {
             rms_free(
                 narrow_run.mesh.positions(),
                 mesh.positions(),
                 &narrow_run.fixed,
-            ) / first.report.mean_edge_length,
-        ));
+            ) / first.report.mean_edge_length
+        }));
     if !keep {
         return Ok((
             first.mesh,
@@ -857,15 +856,18 @@ fn filter(
                 None
             };
             if let Some((xs, ns)) = stop {
+                // whether this very run is the narrow run its reading asks for, to be polished
+                // with more vertex iterations (the `same` case of
+                // `bilateral_normal_filter_to_estimated_noise`)
+                let sigma_s = report.options.sigma_s;
                 let wanted = it + 1 == opts.normal_iterations
-                    && report
-                        .noise
-                        // this very run may be the narrow run, to be polished: on correlated
-                        // noise, or on white noise that stopped within `MIXED_MAX_ITERATIONS`
-                        .is_some_and(|n| {
-                            n.narrow_run(report.options.sigma_s).extra_vertex_iterations > 0
-                                && (n.kind == NoiseKind::Correlated || it < MIXED_MAX_ITERATIONS)
-                        });
+                    && report.widened_from.is_none()
+                    && report.noise.is_some_and(|n| {
+                        let plan = n.narrow_run(sigma_s);
+                        !plan.continues
+                            && plan.extra_vertex_iterations > 0
+                            && n.narrowed_range(sigma_s, false, it + 1) == Some(sigma_s)
+                    });
                 let ns = ns.filter(|_| wanted);
                 if let (None, Some(reading)) = (report.widened_from, report.noise) {
                     if let Some(wider) = reading

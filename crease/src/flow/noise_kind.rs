@@ -391,14 +391,18 @@ impl NoiseReading {
         }
     }
 
-    /// Whether the narrow run's result, whose RMS displacement from the input is `displacement`
-    /// (relative to `h`), may be kept, beside [`keeps_narrow`]: on weaker white noise (the
-    /// reading made with a kernel `sigma_s` below [`STRONG_SIGMA_S`]) only if it exceeds
-    /// [`MIXED_RATIO`] `σ̂`; always on the other kinds.
-    pub fn keeps_narrow_displacement(&self, sigma_s: f64, displacement: f64) -> bool {
+    /// Whether the narrow run's result may be kept, beside [`keeps_narrow`]: on weaker white
+    /// noise (the reading made with a kernel `sigma_s` below [`STRONG_SIGMA_S`]) only if its RMS
+    /// displacement from the input, which `displacement` gives (relative to `h`; called only
+    /// there), exceeds [`MIXED_RATIO`] `σ̂`; always on the other kinds.
+    pub fn keeps_narrow_displacement(
+        &self,
+        sigma_s: f64,
+        displacement: impl FnOnce() -> f64,
+    ) -> bool {
         self.kind != NoiseKind::White
             || sigma_s >= STRONG_SIGMA_S
-            || displacement > MIXED_RATIO * self.sigma_hat
+            || displacement() > MIXED_RATIO * self.sigma_hat
     }
 
     /// How the narrow run is made (see the module docs): on strong white noise it continues from
@@ -700,13 +704,13 @@ mod tests {
             read_noise(&dense, 0.1, 1.0, ROUGH).narrow_run(weak)
         );
         assert!(!w.narrow_run(weak).continues);
-        assert!(w.keeps_narrow_displacement(weak, MIXED_RATIO * 0.3 + 1e-9));
-        assert!(!w.keeps_narrow_displacement(weak, MIXED_RATIO * 0.3 - 1e-9));
+        assert!(w.keeps_narrow_displacement(weak, || MIXED_RATIO * 0.3 + 1e-9));
+        assert!(!w.keeps_narrow_displacement(weak, || MIXED_RATIO * 0.3 - 1e-9));
         // strong white noise and correlated noise have no such condition
-        assert!(w.keeps_narrow_displacement(STRONG_SIGMA_S, 0.0));
+        assert!(w.keeps_narrow_displacement(STRONG_SIGMA_S, || 0.0));
         let c = read_noise(&dense, 0.1, 1.0, ROUGH);
         assert_eq!(c.kind, NoiseKind::Correlated);
-        assert!(c.keeps_narrow_displacement(weak, 0.0));
+        assert!(c.keeps_narrow_displacement(weak, || 0.0));
     }
 
     #[test]
