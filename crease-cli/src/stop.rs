@@ -25,10 +25,15 @@ pub fn flow_reason(r: &FlowReport) -> String {
             _ => "reached the stopping time".into(),
         },
         StopReason::MaxSteps => format!("step limit ({}) reached", o.max_steps),
-        StopReason::Converged => match o.strength {
-            Strength::Settle(f) => format!(
-                "settled (energy fell by less than {f} over {} steps)",
-                crease::flow::curvature_flow::SETTLE_WINDOW
+        StopReason::Converged => match (o.strength, r.settle) {
+            (Strength::Settle(asked), Some(f)) => format!(
+                "settled (energy fell by less than {f} over {} steps{})",
+                crease::flow::curvature_flow::SETTLE_WINDOW,
+                if f != asked {
+                    ", the fraction for a curved surface"
+                } else {
+                    ""
+                }
             ),
             _ => format!(
                 "converged (energy fell by less than {} over {} steps)",

@@ -860,3 +860,80 @@ fn white_noise_with_a_correlated_part_on_flat_pieces_keeps_the_narrow_kernel_run
         assert!(kept < 0.7 * stopped, "{kept} against {stopped}");
     }
 }
+
+#[test]
+fn the_descent_settles_sooner_where_the_start_read_a_curved_surface() {
+    use crease::flow::curvature_flow::{CURVED_SETTLE, DEFAULT_SETTLE};
+    let settled_at = |mesh: &Mesh, f: f64| {
+        run(
+            mesh,
+            &FlowOptions {
+                strength: Strength::Settle(f),
+                curved_settle: None,
+                ..FlowOptions::default()
+            },
+        )
+    };
+    // coarse tori, where every kind of noise widens the start's range kernel, and a cube,
+    // whose flat faces never do
+    let mut sooner = 0;
+    let torus = |nu, nv| shapes::torus(1.0, 0.4, nu, nv);
+    let curved = noisy_of_each_kind(&torus(32, 12), 5)
+        .map(|(m, _)| m)
+        .into_iter()
+        .chain([shapes::add_normal_noise(&torus(48, 16), 0.3, 5)])
+        .map(|m| (m, true));
+    let cube = [(shapes::add_normal_noise(&shapes::cube(8), 0.2, 3), false)];
+    for (mesh, curved) in curved.chain(cube) {
+        let (out, r) = run(&mesh, &FlowOptions::default());
+        let b = r.init_report.as_ref().expect("initialised");
+        assert_eq!(b.widened_from.is_some(), curved, "{:?}", b.noise);
+        let f = if curved {
+            CURVED_SETTLE
+        } else {
+            DEFAULT_SETTLE
+        };
+        assert_eq!(r.settle, Some(f));
+        // the default is the run settled at that fraction
+        let (same, rs) = settled_at(&mesh, f);
+        assert_eq!(out.positions(), same.positions());
+        assert_eq!(rs.settle, Some(f));
+        if curved {
+            // the same trajectory, cut where the energy settles at the larger fraction: never
+            // later than at the default one
+            let (_, r5) = settled_at(&mesh, DEFAULT_SETTLE);
+            assert!(
+                r.steps_taken <= r5.steps_taken,
+                "{} {}",
+                r.steps_taken,
+                r5.steps_taken
+            );
+            sooner += usize::from(r.steps_taken < r5.steps_taken);
+            let e = |k: usize| {
+                r5.steps
+                    .get(k.wrapping_sub(1))
+                    .map_or(r5.energy_start, |s| s.energy)
+            };
+            assert_eq!(e(r.steps_taken).to_bits(), r.energy_final.to_bits());
+        }
+    }
+    assert!(sooner > 0, "the curved fraction changed no run");
+    // a fraction asked for holds everywhere: through the registry, `settle` turns the curved
+    // fraction off
+    use crease::eval::denoiser::{option_map, CurvatureFlowMethod, Request};
+    let with = |opts: &[(&'static str, f64)]| {
+        let request = Request {
+            options: option_map(opts.iter().copied()),
+            ..Default::default()
+        };
+        CurvatureFlowMethod(Energy::Tagc)
+            .flow_options(&request)
+            .expect("valid")
+    };
+    assert_eq!(with(&[]).curved_settle, Some(CURVED_SETTLE));
+    let asked = with(&[("settle", 0.05)]);
+    assert_eq!(
+        (asked.strength, asked.curved_settle),
+        (Strength::Settle(0.05), None)
+    );
+}

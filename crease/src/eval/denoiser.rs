@@ -652,6 +652,12 @@ impl CurvatureFlowMethod {
             relaxation: r.number("relax").unwrap_or(d.relaxation),
             fix_boundary: !r.flag("move_boundary").unwrap_or(false),
             pins: request.pins.clone(),
+            // a fraction asked for holds on every surface
+            curved_settle: if r.number("settle").is_some() {
+                None
+            } else {
+                d.curved_settle
+            },
             ..d
         })
     }
@@ -723,7 +729,8 @@ impl Method for CurvatureFlowMethod {
                     "-".to_string()
                 },
                 "stop when the energy fell by less than this fraction over the last 5 steps \
-                 (the default rule after init = bnf)",
+                 (the default rule after init = bnf; by default 0.1 where the start reads a \
+                 curved surface, a fraction given holds everywhere)",
             ),
             spec(
                 "discrepancy",

@@ -40,6 +40,18 @@ impl StopRules {
         }
     }
 
+    /// The settle rule's fraction, if it has one.
+    pub fn settle(&self) -> Option<f64> {
+        self.settle
+    }
+
+    /// Settle at `f` instead, if the rules settle ([`FlowOptions::curved_settle`]).
+    pub fn curved_settle(&mut self, f: f64) {
+        if self.settle.is_some() {
+            self.settle = Some(f);
+        }
+    }
+
     /// Whether the run is over before it starts (a stopping time or discrepancy target of 0).
     pub fn nothing_to_do(&self) -> Option<StopReason> {
         if self.t_end == Some(0.0) {
