@@ -3,7 +3,7 @@
 
 What it builds
     From five clean meshes of the shared benchmark data (fandisk, block, smooth-feature, joint,
-    rocker-arm) it writes noisy/clean pairs of five cases (numpy, seed 23, lengths relative to
+    rocker-arm) it writes noisy/clean pairs of six cases (numpy, seed 23, lengths relative to
     the mean edge length h of the clean mesh):
 
       view0.3    Gaussian σ = 0.3 along one fixed direction (a scanner's depth noise)
@@ -14,6 +14,10 @@ What it builds
       mixed      correlated noise (a unit Gaussian per vertex, two one-ring means, scaled to RMS
                  0.25) plus white noise σ = 0.15, both along the normals
       outl       σ = 0.1 along the normals, and 2% of the vertices pushed ±3 h along theirs
+      quant0.5   the coordinates rounded to a grid of spacing 0.5 h in a frame rotated at random
+                 (a scanner's or a file format's resolution; seed 29, its own stream, so that
+                 the other cases are as before): close vertices land on one grid point and
+                 leave zero-area triangles
 
     and `pairs.csv` for `crease bench`. The README's table "Noise and meshes the development set
     does not hold" is `crease bench OUT/pairs.csv --methods tagc,bnf,mcf --sweep`.
@@ -63,6 +67,7 @@ def main():
         rows.append(dict(name=name, noisy="noisy/" + name + ".obj", clean="clean/" + name + ".obj", sigma=sigma))
 
     rng = np.random.default_rng(23)
+    rng_q = np.random.default_rng(29)
     for mn, p in meshes.items():
         m = trimesh.load(os.path.join(d, p), process=False)
         v = np.asarray(m.vertices, float)
@@ -94,6 +99,9 @@ def main():
         out = rng.random(len(v)) < 0.02
         w[out] += n[out] * rng.choice([-3, 3], (out.sum(), 1)) * h
         save(mn + "_outl", v + w, f, v, f, 0.1)
+        rot, _ = np.linalg.qr(rng_q.normal(size=(3, 3)))
+        q = 0.5 * h
+        save(mn + "_quant0.5", (np.round((v @ rot) / q) * q) @ rot.T, f, v, f, 0.5 / np.sqrt(12))
     with open(os.path.join(a.out, "pairs.csv"), "w", newline="") as fh:
         wr = csv.DictWriter(fh, fieldnames=["name", "noisy", "clean", "sigma"])
         wr.writeheader()

@@ -829,3 +829,32 @@ fn a_second_ctrl_c_aborts_and_leaves_nothing() {
     assert_eq!(status.code(), Some(130));
     assert_eq!(listing(dir.path()), vec!["sphere.obj"]);
 }
+
+#[test]
+fn denoise_says_how_many_collapsed_faces_it_opened_and_the_report_counts_them() {
+    // a noisy cube with two vertices put onto neighbours: four collapsed faces
+    let dir = tempfile::tempdir().unwrap();
+    let mut mesh = shapes::add_normal_noise(&shapes::cube(8), 0.1, 2);
+    for v in [40usize, 200] {
+        let u = mesh.topology().ring(v)[0] as usize;
+        let p = mesh.positions()[u];
+        mesh.positions_mut()[v] = p;
+    }
+    let input = dir.path().join("in.obj");
+    write_mesh(&input, &mesh).unwrap();
+    let (out, rep) = (dir.path().join("out.obj"), dir.path().join("r.json"));
+    let r = crease(
+        &["denoise", s(&input), "-o", s(&out), "--report", s(&rep)],
+        None,
+    );
+    assert!(r.status.success(), "{}", err(&r));
+    let stdout = String::from_utf8_lossy(&r.stdout);
+    assert!(stdout.contains("4 collapsed faces opened"), "{stdout}");
+    assert!(err(&r).contains("4 degenerate faces"), "{}", err(&r));
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&rep).unwrap()).unwrap();
+    assert_eq!(json["collapsed"]["collapsed_before"], 4, "{json}");
+    assert_eq!(json["collapsed"]["collapsed_after"], 0, "{json}");
+    // the output has none left
+    let r = crease(&["curvature", s(&out)], None);
+    assert!(!err(&r).contains("degenerate"), "{}", err(&r));
+}

@@ -191,3 +191,56 @@ fn every_curvature_is_finite_at_extreme_scales() {
         assert!(c.k_abs.iter().all(|x| x.is_finite()));
     }
 }
+
+#[test]
+fn coordinates_rounded_to_a_grid_leave_collapsed_faces_that_the_flow_opens() {
+    // A noisy CAD-like part whose coordinates are rounded to a grid of 0.6 h in a rotated frame,
+    // as a scanner's or a file's resolution does: near vertices land on one grid point. Held
+    // fixed with their stars undefined, such faces let E20 fall below its bound and left the
+    // result as noisy as the input (fandisk: 10.4° against 2.3° once opened).
+    let clean = shapes::cad_part(0.1);
+    let noisy = shapes::add_normal_noise(&clean, 0.1, 7);
+    let h = clean.mean_edge_length();
+    let (c, s) = (0.8f64, 0.6f64);
+    let rot = |p: DVec3| {
+        let p = DVec3::new(c * p.x - s * p.y, s * p.x + c * p.y, p.z);
+        DVec3::new(p.x, c * p.y - s * p.z, s * p.y + c * p.z)
+    };
+    let back = |p: DVec3| {
+        let p = DVec3::new(p.x, c * p.y + s * p.z, -s * p.y + c * p.z);
+        DVec3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z)
+    };
+    let q = 0.6 * h;
+    let mut rounded = noisy.clone();
+    for p in rounded.positions_mut() {
+        *p = back((rot(*p) / q).round() * q);
+    }
+    let collapsed = |m: &Mesh| {
+        crease::flow::untangle::collapsed_faces(m.positions(), m.faces(), m.mean_edge_length())
+            .iter()
+            .filter(|&&b| b)
+            .count()
+    };
+    assert!(collapsed(&rounded) >= 10, "{}", collapsed(&rounded));
+    let (out, r) = curvature_flow(&rounded, &FlowOptions::default(), &mut |_| true).unwrap();
+    let opened = r.collapsed.expect("opened");
+    assert_eq!(opened.collapsed_before, collapsed(&rounded));
+    assert_eq!((opened.collapsed_after, collapsed(&out)), (0, 0));
+    // every angle of the result is defined: Gauss–Bonnet holds and E20 is above its bound
+    let t = vertex_curvatures(&out).totals;
+    assert!((t.e18 - 4.0 * PI).abs() < 1e-8, "E18 {}", t.e18);
+    assert!(
+        t.e20 >= 4.0 * PI - 1e-9 && r.energy_final >= 4.0 * PI - 1e-9,
+        "E20 {}",
+        t.e20
+    );
+    // and the noise is gone (2.7° from 24.1°; 9.1° with the collapsed faces' vertices held)
+    let angle = |m: &Mesh| {
+        compare(m, &clean)
+            .unwrap()
+            .mean_angle_deg
+            .expect("same faces")
+    };
+    let (a_out, a_in) = (angle(&out), angle(&rounded));
+    assert!(a_out < 0.2 * a_in, "{a_out}° from {a_in}°");
+}

@@ -27,7 +27,8 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub init: Option<InitArg>,
     /// tagc, naive: stop when the energy fell by less than this fraction over the last 5 steps
-    /// [default: 0.05 for tagc with --init bnf, when no other strength is given].
+    /// [default: 0.05 for tagc with --init bnf, when no other strength is given, and 0.1 where
+    /// the start reads a curved surface; a fraction given holds everywhere].
     #[arg(long, conflicts_with_all = ["time", "discrepancy", "lambda"], value_parser = opts::positive)]
     pub settle: Option<f64>,
     /// tagc, naive: fidelity weight, in units of h⁻⁴ (h the mean edge length); descent to a
@@ -387,8 +388,19 @@ fn write_outputs(
 
 /// The one-line summary of a curvature flow run.
 fn summary(args: &Args, r: &crease::flow::FlowReport) -> String {
+    let opened = match r.collapsed {
+        Some(c) if c.collapsed_after == 0 => {
+            format!("{} collapsed faces opened, ", c.collapsed_before)
+        }
+        Some(c) => format!(
+            "{} of {} collapsed faces opened (the rest held), ",
+            c.collapsed_before - c.collapsed_after,
+            c.collapsed_before
+        ),
+        None => String::new(),
+    };
     format!(
-        "{} -> {}: {}{} steps ({}), E {:.4} -> {:.4}, noise estimate {:.3} h = {} mesh units, {:.2} s",
+        "{} -> {}: {opened}{}{} steps ({}), E {:.4} -> {:.4}, noise estimate {:.3} h = {} mesh units, {:.2} s",
         args.input.display(),
         args.output.display(),
         start_summary(r),

@@ -44,7 +44,8 @@
 //! leaves out the tangential relaxation, which is not denoising.
 //!
 //! **Fixed vertices.** Boundary and non-manifold vertices are held fixed by default; so are the
-//! vertices listed in `pins`, and vertices of degenerate (zero-area) triangles.
+//! vertices listed in `pins`. Collapsed (zero-area) triangles are opened before the flow
+//! ([`super::untangle::open_collapsed`]); the vertices of any left collapsed are held fixed.
 
 use super::areas::{vertex_areas, AreaKind};
 use super::bnf::{bilateral_normal_filter_to_estimated_noise, BnfOptions, BnfReport, BnfStop};
@@ -53,7 +54,7 @@ use super::noise_estimate::estimate_noise;
 use super::normal_spread::median_adjacent_normal_distance;
 use super::step::{Outcome, Problem, Stepper};
 use super::stop::StopRules;
-use super::untangle::{untangle, UntangleReport};
+use super::untangle::{collapsed_faces, open_collapsed, untangle, OpenReport, UntangleReport};
 use crate::mesh::spatial_order::SpatialOrder;
 use crate::mesh::{Mesh, VertexKind};
 use glam::DVec3;
@@ -230,6 +231,9 @@ pub const INIT_MIN_SIGMA_S: f64 = 0.35;
 /// [`init_sigma_s`]).
 pub const INIT_SPREAD_OFFSET: f64 = 0.1;
 
+/// Most passes of the opening of collapsed faces before the flow ([`open_collapsed`]).
+pub const OPEN_COLLAPSED_PASSES: usize = 10;
+
 /// Most passes of the unfolding after the [`Init::Bnf`] filter ([`crate::flow::untangle`]).
 pub const INIT_UNTANGLE_PASSES: usize = 10;
 
@@ -367,6 +371,10 @@ pub struct FlowReport {
     pub init_report: Option<BnfReport>,
     /// The unfolding of the initialisation's result (folded faces before and after).
     pub init_untangle: Option<UntangleReport>,
+    /// The opening of the input's collapsed faces before the flow ([`open_collapsed`]; `None`
+    /// when it had none). Fidelity and displacement are measured from the opened input.
+    #[serde(default)]
+    pub collapsed: Option<OpenReport>,
     /// The settle rule's fraction ([`Strength::Settle`], or [`FlowOptions::curved_settle`] on a
     /// curved surface), `None` without a settle rule.
     #[serde(default)]
@@ -528,6 +536,9 @@ fn flow_on(
         return Err(FlowError::NoEdges);
     }
     let h4 = h.powi(4);
+    // collapsed faces are opened first: the flow is not defined on them
+    let (opened, collapsed) = open_collapsed_faces(mesh, opts, h)?;
+    let mesh = opened.as_ref().unwrap_or(mesh);
     let f0: Vec<DVec3> = mesh.positions().to_vec();
     let fixed = fixed_vertices(mesh, opts, h)?;
     let fixed_count = fixed.iter().filter(|&&x| x).count();
@@ -567,6 +578,7 @@ fn flow_on(
         init_seconds: 0.0,
         init_report: None,
         init_untangle: None,
+        collapsed,
         settle: rules.settle(),
         energy_final: e_curv0,
         steps_taken: 0,
@@ -708,21 +720,56 @@ fn flow_on(
 }
 
 /// The vertices held fixed: isolated ones; boundary and non-manifold ones with `fix_boundary`;
-/// the pins; and the vertices of degenerate triangles (area ≤ 1e-14 h²).
+/// the pins; and the vertices of collapsed triangles ([`collapsed_faces`]: those
+/// [`open_collapsed_faces`] could not open, or whose vertices are all held).
 fn fixed_vertices(mesh: &Mesh, opts: &FlowOptions, h: f64) -> Result<Vec<bool>, FlowError> {
-    let n = mesh.num_vertices();
-    let mut fixed = mesh
-        .topology()
-        .held_vertices(opts.fix_boundary, &opts.pins)
-        .map_err(|pv| FlowError::PinOutOfRange(pv, n))?;
-    for (fi, f) in mesh.faces().iter().enumerate() {
-        if mesh.face_area_vector(fi).length() <= 1e-14 * h * h {
+    let mut fixed = held_vertices(mesh, opts)?;
+    for (f, c) in mesh
+        .faces()
+        .iter()
+        .zip(collapsed_faces(mesh.positions(), mesh.faces(), h))
+    {
+        if c {
             for &v in f {
                 fixed[v as usize] = true;
             }
         }
     }
     Ok(fixed)
+}
+
+/// Isolated vertices, boundary and non-manifold ones with `fix_boundary`, and the pins.
+fn held_vertices(mesh: &Mesh, opts: &FlowOptions) -> Result<Vec<bool>, FlowError> {
+    let n = mesh.num_vertices();
+    mesh.topology()
+        .held_vertices(opts.fix_boundary, &opts.pins)
+        .map_err(|pv| FlowError::PinOutOfRange(pv, n))
+}
+
+/// `mesh` with its collapsed faces opened ([`open_collapsed`], at most
+/// [`OPEN_COLLAPSED_PASSES`] passes, the held vertices fixed), and what that did; `(None, None)`
+/// when no face is collapsed.
+fn open_collapsed_faces(
+    mesh: &Mesh,
+    opts: &FlowOptions,
+    h: f64,
+) -> Result<(Option<Mesh>, Option<OpenReport>), FlowError> {
+    if !collapsed_faces(mesh.positions(), mesh.faces(), h).contains(&true) {
+        return Ok((None, None));
+    }
+    let held = held_vertices(mesh, opts)?;
+    let mut p = mesh.positions().to_vec();
+    let r = open_collapsed(
+        &mut p,
+        mesh.faces(),
+        mesh.topology(),
+        &held,
+        h,
+        OPEN_COLLAPSED_PASSES,
+    );
+    let mut opened = mesh.clone();
+    opened.set_positions(p);
+    Ok((Some(opened), Some(r)))
 }
 
 /// The discrepancy rule's displacement: `√(Σ_i |x_i − f_i − r_i|² / m)` over the `m` free

@@ -1,5 +1,5 @@
-//! Unfolding triangles that point against their neighbourhood, by tangential smoothing of their
-//! vertices.
+//! Unfolding triangles that point against their neighbourhood, and opening collapsed ones, by
+//! tangential smoothing of their vertices.
 //!
 //! Noise with a tangential component (offsets in random directions, or a scanner's
 //! registration jitter) slides vertices past their neighbours and folds triangles over. Filters
@@ -35,6 +35,23 @@
 //! the previous pass's positions (Jacobi), so the result does not depend on the order or the
 //! thread count; passes repeat until no face is folded or the pass limit is reached. Vertices
 //! that touch no folded face do not move, so a mesh without folds is returned unchanged.
+//!
+//! **Collapsed faces** ([`open_collapsed`]) get the same move. A face is collapsed when
+//!
+//! ```text
+//! |(x_b − x_a) × (x_c − x_a)| ≤ COLLAPSED h²       (h the mean edge length)
+//! ```
+//!
+//! — two corners coincident or three collinear, as coordinates quantised to a grid leave them
+//! (a scanner's or a file format's resolution, voxel-based reconstructions). Its angles, normal
+//! and the stars through it are undefined: the flow would hold its vertices fixed, and the
+//! stars around them, whose hulls see a zero-length edge, gave E20 and its gradient wrong
+//! values that the descent then lowered (on fandisk with coordinates rounded to 0.6 of an edge
+//! in a rotated frame, 207 collapsed faces: E20 fell below zero, under the bound 4π, and the
+//! result was 10.4° from the clean part; opened first, 2.3°). Each free vertex of a collapsed
+//! face moves to its ring centroid within the tangent plane of its other faces, in Jacobi
+//! passes until no face is collapsed; coincident corners have different rings and part, a
+//! collinear one leaves the line.
 //!
 //! # Conventions
 //! Scale invariant (only directions and centroids enter). Fixed vertices (boundary, pins) never
@@ -91,18 +108,80 @@ pub fn untangle(
     fixed: &[bool],
     max_passes: usize,
 ) -> UntangleReport {
-    let n = positions.len();
-    let mut folded = folded_faces(positions, faces, topo);
-    let folded_before = folded.iter().filter(|&&f| f).count();
-    let mut report = UntangleReport {
+    let (folded_before, folded_after, passes) =
+        smooth_tangentially(positions, faces, topo, fixed, max_passes, |p| {
+            folded_faces(p, faces, topo)
+        });
+    UntangleReport {
         folded_before,
-        folded_after: folded_before,
-        passes: 0,
-    };
-    while report.folded_after > 0 && report.passes < max_passes {
+        folded_after,
+        passes,
+    }
+}
+
+/// Collapsed-face threshold: a face is collapsed when `|(x_b − x_a) × (x_c − x_a)|` is at most
+/// `COLLAPSED h²` (see the module docs).
+pub const COLLAPSED: f64 = 1e-14;
+
+/// The collapsed faces of `positions`, `h` the mean edge length (see the module docs).
+pub fn collapsed_faces(positions: &[DVec3], faces: &[[u32; 3]], h: f64) -> Vec<bool> {
+    let limit = COLLAPSED * h * h;
+    faces
+        .par_iter()
+        .map(|f| 2.0 * area_vector(positions, f).length() <= limit)
+        .collect()
+}
+
+/// What [`open_collapsed`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct OpenReport {
+    /// Collapsed faces before the first pass.
+    pub collapsed_before: usize,
+    /// Collapsed faces after the last pass (their vertices are then held by the flow).
+    pub collapsed_after: usize,
+    /// Passes made.
+    pub passes: usize,
+}
+
+/// Opens the collapsed faces of `positions` in place (at most `max_passes` passes), holding the
+/// vertices with `fixed[v]`; `h` is the mean edge length (see the module docs).
+pub fn open_collapsed(
+    positions: &mut [DVec3],
+    faces: &[[u32; 3]],
+    topo: &Topology,
+    fixed: &[bool],
+    h: f64,
+    max_passes: usize,
+) -> OpenReport {
+    let (collapsed_before, collapsed_after, passes) =
+        smooth_tangentially(positions, faces, topo, fixed, max_passes, |p| {
+            collapsed_faces(p, faces, h)
+        });
+    OpenReport {
+        collapsed_before,
+        collapsed_after,
+        passes,
+    }
+}
+
+/// The passes of the module docs over the faces `bad` marks: (marked before, marked after,
+/// passes).
+fn smooth_tangentially(
+    positions: &mut [DVec3],
+    faces: &[[u32; 3]],
+    topo: &Topology,
+    fixed: &[bool],
+    max_passes: usize,
+    bad: impl Fn(&[DVec3]) -> Vec<bool>,
+) -> (usize, usize, usize) {
+    let n = positions.len();
+    let mut marked = bad(positions);
+    let before = marked.iter().filter(|&&f| f).count();
+    let (mut after, mut passes) = (before, 0);
+    while after > 0 && passes < max_passes {
         let mut moving = vec![false; n];
         for (f, face) in faces.iter().enumerate() {
-            if folded[f] {
+            if marked[f] {
                 for &v in face {
                     moving[v as usize] = !fixed[v as usize];
                 }
@@ -122,7 +201,7 @@ pub fn untangle(
                 let normal = topo
                     .faces_of(v)
                     .iter()
-                    .filter(|&&g| !folded[g as usize])
+                    .filter(|&&g| !marked[g as usize])
                     .fold(DVec3::ZERO, |s, &g| {
                         s + area_vector(&old, &faces[g as usize])
                     });
@@ -140,11 +219,11 @@ pub fn untangle(
         for (v, x) in moves {
             positions[v] = x;
         }
-        report.passes += 1;
-        folded = folded_faces(positions, faces, topo);
-        report.folded_after = folded.iter().filter(|&&f| f).count();
+        passes += 1;
+        marked = bad(positions);
+        after = marked.iter().filter(|&&f| f).count();
     }
-    report
+    (before, after, passes)
 }
 
 fn area_vector(p: &[DVec3], f: &[u32; 3]) -> DVec3 {
@@ -219,6 +298,64 @@ mod tests {
         let mut q2 = p.clone();
         untangle(&mut q2, mesh.faces(), topo, &held, 10);
         assert_eq!(q2[v], p[v]);
+    }
+
+    #[test]
+    fn collapsed_faces_are_opened_in_their_plane_and_nothing_else_moves() {
+        let mesh = shapes::cube(10);
+        let topo = mesh.topology();
+        let h = mesh.mean_edge_length();
+        let mut p = mesh.positions().to_vec();
+        // on the top face: one vertex put onto its neighbour (two faces collapse), and, apart
+        // from it, one put onto the midpoint of two of its neighbours (collinear corners)
+        let top = |q: DVec3| (q.z - 1.0).abs() < 1e-12 && q.x.abs() < 0.7 && q.y.abs() < 0.7;
+        let a = (0..p.len()).find(|&v| top(p[v])).unwrap();
+        let b = *topo.ring(a).iter().find(|&&u| top(p[u as usize])).unwrap() as usize;
+        p[a] = p[b];
+        let far = |v: usize| (p[v] - p[a]).length() > 4.0 * h;
+        let c = (0..p.len()).find(|&v| top(p[v]) && far(v)).unwrap();
+        let f = *topo.faces_of(c).first().unwrap() as usize;
+        let [u, w] = {
+            let o: Vec<u32> = mesh.faces()[f]
+                .iter()
+                .copied()
+                .filter(|&x| x as usize != c)
+                .collect();
+            [o[0] as usize, o[1] as usize]
+        };
+        p[c] = 0.5 * (p[u] + p[w]);
+        let before = collapsed_faces(&p, mesh.faces(), h);
+        assert!(count(&before) >= 3, "{}", count(&before));
+        let fixed = vec![false; p.len()];
+        let mut q = p.clone();
+        let r = open_collapsed(&mut q, mesh.faces(), topo, &fixed, h, 10);
+        assert_eq!(r.collapsed_before, count(&before));
+        assert_eq!(r.collapsed_after, 0, "{r:?}");
+        assert_eq!(count(&collapsed_faces(&q, mesh.faces(), h)), 0);
+        // only the corners of collapsed faces move, within the top face's plane
+        let corners: Vec<usize> = (0..mesh.num_faces())
+            .filter(|&f| before[f])
+            .flat_map(|f| mesh.faces()[f].map(|v| v as usize))
+            .collect();
+        for v in 0..p.len() {
+            if corners.contains(&v) {
+                assert!((q[v].z - 1.0).abs() < 1e-12, "{v}: {:?}", q[v]);
+            } else {
+                assert_eq!(p[v], q[v], "vertex {v} moved");
+            }
+        }
+        // no face turned over, and every face has an area of the cube's order again
+        let min_area = mesh
+            .faces()
+            .iter()
+            .map(|f| area_vector(&q, f).length())
+            .fold(f64::INFINITY, f64::min);
+        assert!(min_area > 0.01 * h * h, "{min_area}");
+        assert_eq!(count(&folded_faces(&q, mesh.faces(), topo)), 0);
+        // held corners stay, and their faces stay collapsed
+        let mut q2 = p.clone();
+        let r2 = open_collapsed(&mut q2, mesh.faces(), topo, &vec![true; p.len()], h, 10);
+        assert_eq!((r2.collapsed_after, q2), (r.collapsed_before, p));
     }
 
     #[test]

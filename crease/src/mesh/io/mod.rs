@@ -218,7 +218,8 @@ impl LoadReport {
         }
         if self.degenerate_faces > 0 {
             w.push(format!(
-                "{} (zero area or a repeated vertex) kept as they are",
+                "{} (zero area or a repeated vertex) kept in the mesh (the curvature flows \
+                 open zero-area ones before they start)",
                 plural(self.degenerate_faces, "degenerate face", "degenerate faces"),
             ));
         }
