@@ -243,4 +243,9 @@ fn coordinates_rounded_to_a_grid_leave_collapsed_faces_that_the_flow_opens() {
     };
     let (a_out, a_in) = (angle(&out), angle(&rounded));
     assert!(a_out < 0.2 * a_in, "{a_out}° from {a_in}°");
+    // mean curvature flow opens them too: its cotangent system was not positive definite there
+    let (m, mr) = mean_curvature_flow(&rounded, &McfOptions::default()).expect("factorised");
+    assert_eq!(mr.collapsed, Some(opened));
+    assert_eq!(collapsed(&m), 0);
+    assert!(angle(&m) < 0.5 * a_in, "{}° from {a_in}°", angle(&m));
 }

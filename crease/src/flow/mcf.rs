@@ -21,6 +21,9 @@
 //!   so `t = time · h̄²` and `dt = t / steps`; results do not depend on the mesh's units.
 //! - Boundary, non-manifold and isolated vertices are held fixed (Dirichlet rows eliminated: the
 //!   fixed positions move to the right-hand side). Only interior vertices move.
+//! - Collapsed (zero-area) faces are opened first ([`super::untangle::open_collapsed`], the
+//!   fixed vertices held): their cotangents are undefined, and with them the system was not
+//!   positive definite (on coordinates rounded to half an edge length the factorisation failed).
 //! - Degenerate triangles: vertex masses are floored at `1e-12 h̄²` so the system stays definite.
 //! - Area restoration (optional, for meshes without fixed vertices): after each step the surface
 //!   is scaled about its area-weighted centroid by `√(A₀/A)` and translated back to the input's
@@ -36,6 +39,7 @@
 //!   sequentially, so results are bit-identical for any thread count.
 
 use super::laplacian::{face_edges, lumped_mass, CotanLaplacian, MassKind};
+use super::untangle::{collapsed_faces, open_collapsed, OpenReport};
 use crate::mesh::{Mesh, VertexKind};
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
@@ -100,6 +104,10 @@ pub struct McfReport {
     pub free_vertices: usize,
     /// Number of vertices held fixed (boundary, non-manifold, isolated).
     pub fixed_vertices: usize,
+    /// The opening of the input's collapsed faces before the flow
+    /// ([`super::untangle::open_collapsed`]; `None` when it had none).
+    #[serde(default)]
+    pub collapsed: Option<OpenReport>,
     /// One entry per step.
     pub steps: Vec<McfStep>,
     /// Seconds spent in the symbolic analysis (done once).
@@ -183,6 +191,32 @@ pub fn mean_curvature_flow(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfR
     Ok((out, r))
 }
 
+/// `mesh` with its collapsed faces opened ([`open_collapsed`], the non-interior vertices held),
+/// and what that did; `None` when no face is collapsed.
+fn open_collapsed_faces(mesh: &Mesh, h: f64) -> Option<(Mesh, OpenReport)> {
+    if !collapsed_faces(mesh.positions(), mesh.faces(), h).contains(&true) {
+        return None;
+    }
+    let topo = mesh.topology();
+    let held: Vec<bool> = topo
+        .kind
+        .iter()
+        .map(|k| *k != VertexKind::Interior)
+        .collect();
+    let mut p = mesh.positions().to_vec();
+    let r = open_collapsed(
+        &mut p,
+        mesh.faces(),
+        topo,
+        &held,
+        h,
+        crate::flow::curvature_flow::OPEN_COLLAPSED_PASSES,
+    );
+    let mut opened = mesh.clone();
+    opened.set_positions(p);
+    Some((opened, r))
+}
+
 /// [`mean_curvature_flow`] on a mesh already scaled to a unit box.
 fn flow_unit(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfReport), McfError> {
     if !opts.time.is_finite() || opts.time < 0.0 {
@@ -197,6 +231,11 @@ fn flow_unit(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfReport), McfErr
     }
     let h = mesh.mean_edge_length();
     let n = mesh.num_vertices();
+    // collapsed faces are opened first (their cotangents are undefined and the system is then
+    // not positive definite), holding the vertices the flow holds
+    let opened = open_collapsed_faces(mesh, h);
+    let collapsed = opened.as_ref().map(|(_, r)| *r);
+    let mesh = opened.as_ref().map_or(mesh, |(m, _)| m);
     let t_abs = opts.time * h * h;
     let dt = if opts.steps == 0 {
         0.0
@@ -228,6 +267,7 @@ fn flow_unit(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfReport), McfErr
         initial_volume,
         free_vertices: free.len(),
         fixed_vertices: fixed,
+        collapsed,
         steps: Vec::new(),
         symbolic_seconds: 0.0,
         factor_seconds: 0.0,
