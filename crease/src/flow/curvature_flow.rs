@@ -211,9 +211,9 @@ pub const DEFAULT_DISCREPANCY: f64 = 1.0;
 pub const DEFAULT_SETTLE: f64 = 5e-2;
 
 /// Default [`FlowOptions::curved_settle`]: 10% over [`SETTLE_WINDOW`] steps where the start read
-/// a curved surface. There the bilateral start leaves less to remove at the creases and more of
-/// the descent's later decrease goes into bending the smooth parts towards developable pieces,
-/// which E20 prefers and the ground truth does not. Measured on the 237 tuning pairs (72
+/// a curved surface, where lower E20 lies towards developable pieces, which a doubly curved
+/// ground truth is not, so that the descent's last steps there gain little. Measured on the
+/// 237 tuning pairs (72
 /// development, 31 shared, 134 held out): on the 61 whose start widened its kernel (fertility,
 /// rocker-arm, sharp_sphere, spot, armadillo, and white noise at σ ≥ 0.45 in random directions)
 /// the mean angle went 7.507° → 7.447° (42 pairs better, 17 worse) in 24% less time; on the
