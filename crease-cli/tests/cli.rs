@@ -858,3 +858,27 @@ fn denoise_says_how_many_collapsed_faces_it_opened_and_the_report_counts_them() 
     let r = crease(&["curvature", s(&out)], None);
     assert!(!err(&r).contains("degenerate"), "{}", err(&r));
 }
+
+#[test]
+fn a_double_sided_mesh_is_denoised_and_written_with_every_face() {
+    let dir = tempfile::tempdir().unwrap();
+    let noisy = shapes::add_normal_noise(&shapes::cube(8), 0.2, 5);
+    let f = noisy.faces();
+    let back: Vec<[u32; 3]> = f.iter().map(|&[a, b, c]| [a, c, b]).collect();
+    let double = crease::Mesh::new(noisy.positions().to_vec(), [f, &back[..]].concat()).unwrap();
+    let (input, out) = (dir.path().join("in.obj"), dir.path().join("out.obj"));
+    write_mesh(&input, &double).unwrap();
+    let r = crease(&["denoise", s(&input), "-o", s(&out)], None);
+    assert!(r.status.success(), "{}", err(&r));
+    let stdout = String::from_utf8_lossy(&r.stdout);
+    assert!(!stdout.contains("nothing to move"), "{stdout}");
+    assert!(stdout.contains("bilateral start"), "{stdout}");
+    assert!(
+        err(&r).contains("the denoisers run on the distinct faces"),
+        "{}",
+        err(&r)
+    );
+    let written = crease::mesh::io::read_mesh(&out).unwrap().mesh;
+    assert_eq!(written.faces_as_read().len(), 2 * f.len());
+    assert_ne!(written.positions(), double.positions());
+}

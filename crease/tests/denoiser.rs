@@ -421,3 +421,41 @@ fn bnf_is_bit_identical_for_any_thread_count_and_scale_invariant() {
         assert!((*p - back).length() < 1e-9 * h);
     }
 }
+
+#[test]
+fn repeated_faces_are_left_out_of_the_computation_and_kept_in_the_output() {
+    // a double-sided mesh (every face listed again in the other orientation) and one with a
+    // few faces repeated: every vertex, or the repeated faces' ones, would be non-manifold and
+    // held; each method runs on the distinct faces instead
+    let noisy = shapes::add_normal_noise(&shapes::cube(8), 0.2, 7);
+    let f = noisy.faces();
+    let reversed: Vec<[u32; 3]> = f.iter().map(|&[a, b, c]| [a, c, b]).collect();
+    let double = Mesh::new(noisy.positions().to_vec(), [f, &reversed[..]].concat()).unwrap();
+    let some = Mesh::new(
+        noisy.positions().to_vec(),
+        [f, &f[10..20], &reversed[40..45]].concat(),
+    )
+    .unwrap();
+    assert!(noisy.without_duplicate_faces().is_none());
+    for m in methods() {
+        let req = quick(*m, vec![]);
+        let single = run(m.name(), &noisy, &req).unwrap();
+        assert!(
+            angle(&single.mesh, &noisy) > 0.1,
+            "{} did not move",
+            m.name()
+        );
+        for mesh in [&double, &some] {
+            let unique = mesh.without_duplicate_faces().expect("repeated faces");
+            assert_eq!(unique.faces(), noisy.faces());
+            let out = run(m.name(), mesh, &req).unwrap();
+            assert_eq!(out.mesh.faces(), mesh.faces(), "{}", m.name());
+            assert_eq!(
+                out.mesh.positions(),
+                single.mesh.positions(),
+                "{}",
+                m.name()
+            );
+        }
+    }
+}

@@ -526,8 +526,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         !cancel::requested()
     };
-    let output = method
-        .run(&mesh, &request, &mut cb)
+    let output = denoiser::run_method(method, &mesh, &request, &mut cb)
         .with_context(|| format!("{}: denoising failed", args.input.display()))?;
     if let Some(fp) = &flow_prog {
         fp.finish();

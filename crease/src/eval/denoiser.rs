@@ -412,7 +412,29 @@ pub fn denoise(
 ) -> Result<Output, DenoiseError> {
     let m = find(name)?;
     check_options(m, &request.options)?;
-    m.run(mesh, request, progress)
+    run_method(m, mesh, request, progress)
+}
+
+/// Runs `method` on `mesh` (options checked, as by [`denoise`]); a mesh with repeated faces is
+/// run on its distinct faces ([`Mesh::without_duplicate_faces`]) and its positions are then
+/// those of that run, every face kept.
+///
+/// # Errors
+/// The method's [`DenoiseError`].
+pub fn run_method(
+    method: &dyn Method,
+    mesh: &Mesh,
+    request: &Request,
+    progress: &mut ProgressFn,
+) -> Result<Output, DenoiseError> {
+    let Some(unique) = mesh.without_duplicate_faces() else {
+        return method.run(mesh, request, progress);
+    };
+    let mut out = method.run(&unique, request, progress)?;
+    let mut full = mesh.clone();
+    full.set_positions(out.mesh.positions().to_vec());
+    out.mesh = full;
+    Ok(out)
 }
 
 /// A checked, typed value.

@@ -209,6 +209,32 @@ impl Mesh {
             .map_or(0, |m| m.iter().filter(|&&b| b).count())
     }
 
+    /// The mesh with each face that repeats an earlier one's vertices (in any order, in either
+    /// orientation) left out, coherently oriented again; `None` when no face repeats. The
+    /// vertices are the same, so positions computed on it apply to `self` unchanged: the
+    /// denoisers run on it ([`crate::eval::denoiser::run_method`]), since a repeated face makes
+    /// its edges non-manifold and its vertices held (a double-sided mesh, every face listed in
+    /// both orientations, would have none left to move).
+    pub fn without_duplicate_faces(&self) -> Option<Mesh> {
+        let mut seen = std::collections::HashSet::with_capacity(self.faces.len());
+        let unique: Vec<[u32; 3]> = self
+            .faces
+            .iter()
+            .filter(|f| {
+                let mut k = **f;
+                k.sort_unstable();
+                seen.insert(k)
+            })
+            .copied()
+            .collect();
+        if unique.len() == self.faces.len() {
+            return None;
+        }
+        let mut m = Mesh::new(self.positions.clone(), unique).ok()?;
+        m.orient_coherently();
+        Some(m)
+    }
+
     /// Re-orients the faces coherently: per connected component (over edges with exactly two
     /// faces), a breadth-first walk makes every face traverse each shared edge opposite to its
     /// neighbour. A component that cannot be oriented (Möbius-like) is left as it is; in an

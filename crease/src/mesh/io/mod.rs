@@ -225,7 +225,8 @@ impl LoadReport {
         }
         if self.duplicate_faces > 0 {
             w.push(format!(
-                "{} (same vertices as an earlier face) kept as they are",
+                "{} (same vertices as an earlier face) kept in the mesh (the denoisers run on \
+                 the distinct faces)",
                 plural(self.duplicate_faces, "duplicate face", "duplicate faces"),
             ));
         }
