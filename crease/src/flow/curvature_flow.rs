@@ -54,7 +54,9 @@ use super::noise_estimate::estimate_noise;
 use super::normal_spread::median_adjacent_normal_distance;
 use super::step::{Outcome, Problem, Stepper};
 use super::stop::StopRules;
-use super::untangle::{collapsed_faces, open_collapsed, untangle, OpenReport, UntangleReport};
+use super::untangle::{
+    collapsed_faces, untangle, with_collapsed_opened, OpenReport, UntangleReport,
+};
 use crate::mesh::spatial_order::SpatialOrder;
 use crate::mesh::{Mesh, VertexKind};
 use glam::DVec3;
@@ -231,7 +233,8 @@ pub const INIT_MIN_SIGMA_S: f64 = 0.35;
 /// [`init_sigma_s`]).
 pub const INIT_SPREAD_OFFSET: f64 = 0.1;
 
-/// Most passes of the opening of collapsed faces before the flow ([`open_collapsed`]).
+/// Most passes of the opening of collapsed faces before the flow
+/// ([`super::untangle::open_collapsed`]).
 pub const OPEN_COLLAPSED_PASSES: usize = 10;
 
 /// Most passes of the unfolding after the [`Init::Bnf`] filter ([`crate::flow::untangle`]).
@@ -371,7 +374,8 @@ pub struct FlowReport {
     pub init_report: Option<BnfReport>,
     /// The unfolding of the initialisation's result (folded faces before and after).
     pub init_untangle: Option<UntangleReport>,
-    /// The opening of the input's collapsed faces before the flow ([`open_collapsed`]; `None`
+    /// The opening of the input's collapsed faces before the flow
+    /// ([`super::untangle::open_collapsed`]; `None`
     /// when it had none). Fidelity and displacement are measured from the opened input.
     #[serde(default)]
     pub collapsed: Option<OpenReport>,
@@ -536,11 +540,16 @@ fn flow_on(
         return Err(FlowError::NoEdges);
     }
     let h4 = h.powi(4);
+    let held = mesh
+        .topology()
+        .held_vertices(opts.fix_boundary, &opts.pins)
+        .map_err(|pv| FlowError::PinOutOfRange(pv, n))?;
     // collapsed faces are opened first: the flow is not defined on them
-    let (opened, collapsed) = open_collapsed_faces(mesh, opts, h)?;
-    let mesh = opened.as_ref().unwrap_or(mesh);
+    let opened = with_collapsed_opened(mesh, &held, h, OPEN_COLLAPSED_PASSES);
+    let collapsed = opened.as_ref().map(|(_, r)| *r);
+    let mesh = opened.as_ref().map_or(mesh, |(m, _)| m);
     let f0: Vec<DVec3> = mesh.positions().to_vec();
-    let fixed = fixed_vertices(mesh, opts, h)?;
+    let fixed = fixed_vertices(mesh, held, h);
     let fixed_count = fixed.iter().filter(|&&x| x).count();
 
     let noise = estimate_noise(mesh) / h;
@@ -719,11 +728,10 @@ fn flow_on(
     Ok((out, report))
 }
 
-/// The vertices held fixed: isolated ones; boundary and non-manifold ones with `fix_boundary`;
-/// the pins; and the vertices of collapsed triangles ([`collapsed_faces`]: those
-/// [`open_collapsed_faces`] could not open, or whose vertices are all held).
-fn fixed_vertices(mesh: &Mesh, opts: &FlowOptions, h: f64) -> Result<Vec<bool>, FlowError> {
-    let mut fixed = held_vertices(mesh, opts)?;
+/// The vertices held fixed: `held` (isolated ones; boundary and non-manifold ones with
+/// `fix_boundary`; the pins) and the vertices of collapsed triangles ([`collapsed_faces`]: those
+/// [`with_collapsed_opened`] could not open, or whose vertices are all held).
+fn fixed_vertices(mesh: &Mesh, mut held: Vec<bool>, h: f64) -> Vec<bool> {
     for (f, c) in mesh
         .faces()
         .iter()
@@ -731,45 +739,11 @@ fn fixed_vertices(mesh: &Mesh, opts: &FlowOptions, h: f64) -> Result<Vec<bool>, 
     {
         if c {
             for &v in f {
-                fixed[v as usize] = true;
+                held[v as usize] = true;
             }
         }
     }
-    Ok(fixed)
-}
-
-/// Isolated vertices, boundary and non-manifold ones with `fix_boundary`, and the pins.
-fn held_vertices(mesh: &Mesh, opts: &FlowOptions) -> Result<Vec<bool>, FlowError> {
-    let n = mesh.num_vertices();
-    mesh.topology()
-        .held_vertices(opts.fix_boundary, &opts.pins)
-        .map_err(|pv| FlowError::PinOutOfRange(pv, n))
-}
-
-/// `mesh` with its collapsed faces opened ([`open_collapsed`], at most
-/// [`OPEN_COLLAPSED_PASSES`] passes, the held vertices fixed), and what that did; `(None, None)`
-/// when no face is collapsed.
-fn open_collapsed_faces(
-    mesh: &Mesh,
-    opts: &FlowOptions,
-    h: f64,
-) -> Result<(Option<Mesh>, Option<OpenReport>), FlowError> {
-    if !collapsed_faces(mesh.positions(), mesh.faces(), h).contains(&true) {
-        return Ok((None, None));
-    }
-    let held = held_vertices(mesh, opts)?;
-    let mut p = mesh.positions().to_vec();
-    let r = open_collapsed(
-        &mut p,
-        mesh.faces(),
-        mesh.topology(),
-        &held,
-        h,
-        OPEN_COLLAPSED_PASSES,
-    );
-    let mut opened = mesh.clone();
-    opened.set_positions(p);
-    Ok((Some(opened), Some(r)))
+    held
 }
 
 /// The discrepancy rule's displacement: `√(Σ_i |x_i − f_i − r_i|² / m)` over the `m` free

@@ -39,7 +39,7 @@
 //!   sequentially, so results are bit-identical for any thread count.
 
 use super::laplacian::{face_edges, lumped_mass, CotanLaplacian, MassKind};
-use super::untangle::{collapsed_faces, open_collapsed, OpenReport};
+use super::untangle::{with_collapsed_opened, OpenReport};
 use crate::mesh::{Mesh, VertexKind};
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
@@ -191,32 +191,6 @@ pub fn mean_curvature_flow(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfR
     Ok((out, r))
 }
 
-/// `mesh` with its collapsed faces opened ([`open_collapsed`], the non-interior vertices held),
-/// and what that did; `None` when no face is collapsed.
-fn open_collapsed_faces(mesh: &Mesh, h: f64) -> Option<(Mesh, OpenReport)> {
-    if !collapsed_faces(mesh.positions(), mesh.faces(), h).contains(&true) {
-        return None;
-    }
-    let topo = mesh.topology();
-    let held: Vec<bool> = topo
-        .kind
-        .iter()
-        .map(|k| *k != VertexKind::Interior)
-        .collect();
-    let mut p = mesh.positions().to_vec();
-    let r = open_collapsed(
-        &mut p,
-        mesh.faces(),
-        topo,
-        &held,
-        h,
-        crate::flow::curvature_flow::OPEN_COLLAPSED_PASSES,
-    );
-    let mut opened = mesh.clone();
-    opened.set_positions(p);
-    Some((opened, r))
-}
-
 /// [`mean_curvature_flow`] on a mesh already scaled to a unit box.
 fn flow_unit(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfReport), McfError> {
     if !opts.time.is_finite() || opts.time < 0.0 {
@@ -233,7 +207,17 @@ fn flow_unit(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfReport), McfErr
     let n = mesh.num_vertices();
     // collapsed faces are opened first (their cotangents are undefined and the system is then
     // not positive definite), holding the vertices the flow holds
-    let opened = open_collapsed_faces(mesh, h);
+    let held: Vec<bool> = topo
+        .kind
+        .iter()
+        .map(|k| *k != VertexKind::Interior)
+        .collect();
+    let opened = with_collapsed_opened(
+        mesh,
+        &held,
+        h,
+        crate::flow::curvature_flow::OPEN_COLLAPSED_PASSES,
+    );
     let collapsed = opened.as_ref().map(|(_, r)| *r);
     let mesh = opened.as_ref().map_or(mesh, |(m, _)| m);
     let t_abs = opts.time * h * h;

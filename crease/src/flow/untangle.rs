@@ -57,7 +57,7 @@
 //! Scale invariant (only directions and centroids enter). Fixed vertices (boundary, pins) never
 //! move. Zero-area faces are neither folded nor counted in `N_v`.
 
-use crate::mesh::Topology;
+use crate::mesh::{Mesh, Topology};
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -162,6 +162,24 @@ pub fn open_collapsed(
         collapsed_after,
         passes,
     }
+}
+
+/// `mesh` with its collapsed faces opened ([`open_collapsed`], the vertices with `held[v]`
+/// fixed), and what that did; `None` when no face is collapsed. `h` is the mean edge length.
+pub fn with_collapsed_opened(
+    mesh: &Mesh,
+    held: &[bool],
+    h: f64,
+    max_passes: usize,
+) -> Option<(Mesh, OpenReport)> {
+    if !collapsed_faces(mesh.positions(), mesh.faces(), h).contains(&true) {
+        return None;
+    }
+    let mut p = mesh.positions().to_vec();
+    let r = open_collapsed(&mut p, mesh.faces(), mesh.topology(), held, h, max_passes);
+    let mut opened = mesh.clone();
+    opened.set_positions(p);
+    Some((opened, r))
 }
 
 /// The passes of the module docs over the faces `bad` marks: (marked before, marked after,
