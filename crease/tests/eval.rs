@@ -606,3 +606,42 @@ fn bench_parses_the_shared_csv_and_runs_a_small_pair() {
     assert!(score.mean_angle_deg.unwrap().is_finite() && score.ev.is_finite());
     assert_eq!(report.summary.len(), 2); // input and mcf at this noise level
 }
+
+#[test]
+fn a_double_sided_pair_benches_as_its_single_sided_one() {
+    // every face listed again in the other orientation, in the noisy and the clean mesh alike:
+    // the default run and every sweep point run on the distinct faces, as `crease denoise` does
+    let clean = shapes::cube(6);
+    let noisy = shapes::add_normal_noise(&clean, 0.2, 3);
+    let double = |m: &Mesh| {
+        let back: Vec<[u32; 3]> = m.faces().iter().map(|&[a, b, c]| [a, c, b]).collect();
+        Mesh::new(m.positions().to_vec(), [m.faces(), &back[..]].concat()).unwrap()
+    };
+    let methods: [&dyn Method; 1] = [find("bnf").unwrap()];
+    let angles = |noisy: &Mesh, clean: &Mesh| {
+        let (_, rows) = bench_pair(
+            "cube",
+            0.2,
+            noisy,
+            clean,
+            &methods,
+            &BenchOptions { sweep: true },
+            &mut |_| {},
+        )
+        .unwrap();
+        let row = &rows[0];
+        let mut a = vec![row.score.as_ref().unwrap().mean_angle_deg.unwrap()];
+        for p in &row.sweep.as_ref().unwrap().points {
+            a.push(p.score.as_ref().unwrap().mean_angle_deg.unwrap());
+        }
+        a
+    };
+    let single = angles(&noisy, &clean);
+    assert!(single[0] < 0.5 * compare(&noisy, &clean).unwrap().mean_angle_deg.unwrap());
+    // the same results; their scores average every face twice, in another order of summation
+    let twice = angles(&double(&noisy), &double(&clean));
+    assert_eq!(twice.len(), single.len());
+    for (a, b) in twice.iter().zip(&single) {
+        assert!((a - b).abs() < 1e-12 * b, "{a} {b}");
+    }
+}

@@ -20,7 +20,7 @@
 //! method's metrics over the pairs of each noise level, by increasing noise level (the input
 //! first, then the methods in the given order).
 
-use super::denoiser::{Method, OptionMap, Output, Request};
+use super::denoiser::{run_method, with_faces_of, Method, OptionMap, Output, Request};
 use super::metrics::{compare, Comparison};
 use crate::mesh::io::read_mesh;
 use crate::mesh::Mesh;
@@ -438,14 +438,16 @@ pub fn bench_pair(
             })
         };
         event(done, "default", true);
-        let default = score(&d.run(noisy, &request, &mut |_| true), clean);
+        let default = score(&run_method(*d, noisy, &request, &mut |_| true), clean);
         done += 1;
         event(done, "default", false);
         let sweep = if opts.sweep {
             let grid = d.sweep_grid();
             let mut started: Vec<usize> = Vec::new();
+            // on the distinct faces, as `run_method` runs the default
+            let unique = noisy.without_duplicate_faces();
             let outputs = d.run_sweep(
-                noisy,
+                unique.as_ref().unwrap_or(noisy),
                 &request,
                 &grid,
                 &mut |idx| {
@@ -458,6 +460,13 @@ pub fn bench_pair(
                 },
                 &mut |_| true,
             );
+            let outputs: Vec<_> = match &unique {
+                Some(_) => outputs
+                    .into_iter()
+                    .map(|o| o.map(|o| with_faces_of(o, noisy)))
+                    .collect(),
+                None => outputs,
+            };
             if !started.is_empty() {
                 done += started.len();
                 event(done, &point_label(&grid, &started), false);

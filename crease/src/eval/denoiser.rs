@@ -430,11 +430,18 @@ pub fn run_method(
     let Some(unique) = mesh.without_duplicate_faces() else {
         return method.run(mesh, request, progress);
     };
-    let mut out = method.run(&unique, request, progress)?;
+    method
+        .run(&unique, request, progress)
+        .map(|out| with_faces_of(out, mesh))
+}
+
+/// `out` with the faces of `mesh` (which has the same vertices), for a run made on its
+/// distinct faces ([`run_method`]).
+pub fn with_faces_of(mut out: Output, mesh: &Mesh) -> Output {
     let mut full = mesh.clone();
     full.set_positions(out.mesh.positions().to_vec());
     out.mesh = full;
-    Ok(out)
+    out
 }
 
 /// A checked, typed value.
