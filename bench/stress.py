@@ -3,7 +3,7 @@
 
 What it builds
     From five clean meshes of the shared benchmark data (fandisk, block, smooth-feature, joint,
-    rocker-arm) it writes noisy/clean pairs of six cases (numpy, seed 23, lengths relative to
+    rocker-arm) it writes noisy/clean pairs of seven cases (numpy, seed 23, lengths relative to
     the mean edge length h of the clean mesh):
 
       view0.3    Gaussian σ = 0.3 along one fixed direction (a scanner's depth noise)
@@ -18,6 +18,8 @@ What it builds
                  (a scanner's or a file format's resolution; seed 29, its own stream, so that
                  the other cases are as before): close vertices land on one grid point and
                  leave zero-area triangles
+      ramp0.5    Gaussian noise along the normals whose σ grows linearly from 0 to 0.5 h along x
+                 (a scanner's noise, growing with range or incidence; seed 31, its own stream)
 
     and `pairs.csv` for `crease bench`. The README's table "Noise and meshes the development set
     does not hold" is `crease bench OUT/pairs.csv --methods tagc,bnf,mcf --sweep`.
@@ -68,6 +70,7 @@ def main():
 
     rng = np.random.default_rng(23)
     rng_q = np.random.default_rng(29)
+    rng_r = np.random.default_rng(31)
     for mn, p in meshes.items():
         m = trimesh.load(os.path.join(d, p), process=False)
         v = np.asarray(m.vertices, float)
@@ -102,6 +105,8 @@ def main():
         rot, _ = np.linalg.qr(rng_q.normal(size=(3, 3)))
         q = 0.5 * h
         save(mn + "_quant0.5", (np.round((v @ rot) / q) * q) @ rot.T, f, v, f, 0.5 / np.sqrt(12))
+        ramp = 0.5 * h * (v[:, 0] - v[:, 0].min()) / np.ptp(v[:, 0])
+        save(mn + "_ramp0.5", v + n * (rng_r.normal(0, 1, len(v)) * ramp)[:, None], f, v, f, 0.29)
     with open(os.path.join(a.out, "pairs.csv"), "w", newline="") as fh:
         wr = csv.DictWriter(fh, fieldnames=["name", "noisy", "clean", "sigma"])
         wr.writeheader()
