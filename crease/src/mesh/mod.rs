@@ -216,6 +216,10 @@ impl Mesh {
     /// its edges non-manifold and its vertices held (a double-sided mesh, every face listed in
     /// both orientations, would have none left to move).
     pub fn without_duplicate_faces(&self) -> Option<Mesh> {
+        // the common case, none, by a parallel sort rather than a hash set of every face
+        if io::issues::count_duplicates(&self.faces) == 0 {
+            return None;
+        }
         let mut seen = std::collections::HashSet::with_capacity(self.faces.len());
         let unique: Vec<[u32; 3]> = self
             .faces
@@ -227,9 +231,6 @@ impl Mesh {
             })
             .copied()
             .collect();
-        if unique.len() == self.faces.len() {
-            return None;
-        }
         let mut m = Mesh::new(self.positions.clone(), unique).ok()?;
         m.orient_coherently();
         Some(m)

@@ -262,7 +262,7 @@ fn is_degenerate(positions: &[DVec3], f: &[u32; 3]) -> bool {
 }
 
 /// Number of faces whose sorted index triple equals that of an earlier face.
-fn count_duplicates(faces: &[[u32; 3]]) -> usize {
+pub(crate) fn count_duplicates(faces: &[[u32; 3]]) -> usize {
     // Sorted triples packed into one integer each: integer sorting is much faster than
     // lexicographic array comparison.
     let mut keys: Vec<u128> = faces

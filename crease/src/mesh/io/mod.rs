@@ -50,7 +50,7 @@
 mod atomic;
 mod error;
 mod input;
-mod issues;
+pub(crate) mod issues;
 pub(crate) mod obj;
 pub(crate) mod off;
 pub(crate) mod ply;
