@@ -549,7 +549,11 @@ fn flow_on(
     let collapsed = opened.as_ref().map(|(_, r)| *r);
     let mesh = opened.as_ref().map_or(mesh, |(m, _)| m);
     let f0: Vec<DVec3> = mesh.positions().to_vec();
-    let fixed = fixed_vertices(mesh, held, h);
+    // the opening's count says whether any face is left collapsed (none without an opening)
+    let fixed = match collapsed {
+        Some(r) if r.collapsed_after > 0 => fixed_vertices(mesh, held, h),
+        _ => held,
+    };
     let fixed_count = fixed.iter().filter(|&&x| x).count();
 
     let noise = estimate_noise(mesh) / h;
@@ -730,7 +734,8 @@ fn flow_on(
 
 /// The vertices held fixed: `held` (isolated ones; boundary and non-manifold ones with
 /// `fix_boundary`; the pins) and the vertices of collapsed triangles ([`collapsed_faces`]: those
-/// [`with_collapsed_opened`] could not open, or whose vertices are all held).
+/// [`with_collapsed_opened`] left collapsed, when all their vertices are held or the passes ran
+/// out).
 fn fixed_vertices(mesh: &Mesh, mut held: Vec<bool>, h: f64) -> Vec<bool> {
     for (f, c) in mesh
         .faces()
