@@ -477,6 +477,73 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
     }
 }
 
+/// `clean` with Gaussian noise along its vertex normals whose σ grows linearly from 0 to
+/// `top` mean edge lengths along x (a scanner's noise, growing with range).
+fn with_noise_growing_along_x(clean: &Mesh, top: f64, seed: u64) -> Mesh {
+    let mut rng = crease::rng::StableRng::new(seed);
+    let h = clean.mean_edge_length();
+    let p = clean.positions();
+    let (lo, hi) = p
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+            (a.min(q.x), b.max(q.x))
+        });
+    let normals = clean.vertex_normals();
+    let moved: Vec<_> = p
+        .iter()
+        .zip(&normals)
+        .map(|(q, n)| *q + *n * (rng.normal() * top * h * (q.x - lo) / (hi - lo)))
+        .collect();
+    let mut m = clean.clone();
+    m.set_positions(moved);
+    m
+}
+
+#[test]
+fn noise_whose_level_grows_across_a_part_gets_the_narrow_run_that_isolated_outliers_do_not() {
+    use crease::flow::noise_kind::{NoiseKind, NARROW_SIGMA_S, VARYING_TAIL};
+    let clean = shapes::cube(16);
+    let mesh = with_noise_growing_along_x(&clean, 0.5, 7);
+    let StartFilters {
+        opts,
+        sigma_hat,
+        read: (read, r),
+        ..
+    } = start_filters(&mesh);
+    let reading = r.noise.expect("read at the first check");
+    // the loud end gives the displacements a heavy tail, not that of outliers
+    assert_eq!(reading.kind, NoiseKind::Sparse, "{reading:?}");
+    assert!(
+        reading.varying() && reading.tail < VARYING_TAIL,
+        "{reading:?}"
+    );
+    assert_eq!(r.narrowed_from, Some(opts.sigma_s));
+    assert_eq!(r.options.sigma_s, NARROW_SIGMA_S);
+    // the sparse target alone stops the filter early and leaves the loud end noisy
+    let h = mesh.mean_edge_length();
+    let (at_target, t) = bilateral_normal_filter_to_noise_level(
+        &mesh,
+        &opts,
+        reading.absolute_target(sigma_hat, h),
+        &mut |_| true,
+    )
+    .unwrap();
+    assert!(t.normal_iterations < r.normal_iterations, "{t:?}");
+    let (a_read, a_target) = (
+        mean_angle_deg(&read, &clean),
+        mean_angle_deg(&at_target, &clean),
+    );
+    eprintln!("{reading:?}: {a_read:.2}° against {a_target:.2}° at the sparse target");
+    assert!(a_read < 0.8 * a_target, "{a_read} vs {a_target}");
+    // isolated outliers on the same cube keep the sparse target and make no narrow run
+    let [_, _, (impulsive, kind)] = noisy_of_each_kind(&clean, 3);
+    assert_eq!(kind, NoiseKind::Sparse);
+    let s = start_filters(&impulsive);
+    let n = s.read.1.noise.expect("read");
+    assert!(!n.varying() && n.tail >= VARYING_TAIL, "{n:?}");
+    assert_eq!(s.read.1.narrowed_from, None);
+}
+
 #[test]
 fn noise_of_every_kind_on_a_curved_surface_restarts_the_filter_with_a_wider_kernel() {
     use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;

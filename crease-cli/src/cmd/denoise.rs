@@ -430,7 +430,7 @@ fn start_summary(r: &crease::flow::FlowReport) -> String {
     };
     let noise = match (b.noise, b.narrowed_from) {
         (Some(n), _) if n.kind != crease::flow::noise_kind::NoiseKind::White => {
-            format!(", noise read as {}", n.kind.name())
+            format!(", noise read as {}", n.label())
         }
         // a white reading's narrow run from a kernel narrower than the strong-noise one: the
         // noise looked partly correlated (`NoiseReading::narrowed_range`)

@@ -582,11 +582,9 @@ impl MethodReport for FlowReport {
     }
     fn summary(&self) -> String {
         let read = match self.init_report.as_ref().and_then(|b| b.noise) {
-            Some(n) if n.kind != crate::flow::noise_kind::NoiseKind::White => format!(
-                " (read as {}, start target {:.3} h)",
-                n.kind.name(),
-                n.target
-            ),
+            Some(n) if n.kind != crate::flow::noise_kind::NoiseKind::White => {
+                format!(" (read as {}, start target {:.3} h)", n.label(), n.target)
+            }
             _ => String::new(),
         };
         format!(

@@ -397,6 +397,19 @@ fn rms_free(a: &[DVec3], b: &[DVec3], fixed: &[bool]) -> f64 {
     }
 }
 
+/// Median over the free vertices of `|a_i − b_i|` (0 when every vertex is fixed).
+fn median_free(a: &[DVec3], b: &[DVec3], fixed: &[bool]) -> f64 {
+    let mut d: Vec<f64> = (0..a.len())
+        .filter(|&i| !fixed[i])
+        .map(|i| (a[i] - b[i]).length())
+        .collect();
+    if d.is_empty() {
+        return 0.0;
+    }
+    let mid = d.len() / 2;
+    *d.select_nth_unstable_by(mid, |x, y| x.total_cmp(y)).1
+}
+
 /// Runs bilateral normal filtering (see the module docs) and returns the result with a report.
 /// `progress` is called after every iteration; returning `false` stops the run and returns the
 /// current iterate ([`BnfStop::Cancelled`]).
@@ -558,6 +571,15 @@ pub fn bilateral_normal_filter_to_estimated_noise(
                 mesh.positions(),
                 &narrow_run.fixed,
             ) / first.report.mean_edge_length
+        }) && reading.keeps_narrow_median(|| {
+            (
+                median_free(
+                    narrow_run.mesh.positions(),
+                    mesh.positions(),
+                    &narrow_run.fixed,
+                ),
+                median_free(first.mesh.positions(), mesh.positions(), &first.fixed),
+            )
         }));
     if !keep {
         return Ok((

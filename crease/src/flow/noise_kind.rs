@@ -42,13 +42,20 @@
 //! white, σ_s ≥ 0.4
 //! white, σ_s < 0.4, σ̂ reached within 8 iterations,            kept if s(y_narrow) < 0.05
 //!   drop < 9.3 (partly correlated)                              and d_narrow > 1.1 σ̂
+//! sparse, tail < 2.5 (a level varying across the part),        kept if s(y_narrow) < 0.05
+//!   not widened: narrow run σ_s = 0.35, every iteration        and m_narrow ≤ 1.15 m
 //! ```
 //!
-//! where `d_narrow` is the narrow run's RMS displacement from the input. The last line is white
+//! where `d_narrow` is the narrow run's RMS displacement from the input, and `m_narrow`, `m`
+//! the median displacements `|x_i − y_i|` of the narrow run and of the run to the target. The last line is white
 //! noise with a correlated part, as a scanner's: `σ̂` sees the white part only, the filter
 //! reaches it at once and stops with the correlated part left in; that part survives the
 //! first iterations (the normal spread drops less than under white noise alone) and the
-//! narrow run, run on, removes it (its displacement exceeds `σ̂`).
+//! narrow run, run on, removes it (its displacement exceeds `σ̂`). The sparse line with a
+//! moderate tail is dense noise whose level varies across the part (a scanner's noise grows
+//! with range and incidence): its loud regions give the displacements a heavier tail than
+//! Gaussian noise's, but not the tail of isolated outliers over a quiet surface, and the
+//! early stop of the sparse target leaves the loud regions noisy.
 //!
 //! (`tail` is 1.48 for displacements that are Gaussian along the normals: `1 / 0.6745`.) The
 //! `drop` condition tells correlated noise from smooth detail: the filter removes correlated
@@ -209,6 +216,37 @@
 //!   5.55° → 8.14°, part_Lp 3.40° → 3.81°); mean 6.52° → 6.14°. Curved and organic meshes keep
 //!   the run to the target (their spread where it stops widens the kernel, or the narrow run's
 //!   surface is not flat).
+//! - Dense noise whose level varies across the part ([`VARYING_TAIL`],
+//!   [`VARYING_MEDIAN_RATIO`]). Made in numpy, along the normals unless said: σ growing
+//!   linearly from 0 to 0.5 `h` along x (seed 31) or to 0.4 `h` along y, 0.1 `h` on one half
+//!   of the part and 0.4 `h` on the other, 0.05 → 0.45 `h` with the distance from the
+//!   centroid, 0.1–0.4 `h` growing with the incidence to a view direction (seeds 41–53, 12
+//!   meshes), and on 5 meshes σ = 0.3 along one view direction (depth noise) and σ = 0.1 with
+//!   2% of the vertices pushed ±3 `h` (seed 23). Read as sparse with `tail` 2.0–2.33 at the
+//!   first check where the quiet part is large; the 55 impulsive pairs of the earlier checks
+//!   (5–30% of the vertices) had `tail` 2.19–2.33 on three organic meshes (armadillo, spot,
+//!   rocker-arm), whose surface widens the kernel at the first check, and 2.83–12.2 on every
+//!   other mesh: none of the 237 development, shared and held-out pairs changes. With the
+//!   sparse target the filter stopped after 7 iterations and the loud regions kept their
+//!   noise; the narrow run, with the keep test and the added vertex iterations of correlated
+//!   noise, changed 11 of the 83 pairs, all for the better (whole default, mean normal angle:
+//!   smooth-feature with σ 0 → 0.5 `h` 5.23° → 2.21°, cube with σ 0 → 0.4 `h` 2.95° → 0.92°,
+//!   joint 3.21° → 1.67°, block 4.68° → 3.40°, smooth-feature with outliers 5.74° → 4.10°,
+//!   depth noise 1.78° → 1.27°); curved parts widen the kernel and keep the run to the target.
+//!   The same run on every sparse reading (`tail` ≥ 2.5 too) changed the impulsive pairs both
+//!   ways: parts of large flat faces gained (cube with 20% at 0.6 `h` 2.40° → 0.84°), those
+//!   with thin ridges or small fillets lost (trim-star 4.2–5.1° → 7.5–8.1°, part_Lp with 30%
+//!   at 0.3 `h` 1.87° → 2.98°). On trim-star that run moved the median vertex 1.19–1.49 times
+//!   as far as the run to the target did (it rounds the ridges), on the gaining parts 0.81–1.18
+//!   times, on the varying pairs 1.03–1.09 times: the keep test's median ratio of 1.15 lies
+//!   between. It matters where half the vertices carry impulses (seed 59, 0.4 `h` on 50% of
+//!   the vertices, 8 meshes, `tail` below 2.5): with it block 3.80° → 3.04°, fandisk 3.53° →
+//!   3.34°, part_Lp 3.20° → 3.41°, and trim-star keeps 5.12° (7.92° without it). Held out,
+//!   made after the rule was fixed (seed 61, 12 meshes: σ 0.05 → 0.4 `h` growing with the
+//!   square of the height, 0.15 `h` on 30% of the part and 0.35 `h` on the rest, depth noise
+//!   of 0.2 and 0.4 `h`, σ 0.4 → 0.05 `h` from the centroid out: 60 pairs), it changed 8, 7
+//!   better (cube 2.91° → 1.07°, joint 2.47° → 1.66°, sphere 2.33° → 1.92°, smooth-feature
+//!   1.30° → 1.00°) and one worse (sphere under depth noise of 0.2 `h`, 1.94° → 1.97°).
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
 //!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
@@ -248,6 +286,14 @@ impl NoiseKind {
 
 /// [`read_noise`]'s threshold on `tail` above which the noise is sparse.
 pub const SPARSE_TAIL: f64 = 2.0;
+/// Below this `tail` a sparse reading is dense noise whose level varies across the part rather
+/// than isolated outliers ([`NoiseReading::varying`]): the filter also makes the narrow run
+/// there ([`NoiseReading::narrowed_range`]).
+pub const VARYING_TAIL: f64 = 2.5;
+/// On sparse noise whose level varies, the largest ratio of the narrow run's median vertex
+/// displacement to the run to the target's at which the narrow run is kept
+/// ([`NoiseReading::keeps_narrow_median`]).
+pub const VARYING_MEDIAN_RATIO: f64 = 1.15;
 /// [`read_noise`]'s threshold on `d₁ / σ̂` above which dense noise is correlated.
 pub const CORRELATED_RATIO: f64 = 1.4;
 /// The target on sparse noise, in units of `d₁`.
@@ -333,6 +379,22 @@ pub struct NoiseReading {
 }
 
 impl NoiseReading {
+    /// Whether a sparse reading's tail is below [`VARYING_TAIL`]: dense noise whose level
+    /// varies across the part, whose loud regions make the tail heavy (see the module docs).
+    pub fn varying(&self) -> bool {
+        self.kind == NoiseKind::Sparse && self.tail < VARYING_TAIL
+    }
+
+    /// How reports name the reading: the kind's name, or "varying in level" for a sparse
+    /// reading that is [`Self::varying`].
+    pub fn label(&self) -> &'static str {
+        if self.varying() {
+            "varying in level"
+        } else {
+            self.kind.name()
+        }
+    }
+
     /// The wider range parameter the filter should start again with, if any: on sparse noise
     /// over a curved surface (filtered spread `s(y)` above [`CURVED_SPREAD`]) it is
     /// [`CURVED_SIGMA_S`] when `sigma_s`, the one the reading was made with, is
@@ -361,7 +423,9 @@ impl NoiseReading {
     /// `widened` where it stopped (the noise removed, the surface was curved there:
     /// [`Self::widened_range_at_stop`]), and on white noise filtered with a kernel `sigma_s` at
     /// least [`STRONG_SIGMA_S`] wide (widened or not: strong white noise may not be gone where
-    /// the filter stops); `None` otherwise (sparse noise, weaker white noise). That run's
+    /// the filter stops), and on sparse noise whose level varies ([`Self::varying`]) unless the
+    /// filter was `widened` at the first check (a curved surface); `None` otherwise (isolated
+    /// outliers, weaker white noise). That run's
     /// result is kept if its surface turns by less than [`CURVED_SPREAD`] from face to face (a
     /// part made of flat pieces, [`keeps_narrow`]), the target's otherwise (see the module
     /// docs).
@@ -387,7 +451,7 @@ impl NoiseReading {
                 && normal_iterations <= MIXED_MAX_ITERATIONS
                 && self.spread.0 < MIXED_DROP * self.spread.1)
                 .then_some(NARROW_SIGMA_S),
-            NoiseKind::Sparse => None,
+            NoiseKind::Sparse => (self.varying() && !widened).then_some(NARROW_SIGMA_S),
         }
     }
 
@@ -405,6 +469,22 @@ impl NoiseReading {
             || displacement() > MIXED_RATIO * self.sigma_hat
     }
 
+    /// Whether the narrow run's result may be kept, beside [`keeps_narrow`] and
+    /// [`Self::keeps_narrow_displacement`]: on sparse noise whose level varies
+    /// ([`Self::varying`]) only if the median vertex moved at most [`VARYING_MEDIAN_RATIO`]
+    /// times as far from the input as in the run to the target (`medians` gives the two
+    /// medians of `|x_i − y_i|`, narrow run first; called only there); always on the other
+    /// readings. The noise the narrow run removes beyond the target's lies in the loud
+    /// regions, the tail of the displacements; a run that moves the median vertex much
+    /// further is rounding the shape (thin ridges) instead.
+    pub fn keeps_narrow_median(&self, medians: impl FnOnce() -> (f64, f64)) -> bool {
+        if !self.varying() {
+            return true;
+        }
+        let (narrow, target) = medians();
+        narrow <= VARYING_MEDIAN_RATIO * target
+    }
+
     /// How the narrow run is made (see the module docs): on strong white noise it continues from
     /// the run to the target (the wide kernel has removed the noise there, the narrow one then
     /// sharpens the creases it rounded), with no added vertex iterations; on correlated noise it
@@ -415,14 +495,17 @@ impl NoiseReading {
     ///
     /// On weaker white noise that looks partly correlated (`sigma_s` below [`STRONG_SIGMA_S`],
     /// see [`Self::narrowed_range`]) it is made as on correlated noise: the run to the target
-    /// had the narrow kernel already.
+    /// had the narrow kernel already. So on sparse noise whose level varies
+    /// ([`Self::varying`]): the run to the target stopped early, at the sparse target.
     pub fn narrow_run(&self, sigma_s: f64) -> NarrowRun {
         let strong_white = self.kind == NoiseKind::White && sigma_s >= STRONG_SIGMA_S;
         match self.kind {
-            NoiseKind::Correlated | NoiseKind::White if !strong_white => NarrowRun {
-                continues: false,
-                extra_vertex_iterations: CORRELATED_EXTRA_VERTEX_ITERATIONS,
-            },
+            NoiseKind::Correlated | NoiseKind::White | NoiseKind::Sparse if !strong_white => {
+                NarrowRun {
+                    continues: false,
+                    extra_vertex_iterations: CORRELATED_EXTRA_VERTEX_ITERATIONS,
+                }
+            }
             _ => NarrowRun {
                 continues: true,
                 extra_vertex_iterations: 0,
@@ -600,6 +683,49 @@ mod tests {
         let sp = read_noise(&d, 0.03, 1.0, (0.15, 0.01));
         assert_eq!(sp.kind, NoiseKind::Sparse);
         assert_eq!(sp.widened_range_at_stop(0.35, unmeasured), None);
+    }
+
+    #[test]
+    fn a_noise_level_growing_across_the_part_reads_as_varying_and_outliers_do_not() {
+        // |N(0, σ_i)| with σ_i growing linearly from 0 to 1: RMS / median ≈ 2.2
+        let mut rng = StableRng::new(5);
+        let n = 20001;
+        let d: Vec<f64> = (0..n)
+            .map(|i| (rng.normal() * i as f64 / n as f64).abs())
+            .collect();
+        let r = read_noise(&d, 0.1, 1.0, ROUGH);
+        assert_eq!(r.kind, NoiseKind::Sparse);
+        assert!(r.tail > SPARSE_TAIL && r.tail < VARYING_TAIL, "{}", r.tail);
+        assert!(r.varying());
+        assert_eq!(r.label(), "varying in level");
+        // the sparse target, and the narrow run from the input with the added vertex
+        // iterations, unless a curved surface widened the kernel at the first check
+        assert!((r.target - SPARSE_FACTOR * r.first_displacement).abs() < 1e-12);
+        assert_eq!(r.narrowed_range(0.35, false, 7), Some(NARROW_SIGMA_S));
+        assert_eq!(r.narrowed_range(CURVED_SIGMA_S, true, 5), None);
+        assert_eq!(
+            r.narrow_run(0.35),
+            NarrowRun {
+                continues: false,
+                extra_vertex_iterations: CORRELATED_EXTRA_VERTEX_ITERATIONS
+            }
+        );
+        // its result is kept if the median vertex moved at most 1.15 times as far as in the
+        // run to the target
+        assert!(r.keeps_narrow_median(|| (1.1, 1.0)));
+        assert!(!r.keeps_narrow_median(|| (VARYING_MEDIAN_RATIO + 0.01, 1.0)));
+        // isolated outliers over a quiet surface: a far heavier tail, no narrow run
+        let sp = read_noise(&sparse_displacements(), 0.03, 1.0, ROUGH);
+        assert!(sp.tail >= VARYING_TAIL && !sp.varying(), "{}", sp.tail);
+        // other readings never measure the medians
+        let unmeasured = || -> (f64, f64) { panic!("the medians were measured") };
+        assert!(sp.keeps_narrow_median(unmeasured));
+        assert_eq!(sp.label(), "sparse");
+        assert_eq!(sp.narrowed_range(0.35, false, 7), None);
+        // dense readings are never varying
+        let w = read_noise(&gaussian(20001, 0.3, 1), 0.3, 1.0, ROUGH);
+        assert!(!w.varying());
+        assert_eq!(w.label(), "white");
     }
 
     #[test]

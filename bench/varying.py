@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""Noise whose level varies across the part: pairs for `crease bench`.
+
+A scanner's noise grows with range and with the incidence of the beam, and merged scans carry
+different levels in different regions. These sets put Gaussian noise along the vertex normals
+(numpy; lengths relative to the mean edge length h of the clean mesh) whose σ follows the
+position or the normal, on 12 clean meshes of the shared benchmark data (the ten CNR ground
+truths, fandisk, rocker-arm).
+
+What it builds
+    development (`--set development`, seeds 41, 43, 47, 53, a generator per case):
+      rampy0.4   σ growing linearly from 0 to 0.4 h along y
+      twolevel   σ = 0.1 h where x is below its median, 0.4 h elsewhere
+      radial     σ growing from 0.05 to 0.45 h with the distance from the centroid
+      incid      σ = 0.1 + 0.3 (1 − |n · v|) h, growing with the incidence to a view
+                 direction v
+    held out (`--set heldout`, seed 61, one generator per mesh, drawn in this order):
+      quadz      σ growing from 0.05 to 0.4 h with the square of the height z
+      twolevel2  σ = 0.15 h on the 30% of the part of lowest x, 0.35 h elsewhere
+      view0.2    σ = 0.2 h along one fixed view direction (depth noise)
+      view0.4    the same at 0.4 h
+      radialin   σ falling from 0.4 to 0.05 h with the distance from the centroid
+
+    and `pairs.csv` (noisy files in OUT/noisy, clean files read from the data folder; the
+    sigma column is the RMS of σ over the vertices) for
+    `crease bench OUT/pairs.csv --methods tagc,bnf --sweep`. The development set is where the
+    reading of such noise in `crease/src/flow/noise_kind.rs` was measured, the held-out set was
+    made after its rule was fixed; the figures are in that file's docs and in the README.
+
+How to run (from the repository root; numpy and trimesh in a separate environment, for
+measurement only, never a dependency of crease):
+
+    python3 -m venv /work/devvenv && /work/devvenv/bin/pip install trimesh numpy scipy
+    /work/devvenv/bin/python bench/varying.py /work/varying --set development
+    ./target/release/crease bench /work/varying/pairs.csv --methods tagc,bnf --sweep
+"""
+import argparse
+import csv
+import os
+import sys
+
+try:
+    import numpy as np
+    import trimesh
+except ImportError:
+    sys.exit("bench/varying.py needs numpy and trimesh (see its docstring)")
+
+MESHES = {k: f"cnr/{k}_gt.obj" for k in [
+    "Pyramid", "block", "cube", "fertility", "joint", "part_Lp", "sharp_sphere",
+    "smooth-feature", "sphere", "trim-star"]}
+MESHES.update({"fandisk": "clean/fandisk.obj", "rocker-arm": "clean/rocker-arm.obj"})
+
+
+def development(v, n, h, save):
+    def along_normals(name, s, seed):
+        rng = np.random.default_rng(seed)
+        save(name, v + n * (rng.normal(0, 1, len(v)) * s * h)[:, None], np.sqrt((s**2).mean()))
+
+    y = (v[:, 1] - v[:, 1].min()) / np.ptp(v[:, 1])
+    along_normals("rampy0.4", 0.4 * y, 41)
+    x = v[:, 0]
+    along_normals("twolevel", np.where(x < np.median(x), 0.1, 0.4), 43)
+    r = np.linalg.norm(v - v.mean(0), axis=1)
+    r = r / r.max()
+    along_normals("radial", 0.05 + 0.4 * r, 47)
+    view = np.array([0.2, -0.3, 1.0])
+    view /= np.linalg.norm(view)
+    along_normals("incid", 0.1 + 0.3 * (1 - np.abs(n @ view)), 53)
+
+
+def heldout(v, n, h, save):
+    rng = np.random.default_rng(61)
+
+    def along_normals(name, s):
+        save(name, v + n * (rng.normal(0, 1, len(v)) * s * h)[:, None], np.sqrt((s**2).mean()))
+
+    z = (v[:, 2] - v[:, 2].min()) / np.ptp(v[:, 2])
+    along_normals("quadz", 0.05 + 0.35 * z**2)
+    x = v[:, 0]
+    along_normals("twolevel2", np.where(x < np.quantile(x, 0.3), 0.15, 0.35))
+    view = np.array([-0.5, 0.4, 1.0])
+    view /= np.linalg.norm(view)
+    save("view0.2", v + rng.normal(0, 0.2 * h, (len(v), 1)) * view, 0.2)
+    save("view0.4", v + rng.normal(0, 0.4 * h, (len(v), 1)) * view, 0.4)
+    r = np.linalg.norm(v - v.mean(0), axis=1)
+    r = r / r.max()
+    along_normals("radialin", 0.4 - 0.35 * r)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out", help="folder for noisy/ and pairs.csv")
+    ap.add_argument("--set", choices=["development", "heldout"], default="development")
+    ap.add_argument("--data", default=os.path.join(os.path.dirname(__file__), "..", "..", "shared", "data"))
+    a = ap.parse_args()
+    d = os.path.abspath(os.path.join(a.data, "meshes"))
+    missing = [p for p in MESHES.values() if not os.path.exists(os.path.join(d, p))]
+    if missing:
+        sys.exit(f"bench/varying.py: the shared data is not at {d} (missing {missing[0]})")
+    out = os.path.abspath(a.out)
+    os.makedirs(os.path.join(out, "noisy"), exist_ok=True)
+    rows = []
+    for mn, p in MESHES.items():
+        clean = os.path.join(d, p)
+        m = trimesh.load(clean, process=False)
+        v = np.asarray(m.vertices, float)
+        f = np.asarray(m.faces)
+        h = m.edges_unique_length.mean()
+        n = np.asarray(m.vertex_normals)
+
+        def save(name, x, sigma):
+            path = os.path.join(out, "noisy", f"{mn}_{name}.obj")
+            trimesh.Trimesh(x, f, process=False).export(path)
+            rows.append(dict(name=f"{mn}_{name}", noisy=path, clean=clean, sigma=round(float(sigma), 3)))
+
+        (development if a.set == "development" else heldout)(v, n, h, save)
+    with open(os.path.join(out, "pairs.csv"), "w", newline="") as fh:
+        wr = csv.DictWriter(fh, fieldnames=["name", "noisy", "clean", "sigma"])
+        wr.writeheader()
+        wr.writerows(rows)
+    print(f"{len(rows)} pairs in {os.path.join(out, 'pairs.csv')}")
+
+
+if __name__ == "__main__":
+    main()
