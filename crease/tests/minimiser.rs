@@ -545,6 +545,70 @@ fn noise_whose_level_grows_across_a_part_gets_the_narrow_run_that_isolated_outli
 }
 
 #[test]
+fn noise_at_two_levels_over_a_part_runs_the_narrow_kernel_on_past_the_estimate() {
+    use crease::flow::noise_kind::{NoiseKind, MIXED_DROP, MIXED_TAIL, NARROW_SIGMA_S};
+    let clean = shapes::cube(16);
+    // 0.1 h along the normals where x is below the middle, 0.4 h elsewhere
+    let mut rng = crease::rng::StableRng::new(11);
+    let h = clean.mean_edge_length();
+    let mid = {
+        let mut x: Vec<f64> = clean.positions().iter().map(|p| p.x).collect();
+        x.sort_by(f64::total_cmp);
+        x[x.len() / 2]
+    };
+    let normals = clean.vertex_normals();
+    let moved: Vec<_> = clean
+        .positions()
+        .iter()
+        .zip(&normals)
+        .map(|(p, n)| {
+            let level = if p.x < mid { 0.1 } else { 0.4 };
+            *p + *n * (rng.normal() * level * h)
+        })
+        .collect();
+    let mut mesh = clean.clone();
+    mesh.set_positions(moved);
+    let StartFilters {
+        opts,
+        sigma_hat,
+        read: (read, r),
+        at_sigma: (at_sigma, rs),
+    } = start_filters(&mesh);
+    let reading = r.noise.expect("read at the first check");
+    // white to σ̂ (a median: between the two levels), which the filter reaches at once; the
+    // spread dropped as under white noise alone, but the tail is heavier than Gaussian
+    assert_eq!(reading.kind, NoiseKind::White, "{reading:?}");
+    assert!(rs.normal_iterations <= 8, "{rs:?}");
+    assert!(
+        reading.spread.0 >= MIXED_DROP * reading.spread.1,
+        "{reading:?}"
+    );
+    assert!(reading.tail > MIXED_TAIL, "{reading:?}");
+    assert_eq!(r.narrowed_from, Some(opts.sigma_s));
+    assert_eq!(r.options.sigma_s, NARROW_SIGMA_S);
+    // it found more noise than σ̂ sees
+    let n = mesh.num_vertices() as f64;
+    let moved = (read
+        .positions()
+        .iter()
+        .zip(mesh.positions())
+        .map(|(a, b)| (*a - *b).length_squared())
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    assert!(
+        moved > 1.1 * reading.sigma_hat * mesh.mean_edge_length(),
+        "{moved} vs σ̂ {sigma_hat}"
+    );
+    let (a_read, a_sigma) = (
+        mean_angle_deg(&read, &clean),
+        mean_angle_deg(&at_sigma, &clean),
+    );
+    eprintln!("{reading:?}: {a_read:.2}° against {a_sigma:.2}° at σ̂");
+    assert!(a_read < 0.6 * a_sigma, "{a_read} vs {a_sigma}");
+}
+
+#[test]
 fn noise_of_every_kind_on_a_curved_surface_restarts_the_filter_with_a_wider_kernel() {
     use crease::flow::bnf::bilateral_normal_filter_to_estimated_noise;
     use crease::flow::bnf::FIRST_CHECK;

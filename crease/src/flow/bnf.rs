@@ -560,27 +560,31 @@ pub fn bilateral_normal_filter_to_estimated_noise(
     let seconds = first.report.seconds + run.as_ref().map_or(0.0, |r| r.report.seconds);
     let narrow_run = run.as_ref().unwrap_or(&first);
     let cancelled = narrow_run.report.stop != BnfStop::Completed;
-    let keep = cancelled
-        || (keeps_narrow(normal_spread(
-            narrow_run.mesh.positions(),
-            mesh.faces(),
-            mesh.topology(),
-        )) && reading.keeps_narrow_displacement(opts.sigma_s, || {
-            rms_free(
-                narrow_run.mesh.positions(),
-                mesh.positions(),
-                &narrow_run.fixed,
-            ) / first.report.mean_edge_length
-        }) && reading.keeps_narrow_median(|| {
-            (
-                median_free(
+    let keep = cancelled || {
+        let spread = normal_spread(narrow_run.mesh.positions(), mesh.faces(), mesh.topology());
+        keeps_narrow(spread)
+            && reading.keeps_narrow_spread(opts.sigma_s, || {
+                let target = normal_spread(first.mesh.positions(), mesh.faces(), mesh.topology());
+                (spread, target)
+            })
+            && reading.keeps_narrow_displacement(opts.sigma_s, || {
+                rms_free(
                     narrow_run.mesh.positions(),
                     mesh.positions(),
                     &narrow_run.fixed,
-                ),
-                median_free(first.mesh.positions(), mesh.positions(), &first.fixed),
-            )
-        }));
+                ) / first.report.mean_edge_length
+            })
+            && reading.keeps_narrow_median(|| {
+                (
+                    median_free(
+                        narrow_run.mesh.positions(),
+                        mesh.positions(),
+                        &narrow_run.fixed,
+                    ),
+                    median_free(first.mesh.positions(), mesh.positions(), &first.fixed),
+                )
+            })
+    };
     if !keep {
         return Ok((
             first.mesh,

@@ -42,6 +42,7 @@
 //! white, σ_s ≥ 0.4
 //! white, σ_s < 0.4, σ̂ reached within 8 iterations,            kept if s(y_narrow) < 0.05
 //!   drop < 9.3 (partly correlated)                              and d_narrow > 1.1 σ̂
+//!   or tail > 1.8 (a varying level)                             (tail only: and 1.5 s(y_narrow) ≤ s(y))
 //! sparse, tail < 2.5 (a level varying across the part),        kept if s(y_narrow) < 0.05
 //!   not widened: narrow run σ_s = 0.35, every iteration        and m_narrow ≤ 1.15 m
 //! ```
@@ -247,6 +248,30 @@
 //!   of 0.2 and 0.4 `h`, σ 0.4 → 0.05 `h` from the centroid out: 60 pairs), it changed 8, 7
 //!   better (cube 2.91° → 1.07°, joint 2.47° → 1.66°, sphere 2.33° → 1.92°, smooth-feature
 //!   1.30° → 1.00°) and one worse (sphere under depth noise of 0.2 `h`, 1.94° → 1.97°).
+//! - The same noise read as white ([`MIXED_TAIL`], [`MIXED_TAIL_SPREAD_DROP`]): where the level
+//!   changes in a step (0.1 `h` on one half, 0.4 `h` on the other) the displacements at the
+//!   first check have `tail` 1.88–1.99, below the sparse threshold; `σ̂`, a median, lies
+//!   between the two levels, the filter reaches it at the first check, and the drop of the
+//!   normal spread there (10.6–14.4) is that of white noise alone, so the narrow run of partly
+//!   correlated noise was not tried and the loud half kept its noise (cube 4.94°, joint 4.43°,
+//!   against 2.52° and 2.49° for the bilateral filter at its default). Gaussian noise along the
+//!   normals has `tail` 1.36–1.53; above 1.8 the narrow run is now tried whatever the drop,
+//!   with the keep tests of partly correlated noise, where it reached the keep decision on 12
+//!   of the 344 pairs of these checks (the 237 of the earlier checks, the 48 of the
+//!   development set above, the 35 of `bench/stress.py`, 24 impulsive ones at 10–50%). The
+//!   drop of the normal spread from the run to the target's surface to the narrow run's was
+//!   1.60–4.72 on the ten where the narrow run gained and 1.27 and 1.41 on the two where it
+//!   lost (fandisk and part_Lp at σ = 0.3 in random directions, 2.47° → 3.16° and 2.65° →
+//!   3.16°: the narrow run removed no roughness there and rounded their curved patches): the
+//!   narrow run admitted by the tail alone is kept where that drop is at least 1.5. It changed
+//!   10 pairs, 9 better (cube with two levels 4.94° → 1.24°, smooth-feature 4.76° → 1.69°,
+//!   Pyramid 4.05° → 1.56°, joint 4.43° → 1.89°, Pyramid with σ 0 → 0.4 `h` 2.57° → 1.06°; held
+//!   out, in random directions, cube σ = 0.45 4.17° → 1.68°, Pyramid 3.55° → 1.77°,
+//!   smooth-feature σ = 0.3 2.14° → 1.20°, joint 2.44° → 1.68°) and one worse (fandisk with σ 0
+//!   → 0.4 `h` 3.02° → 3.19°); no development or shared pair. Held out, made before the rule
+//!   (the seed 61 set above): 2 of 60 changed, both better (depth noise of 0.2 `h` on joint
+//!   1.82° → 1.41°, smooth-feature 1.21° → 0.85°); where the quiet part is the smaller (0.15
+//!   `h` on 30% of the part, 0.35 `h` on the rest) the tail is 1.52–1.59 and nothing changes.
 //! - The filter alone, per noise kind (mean normal angle, degrees; white-noise pairs unchanged):
 //!   correlated 10.91 → 8.55 (best count per pair 8.17), impulsive 4.77 → 4.39 (4.12).
 //!
@@ -340,6 +365,16 @@ pub const MIXED_DROP: f64 = 9.3;
 /// result may be kept ([`NoiseReading::keeps_narrow_displacement`]): the filter found more noise
 /// than the estimate sees.
 pub const MIXED_RATIO: f64 = 1.1;
+/// On weaker white noise, the `tail` of the displacements at the first check above which the
+/// filter tries the narrow run whatever the drop of the normal spread
+/// ([`NoiseReading::narrowed_range`]): heavier than that of Gaussian noise along the normals
+/// (1.36–1.53), as noise whose level varies across the part leaves it (or noise in random
+/// directions).
+pub const MIXED_TAIL: f64 = 1.8;
+/// The least drop `s(y) / s(y_narrow)` of the normal spread from the run to the target's
+/// surface to the narrow run's at which the narrow run admitted by [`MIXED_TAIL`] alone is kept
+/// ([`NoiseReading::keeps_narrow_spread`]): it removed roughness the run to the target left.
+pub const MIXED_TAIL_SPREAD_DROP: f64 = 1.5;
 
 /// How the narrow run of [`NoiseReading::narrowed_range`] is made ([`NoiseReading::narrow_run`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -434,9 +469,11 @@ impl NoiseReading {
     /// tried too when the noise looks partly correlated (white noise with a correlated part, as
     /// a scanner's): the run to the target was not `widened` and reached `σ̂` within
     /// [`MIXED_MAX_ITERATIONS`] normal iterations (`normal_iterations`, those it ran), and the
-    /// drop of the normal spread at the first check is below [`MIXED_DROP`]. Its result must
-    /// then also have moved the surface by more than [`MIXED_RATIO`] `σ̂`
-    /// ([`Self::keeps_narrow_displacement`]).
+    /// drop of the normal spread at the first check is below [`MIXED_DROP`] or the `tail` of
+    /// its displacements above [`MIXED_TAIL`]. Its result must then also have moved the surface
+    /// by more than [`MIXED_RATIO`] `σ̂` ([`Self::keeps_narrow_displacement`]), and where only
+    /// the tail admitted it, have turned its surface [`MIXED_TAIL_SPREAD_DROP`] times less
+    /// from face to face than the run to the target did ([`Self::keeps_narrow_spread`]).
     pub fn narrowed_range(
         &self,
         sigma_s: f64,
@@ -449,7 +486,7 @@ impl NoiseReading {
             NoiseKind::White => (!widened
                 && self.sigma_hat >= MIN_NOISE
                 && normal_iterations <= MIXED_MAX_ITERATIONS
-                && self.spread.0 < MIXED_DROP * self.spread.1)
+                && (self.spread.0 < MIXED_DROP * self.spread.1 || self.tail > MIXED_TAIL))
                 .then_some(NARROW_SIGMA_S),
             NoiseKind::Sparse => (self.varying() && !widened).then_some(NARROW_SIGMA_S),
         }
@@ -467,6 +504,25 @@ impl NoiseReading {
         self.kind != NoiseKind::White
             || sigma_s >= STRONG_SIGMA_S
             || displacement() > MIXED_RATIO * self.sigma_hat
+    }
+
+    /// Whether the narrow run's result may be kept, beside [`keeps_narrow`]: on weaker white
+    /// noise (a kernel `sigma_s` below [`STRONG_SIGMA_S`]) whose narrow run only the `tail`
+    /// admitted (the drop of the normal spread at the first check was [`MIXED_DROP`] or more,
+    /// [`Self::narrowed_range`]) only if the narrow run's surface turns at least
+    /// [`MIXED_TAIL_SPREAD_DROP`] times less from face to face than the run to the target's
+    /// (`spreads` gives the two normal spreads, narrow run first; called only there); always
+    /// otherwise. A narrow run that smooths the surface little more than the run to the target
+    /// removes no noise that run left, and rounds what it did not (curved patches, fillets).
+    pub fn keeps_narrow_spread(&self, sigma_s: f64, spreads: impl FnOnce() -> (f64, f64)) -> bool {
+        if self.kind != NoiseKind::White
+            || sigma_s >= STRONG_SIGMA_S
+            || self.spread.0 < MIXED_DROP * self.spread.1
+        {
+            return true;
+        }
+        let (narrow, target) = spreads();
+        MIXED_TAIL_SPREAD_DROP * narrow <= target
     }
 
     /// Whether the narrow run's result may be kept, beside [`keeps_narrow`] and
@@ -832,6 +888,24 @@ mod tests {
         assert!(!w.narrow_run(weak).continues);
         assert!(w.keeps_narrow_displacement(weak, || MIXED_RATIO * 0.3 + 1e-9));
         assert!(!w.keeps_narrow_displacement(weak, || MIXED_RATIO * 0.3 - 1e-9));
+        // a drop as white noise's, but a tail heavier than Gaussian noise's: tried, and kept
+        // only if the narrow run's surface turns 1.5 times less than the target run's
+        let mut heavy = read_noise(&dense, 0.3, 1.0, smooth);
+        assert!(heavy.tail < MIXED_TAIL);
+        heavy.tail = MIXED_TAIL + 0.01;
+        assert_eq!(heavy.narrowed_range(weak, false, 5), Some(NARROW_SIGMA_S));
+        assert_eq!(
+            heavy.narrowed_range(weak, false, MIXED_MAX_ITERATIONS + 1),
+            None
+        );
+        assert!(heavy.keeps_narrow_spread(weak, || (0.02, MIXED_TAIL_SPREAD_DROP * 0.02)));
+        assert!(!heavy.keeps_narrow_spread(weak, || (0.02, MIXED_TAIL_SPREAD_DROP * 0.02 - 1e-9)));
+        // admitted by the drop, by a strong kernel, or another kind: never measured
+        let unmeasured = || -> (f64, f64) { panic!("the spreads were measured") };
+        assert!(w.keeps_narrow_spread(weak, unmeasured));
+        assert!(heavy.keeps_narrow_spread(STRONG_SIGMA_S, unmeasured));
+        let c = read_noise(&dense, 0.1, 1.0, ROUGH);
+        assert!(c.keeps_narrow_spread(weak, unmeasured));
         // strong white noise and correlated noise have no such condition
         assert!(w.keeps_narrow_displacement(STRONG_SIGMA_S, || 0.0));
         let c = read_noise(&dense, 0.1, 1.0, ROUGH);
