@@ -477,33 +477,37 @@ fn the_default_reads_correlated_and_sparse_noise_and_filters_them_further() {
     }
 }
 
-/// `clean` with Gaussian noise along its vertex normals whose σ grows linearly from 0 to
-/// `top` mean edge lengths along x (a scanner's noise, growing with range).
-fn with_noise_growing_along_x(clean: &Mesh, top: f64, seed: u64) -> Mesh {
+/// `clean` with Gaussian noise along its vertex normals of σ = `level(p)` mean edge lengths at
+/// the vertex position `p` (a scanner's noise, whose level varies across the part).
+fn with_noise_of_level(clean: &Mesh, seed: u64, level: impl Fn(glam::DVec3) -> f64) -> Mesh {
     let mut rng = crease::rng::StableRng::new(seed);
     let h = clean.mean_edge_length();
-    let p = clean.positions();
-    let (lo, hi) = p
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
-            (a.min(q.x), b.max(q.x))
-        });
     let normals = clean.vertex_normals();
-    let moved: Vec<_> = p
+    let moved: Vec<_> = clean
+        .positions()
         .iter()
         .zip(&normals)
-        .map(|(q, n)| *q + *n * (rng.normal() * top * h * (q.x - lo) / (hi - lo)))
+        .map(|(p, n)| *p + *n * (rng.normal() * level(*p) * h))
         .collect();
     let mut m = clean.clone();
     m.set_positions(moved);
     m
 }
 
+/// The range of the x coordinates of `m`'s vertices, and their median.
+fn x_range_and_median(m: &Mesh) -> (f64, f64, f64) {
+    let mut x: Vec<f64> = m.positions().iter().map(|p| p.x).collect();
+    x.sort_by(f64::total_cmp);
+    (x[0], x[x.len() - 1], x[x.len() / 2])
+}
+
 #[test]
 fn noise_whose_level_grows_across_a_part_gets_the_narrow_run_that_isolated_outliers_do_not() {
     use crease::flow::noise_kind::{NoiseKind, NARROW_SIGMA_S, VARYING_TAIL};
     let clean = shapes::cube(16);
-    let mesh = with_noise_growing_along_x(&clean, 0.5, 7);
+    // σ growing linearly from 0 to 0.5 h along x
+    let (lo, hi, _) = x_range_and_median(&clean);
+    let mesh = with_noise_of_level(&clean, 7, |p| 0.5 * (p.x - lo) / (hi - lo));
     let StartFilters {
         opts,
         sigma_hat,
@@ -546,28 +550,13 @@ fn noise_whose_level_grows_across_a_part_gets_the_narrow_run_that_isolated_outli
 
 #[test]
 fn noise_at_two_levels_over_a_part_runs_the_narrow_kernel_on_past_the_estimate() {
-    use crease::flow::noise_kind::{NoiseKind, MIXED_DROP, MIXED_TAIL, NARROW_SIGMA_S};
+    use crease::flow::noise_kind::{
+        NoiseKind, MIXED_DROP, MIXED_MAX_ITERATIONS, MIXED_TAIL, NARROW_SIGMA_S,
+    };
     let clean = shapes::cube(16);
     // 0.1 h along the normals where x is below the middle, 0.4 h elsewhere
-    let mut rng = crease::rng::StableRng::new(11);
-    let h = clean.mean_edge_length();
-    let mid = {
-        let mut x: Vec<f64> = clean.positions().iter().map(|p| p.x).collect();
-        x.sort_by(f64::total_cmp);
-        x[x.len() / 2]
-    };
-    let normals = clean.vertex_normals();
-    let moved: Vec<_> = clean
-        .positions()
-        .iter()
-        .zip(&normals)
-        .map(|(p, n)| {
-            let level = if p.x < mid { 0.1 } else { 0.4 };
-            *p + *n * (rng.normal() * level * h)
-        })
-        .collect();
-    let mut mesh = clean.clone();
-    mesh.set_positions(moved);
+    let (_, _, mid) = x_range_and_median(&clean);
+    let mesh = with_noise_of_level(&clean, 11, |p| if p.x < mid { 0.1 } else { 0.4 });
     let StartFilters {
         opts,
         sigma_hat,
@@ -578,7 +567,7 @@ fn noise_at_two_levels_over_a_part_runs_the_narrow_kernel_on_past_the_estimate()
     // white to σ̂ (a median: between the two levels), which the filter reaches at once; the
     // spread dropped as under white noise alone, but the tail is heavier than Gaussian
     assert_eq!(reading.kind, NoiseKind::White, "{reading:?}");
-    assert!(rs.normal_iterations <= 8, "{rs:?}");
+    assert!(rs.normal_iterations <= MIXED_MAX_ITERATIONS, "{rs:?}");
     assert!(
         reading.spread.0 >= MIXED_DROP * reading.spread.1,
         "{reading:?}"
