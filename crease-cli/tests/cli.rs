@@ -630,6 +630,44 @@ fn denoise_says_which_noise_the_start_read() {
         "{m}"
     );
     assert!(m.contains("run on over flat pieces"), "{m}");
+    // noise whose level varies across the cube: 0.1 h on one half and 0.4 h on the other, and
+    // σ growing from 0 to 0.5 h along x
+    let cube = shapes::cube(16);
+    let h = cube.mean_edge_length();
+    let normals = cube.vertex_normals();
+    let with_level = |name: &str, level: &dyn Fn(f64) -> f64| {
+        let mut rng = crease::rng::StableRng::new(11);
+        let mut m = cube.clone();
+        let moved = cube
+            .positions()
+            .iter()
+            .zip(&normals)
+            .map(|(p, n)| *p + *n * (rng.normal() * level(p.x) * h))
+            .collect();
+        m.set_positions(moved);
+        let path = dir.path().join(name);
+        write_mesh(&path, &m).unwrap();
+        path
+    };
+    let (lo, hi) = cube
+        .positions()
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.x), b.max(p.x))
+        });
+    let mid = 0.5 * (lo + hi);
+    let two = summary(&with_level("two.obj", &|x| if x < mid { 0.1 } else { 0.4 }));
+    assert!(
+        two.contains("noise read as white with a heavy tail"),
+        "{two}"
+    );
+    assert!(two.contains("run on over flat pieces"), "{two}");
+    let ramp = summary(&with_level("ramp.obj", &|x| 0.5 * (x - lo) / (hi - lo)));
+    assert!(
+        ramp.contains("noise read as sparse with a moderate tail"),
+        "{ramp}"
+    );
+    assert!(ramp.contains("run on over flat pieces"), "{ramp}");
 }
 
 #[test]

@@ -433,9 +433,15 @@ fn start_summary(r: &crease::flow::FlowReport) -> String {
             format!(", noise read as {}", n.label())
         }
         // a white reading's narrow run from a kernel narrower than the strong-noise one: the
-        // noise looked partly correlated (`NoiseReading::narrowed_range`)
-        (Some(_), Some(s)) if s < crease::flow::noise_kind::STRONG_SIGMA_S => {
-            ", noise read as white with a correlated part".to_string()
+        // noise looked partly correlated, or its displacements' tail was heavy (a level varying
+        // across the part, noise in random directions)
+        // (`NoiseReading::narrowed_range`)
+        (Some(n), Some(s)) if s < crease::flow::noise_kind::STRONG_SIGMA_S => {
+            if n.white_by_tail() {
+                ", noise read as white with a heavy tail".to_string()
+            } else {
+                ", noise read as white with a correlated part".to_string()
+            }
         }
         _ => String::new(),
     };

@@ -420,11 +420,12 @@ impl NoiseReading {
         self.kind == NoiseKind::Sparse && self.tail < VARYING_TAIL
     }
 
-    /// How reports name the reading: the kind's name, or "varying in level" for a sparse
-    /// reading that is [`Self::varying`].
+    /// How reports name the reading: the kind's name, or "sparse with a moderate tail" for a
+    /// sparse reading that is [`Self::varying`] (most often noise whose level varies across
+    /// the part).
     pub fn label(&self) -> &'static str {
         if self.varying() {
-            "varying in level"
+            "sparse with a moderate tail"
         } else {
             self.kind.name()
         }
@@ -506,6 +507,14 @@ impl NoiseReading {
             || displacement() > MIXED_RATIO * self.sigma_hat
     }
 
+    /// Whether a white reading's spread dropped at the first check as under white noise alone
+    /// ([`MIXED_DROP`] or more), so that on weaker white noise only its `tail` (above
+    /// [`MIXED_TAIL`]) can admit the narrow run ([`Self::narrowed_range`]): a level varying
+    /// across the part rather than a correlated part.
+    pub fn white_by_tail(&self) -> bool {
+        self.kind == NoiseKind::White && self.spread.0 >= MIXED_DROP * self.spread.1
+    }
+
     /// Whether the narrow run's result may be kept, beside [`keeps_narrow`]: on weaker white
     /// noise (a kernel `sigma_s` below [`STRONG_SIGMA_S`]) whose narrow run only the `tail`
     /// admitted (the drop of the normal spread at the first check was [`MIXED_DROP`] or more,
@@ -515,10 +524,7 @@ impl NoiseReading {
     /// otherwise. A narrow run that smooths the surface little more than the run to the target
     /// removes no noise that run left, and rounds what it did not (curved patches, fillets).
     pub fn keeps_narrow_spread(&self, sigma_s: f64, spreads: impl FnOnce() -> (f64, f64)) -> bool {
-        if self.kind != NoiseKind::White
-            || sigma_s >= STRONG_SIGMA_S
-            || self.spread.0 < MIXED_DROP * self.spread.1
-        {
+        if sigma_s >= STRONG_SIGMA_S || !self.white_by_tail() {
             return true;
         }
         let (narrow, target) = spreads();
@@ -753,7 +759,7 @@ mod tests {
         assert_eq!(r.kind, NoiseKind::Sparse);
         assert!(r.tail > SPARSE_TAIL && r.tail < VARYING_TAIL, "{}", r.tail);
         assert!(r.varying());
-        assert_eq!(r.label(), "varying in level");
+        assert_eq!(r.label(), "sparse with a moderate tail");
         // the sparse target, and the narrow run from the input with the added vertex
         // iterations, unless a curved surface widened the kernel at the first check
         assert!((r.target - SPARSE_FACTOR * r.first_displacement).abs() < 1e-12);
