@@ -21,6 +21,25 @@ What it builds
       view0.4    the same at 0.4 h
       radialin   σ falling from 0.4 to 0.05 h with the distance from the centroid
 
+    correlated (`--set correlated`; a unit Gaussian per vertex averaged over its one-ring K
+    times and scaled to RMS 1, times the level, along the normals; one generator per mesh,
+    drawn in this order):
+      corramp      seed 71, 9 meshes (not sphere, trim-star, rocker-arm): K = 2, σ growing
+                   from 0 to 0.5 h along x
+      corrramp_w   the same correlated field times 0.3 + white noise times 0.1, all times
+                   (0.3 + 0.7 x'), x' the normalised x
+      corr3y       seed 73: K = 3, σ growing from 0 to 0.4 h along y
+      corr2half    K = 2, 0.05 h where x is below its median, 0.4 h elsewhere
+      corr2rad     K = 2, σ growing from 0 to 0.45 h with the distance from the centroid
+    correlated, held out (`--set correlated-heldout`, seed 79):
+      corr2z       K = 2, σ growing from 0.05 to 0.45 h along z
+      corr4two     K = 4, 0.1 h on the 40% of the part of lowest y, 0.35 h elsewhere
+      corr3radw    K = 3, σ growing from 0 to 0.4 h with the distance from the centroid, plus
+                   white noise of 0.05 h
+      (and, made with `crease noise GT -o N --sigma 0.45 --impulsive F --seed 83` for F = 0.15
+      and 0.25 on cube, block, joint, part_Lp, trim-star, smooth-feature, Pyramid and sphere,
+      impulsive pairs that must not read as correlated)
+
     and `pairs.csv` (noisy files in OUT/noisy, clean files read from the data folder; the
     sigma column is the RMS of σ over the vertices) for
     `crease bench OUT/pairs.csv --methods tagc,bnf --sweep`. The development set is where the
@@ -87,10 +106,54 @@ def heldout(v, n, h, save):
     along_normals("radialin", 0.4 - 0.35 * r)
 
 
+def smoothed(z, ring, k):
+    for _ in range(k):
+        z = np.array([(z[i] + z[ring[i]].sum()) / (1 + len(ring[i])) for i in range(len(z))])
+    return z / np.sqrt((z**2).mean())
+
+
+def correlated(v, n, h, save, ring, mesh):
+    if mesh not in ("sphere", "trim-star", "rocker-arm"):
+        rng = np.random.default_rng(71)
+        x = (v[:, 0] - v[:, 0].min()) / np.ptp(v[:, 0])
+        z = smoothed(rng.normal(0, 1, len(v)), ring, 2)
+        save("corramp", v + n * (z * 0.5 * x * h)[:, None], 0.29)
+        w = rng.normal(0, 1, len(v))
+        save("corrramp_w", v + n * ((0.3 * z + 0.1 * w) * (0.3 + 0.7 * x) * h)[:, None], 0.25)
+    rng = np.random.default_rng(73)
+
+    def corr(k):
+        return smoothed(rng.normal(0, 1, len(v)), ring, k)
+
+    y = (v[:, 1] - v[:, 1].min()) / np.ptp(v[:, 1])
+    save("corr3y", v + n * (corr(3) * 0.4 * y * h)[:, None], 0.23)
+    x = v[:, 0]
+    save("corr2half", v + n * (corr(2) * np.where(x < np.median(x), 0.05, 0.4) * h)[:, None], 0.28)
+    r = np.linalg.norm(v - v.mean(0), axis=1)
+    r = r / r.max()
+    save("corr2rad", v + n * (corr(2) * 0.45 * r * h)[:, None], 0.26)
+
+
+def correlated_heldout(v, n, h, save, ring, mesh):
+    rng = np.random.default_rng(79)
+
+    def corr(k):
+        return smoothed(rng.normal(0, 1, len(v)), ring, k)
+
+    z = (v[:, 2] - v[:, 2].min()) / np.ptp(v[:, 2])
+    save("corr2z", v + n * (corr(2) * (0.05 + 0.4 * z) * h)[:, None], 0.25)
+    y = v[:, 1]
+    save("corr4two", v + n * (corr(4) * np.where(y < np.quantile(y, 0.4), 0.1, 0.35) * h)[:, None], 0.28)
+    r = np.linalg.norm(v - v.mean(0), axis=1)
+    r = r / r.max()
+    save("corr3radw", v + n * ((corr(3) * 0.4 * r + rng.normal(0, 0.05, len(v))) * h)[:, None], 0.25)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", help="folder for noisy/ and pairs.csv")
-    ap.add_argument("--set", choices=["development", "heldout"], default="development")
+    ap.add_argument("--set", choices=["development", "heldout", "correlated", "correlated-heldout"],
+                    default="development")
     ap.add_argument("--data", default=os.path.join(os.path.dirname(__file__), "..", "..", "shared", "data"))
     a = ap.parse_args()
     d = os.path.abspath(os.path.join(a.data, "meshes"))
@@ -113,7 +176,13 @@ def main():
             trimesh.Trimesh(x, f, process=False).export(path)
             rows.append(dict(name=f"{mn}_{name}", noisy=path, clean=clean, sigma=round(float(sigma), 3)))
 
-        (development if a.set == "development" else heldout)(v, n, h, save)
+        if a.set == "development":
+            development(v, n, h, save)
+        elif a.set == "heldout":
+            heldout(v, n, h, save)
+        else:
+            (correlated if a.set == "correlated" else correlated_heldout)(
+                v, n, h, save, m.vertex_neighbors, mn)
     with open(os.path.join(out, "pairs.csv"), "w", newline="") as fh:
         wr = csv.DictWriter(fh, fieldnames=["name", "noisy", "clean", "sigma"])
         wr.writeheader()

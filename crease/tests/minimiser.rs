@@ -549,6 +549,51 @@ fn noise_whose_level_grows_across_a_part_gets_the_narrow_run_that_isolated_outli
 }
 
 #[test]
+fn correlated_noise_whose_level_grows_across_a_part_reads_as_correlated_not_sparse() {
+    use crease::eval::{add_noise, NoiseOptions};
+    use crease::flow::noise_kind::{NoiseKind, SPARSE_FACTOR, SPARSE_TAIL};
+    let clean = shapes::cube(16);
+    // correlated noise over 2 rings, its level growing from 0 to 0.5 h along x
+    let (lo, hi, _) = x_range_and_median(&clean);
+    let correlated = NoiseOptions {
+        sigma: 0.5,
+        seed: 5,
+        correlation: 2,
+        ..Default::default()
+    };
+    let full = add_noise(&clean, &correlated).expect("noise").0;
+    let moved: Vec<_> = clean
+        .positions()
+        .iter()
+        .zip(full.positions())
+        .map(|(c, q)| *c + (*q - *c) * ((c.x - lo) / (hi - lo)))
+        .collect();
+    let mut mesh = clean.clone();
+    mesh.set_positions(moved);
+    let StartFilters {
+        opts,
+        read: (read, r),
+        ..
+    } = start_filters(&mesh);
+    let reading = r.noise.expect("read at the first check");
+    // the quiet end makes the tail heavy, as outliers would; the rest is correlated noise's
+    assert!(reading.tail >= SPARSE_TAIL, "{reading:?}");
+    assert_eq!(reading.kind, NoiseKind::Correlated, "{reading:?}");
+    // the sparse target would have stopped the filter early, with the loud end still noisy
+    let h = mesh.mean_edge_length();
+    let sparse_target = SPARSE_FACTOR * reading.first_displacement * h;
+    let (at_sparse, s) =
+        bilateral_normal_filter_to_noise_level(&mesh, &opts, sparse_target, &mut |_| true).unwrap();
+    assert!(s.normal_iterations < r.normal_iterations, "{s:?}");
+    let (a_read, a_sparse) = (
+        mean_angle_deg(&read, &clean),
+        mean_angle_deg(&at_sparse, &clean),
+    );
+    eprintln!("{reading:?}: {a_read:.2}° against {a_sparse:.2}° at the sparse target");
+    assert!(a_read < 0.8 * a_sparse, "{a_read} vs {a_sparse}");
+}
+
+#[test]
 fn noise_at_two_levels_over_a_part_runs_the_narrow_kernel_on_past_the_estimate() {
     use crease::flow::noise_kind::{
         NoiseKind, MIXED_DROP, MIXED_MAX_ITERATIONS, MIXED_TAIL, NARROW_SIGMA_S,

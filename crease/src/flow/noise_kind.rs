@@ -14,8 +14,10 @@
 //! ```text
 //! tail = RMS(|x − y|) / median(|x − y|)
 //! drop = s(x) / s(y)        (s: the normal spread of [`super::normal_spread`])
-//! sparse      if tail ≥ 2                                  target = 1.1 · d₁
-//! correlated  if tail < 2, d₁ > 1.4 · σ̂ and drop ≥ 1.5     target = 1.6 · d₁
+//! sparse      if tail ≥ 2, unless as below                 target = 1.1 · d₁
+//! correlated  if tail < 2, d₁ > 1.4 · σ̂ and drop ≥ 1.5,    target = 1.6 · d₁
+//!             or 2 ≤ tail < 3.5, d₁ > 1.75 · σ̂, drop ≥ 1.5
+//!             and s(y) ≤ 0.05 (a level varying over flat pieces)
 //! white       otherwise                                    target = σ̂
 //! ```
 //!
@@ -248,6 +250,29 @@
 //!   of 0.2 and 0.4 `h`, σ 0.4 → 0.05 `h` from the centroid out: 60 pairs), it changed 8, 7
 //!   better (cube 2.91° → 1.07°, joint 2.47° → 1.66°, sphere 2.33° → 1.92°, smooth-feature
 //!   1.30° → 1.00°) and one worse (sphere under depth noise of 0.2 `h`, 1.94° → 1.97°).
+//! - Correlated noise whose level varies ([`VARYING_CORRELATED_TAIL`],
+//!   [`VARYING_CORRELATED_RATIO`]). Made in numpy (a unit Gaussian per vertex, averaged over
+//!   its one-ring 2 or 3 times and scaled to RMS 1, times a level along the normals): σ 0 →
+//!   0.5 `h` along x over 2 rings (seed 71, 9 meshes), 0 → 0.4 `h` along y over 3 rings, 0.05
+//!   `h` on one half and 0.4 `h` on the other over 2 rings, 0 → 0.45 `h` from the centroid out
+//!   (seed 73, 12 meshes). The quiet regions give the displacements a heavy tail (2.0–3.4) and
+//!   the noise read as sparse: the filter stopped after 6 iterations (cube 5.39°, against 4.00°
+//!   for the bilateral filter at its default). The signature of correlated noise stayed: `d₁`
+//!   1.77–6.1 `σ̂` and a drop of the normal spread of 1.5–3.4 at the first check. Dense impulses
+//!   (20–30% of the vertices) have `d₁` 1.07–1.77 `σ̂`, with tails of 3.8 or more where `d₁`
+//!   passes 1.6 `σ̂` on a part of flat pieces, and sparse ones (5%) drop the spread by 1.13 at
+//!   most; on curved parts both overlap the varying noise, which is read as correlated only
+//!   where the filtered spread is that of flat pieces (`s(y)` ≤ 0.05). It changed 19 of the 54
+//!   pairs, 18 better (cube with two levels 5.04° → 1.78°, with σ 0 → 0.5 `h` 5.40° → 1.59°,
+//!   smooth-feature 5.41° → 2.02°, fandisk 5.38° → 3.83°) and trim-star with two levels worse
+//!   (6.94° → 7.78°), and none of the 237 development, shared and held-out pairs of the earlier
+//!   checks, nor of the sets above. Held out, made after the rule was fixed (seed 79, 12
+//!   meshes: σ 0.05 → 0.45 `h` along z over 2 rings, 0.1 `h` on 40% of the part and 0.35 `h`
+//!   on the rest over 4 rings, 0 → 0.4 `h` from the centroid out over 3 rings with white
+//!   noise of 0.05 `h`; and `crease noise --impulsive` 15% and 25% at 0.45 `h` on 8 meshes,
+//!   seed 83: 52 pairs), it changed 5, all for the better (cube σ 0.05 → 0.45 `h` 5.33° →
+//!   1.67°, Pyramid with two levels 5.15° → 1.98°, smooth-feature 4.60° → 1.50°, part_Lp 3.93°
+//!   → 2.84°), and no impulsive pair.
 //! - The same noise read as white ([`MIXED_TAIL`], [`MIXED_TAIL_SPREAD_DROP`]): where the level
 //!   changes in a step (0.1 `h` on one half, 0.4 `h` on the other) the displacements at the
 //!   first check have `tail` 1.88–1.99, below the sparse threshold; `σ̂`, a median, lies
@@ -319,6 +344,15 @@ pub const VARYING_TAIL: f64 = 2.5;
 /// displacement to the run to the target's at which the narrow run is kept
 /// ([`NoiseReading::keeps_narrow_median`]).
 pub const VARYING_MEDIAN_RATIO: f64 = 1.15;
+/// Below this `tail` (and at or above [`SPARSE_TAIL`]) the displacements of correlated noise
+/// whose level varies across a part of flat pieces are told from isolated outliers by
+/// correlated noise's signature ([`VARYING_CORRELATED_RATIO`], [`CORRELATED_SPREAD_DROP`]):
+/// [`read_noise`] reads them as correlated.
+pub const VARYING_CORRELATED_TAIL: f64 = 3.5;
+/// The `d₁ / σ̂` above which a heavy tail below [`VARYING_CORRELATED_TAIL`] is correlated noise
+/// whose level varies ([`read_noise`]): above the 1.07–1.77 of dense impulses (20–30% of the
+/// vertices), whose tails are heavier than that bound where they come close to it.
+pub const VARYING_CORRELATED_RATIO: f64 = 1.75;
 /// [`read_noise`]'s threshold on `d₁ / σ̂` above which dense noise is correlated.
 pub const CORRELATED_RATIO: f64 = 1.4;
 /// The target on sparse noise, in units of `d₁`.
@@ -420,12 +454,14 @@ impl NoiseReading {
         self.kind == NoiseKind::Sparse && self.tail < VARYING_TAIL
     }
 
-    /// How reports name the reading: the kind's name, or "sparse with a moderate tail" for a
+    /// How reports name the reading: the kind's name, "sparse with a moderate tail" for a
     /// sparse reading that is [`Self::varying`] (most often noise whose level varies across
-    /// the part).
+    /// the part), "correlated with a heavy tail" for correlated noise whose level varies.
     pub fn label(&self) -> &'static str {
         if self.varying() {
             "sparse with a moderate tail"
+        } else if self.kind == NoiseKind::Correlated && self.tail >= SPARSE_TAIL {
+            "correlated with a heavy tail"
         } else {
             self.kind.name()
         }
@@ -644,11 +680,18 @@ pub fn read_noise(
         1.0
     };
     let measurable = rms > 0.0 && sigma_hat >= MIN_NOISE * h;
+    let correlated =
+        |ratio: f64| rms > ratio * sigma_hat && spread.0 >= CORRELATED_SPREAD_DROP * spread.1;
+    // a heavy tail with correlated noise's signature, on a part of flat pieces: correlated
+    // noise whose level varies across the part
+    let varying_correlated = tail < VARYING_CORRELATED_TAIL
+        && spread.1 <= CURVED_SPREAD
+        && correlated(VARYING_CORRELATED_RATIO);
     let (kind, target) = if !measurable {
         (NoiseKind::White, sigma_hat)
-    } else if tail >= SPARSE_TAIL {
+    } else if tail >= SPARSE_TAIL && !varying_correlated {
         (NoiseKind::Sparse, SPARSE_FACTOR * rms)
-    } else if rms > CORRELATED_RATIO * sigma_hat && spread.0 >= CORRELATED_SPREAD_DROP * spread.1 {
+    } else if tail >= SPARSE_TAIL || correlated(CORRELATED_RATIO) {
         (NoiseKind::Correlated, CORRELATED_FACTOR * rms)
     } else {
         (NoiseKind::White, sigma_hat)
@@ -755,7 +798,8 @@ mod tests {
         let d: Vec<f64> = (0..n)
             .map(|i| (rng.normal() * i as f64 / n as f64).abs())
             .collect();
-        let r = read_noise(&d, 0.1, 1.0, ROUGH);
+        // σ̂ close to d₁ (≈ 0.58): no correlated signature
+        let r = read_noise(&d, 0.5, 1.0, ROUGH);
         assert_eq!(r.kind, NoiseKind::Sparse);
         assert!(r.tail > SPARSE_TAIL && r.tail < VARYING_TAIL, "{}", r.tail);
         assert!(r.varying());
@@ -788,6 +832,46 @@ mod tests {
         let w = read_noise(&gaussian(20001, 0.3, 1), 0.3, 1.0, ROUGH);
         assert!(!w.varying());
         assert_eq!(w.label(), "white");
+    }
+
+    #[test]
+    fn a_heavy_tail_with_correlated_noises_signature_over_flat_pieces_is_correlated() {
+        // a level growing from 0 to 1 across the part: tail ≈ 2.2
+        let mut rng = StableRng::new(9);
+        let n = 20001;
+        let d: Vec<f64> = (0..n)
+            .map(|i| (rng.normal() * i as f64 / n as f64).abs())
+            .collect();
+        let rms = (d.iter().map(|x| x * x).sum::<f64>() / n as f64).sqrt();
+        let flat = (0.15, 0.03);
+        // d₁ well above σ̂ and the spread dropped by 5 over flat pieces: correlated
+        let c = read_noise(&d, rms / 3.0, 1.0, flat);
+        assert!(
+            c.tail >= SPARSE_TAIL && c.tail < VARYING_CORRELATED_TAIL,
+            "{}",
+            c.tail
+        );
+        assert_eq!(c.kind, NoiseKind::Correlated);
+        assert!((c.target - CORRELATED_FACTOR * c.first_displacement).abs() < 1e-12);
+        assert_eq!(c.label(), "correlated with a heavy tail");
+        // on a curved surface, with d₁ close to σ̂, or a spread that barely dropped: sparse
+        let curved = (0.3, CURVED_SPREAD + 0.01);
+        assert_eq!(
+            read_noise(&d, rms / 3.0, 1.0, curved).kind,
+            NoiseKind::Sparse
+        );
+        let close = read_noise(&d, rms / (VARYING_CORRELATED_RATIO - 0.01), 1.0, flat);
+        assert_eq!(close.kind, NoiseKind::Sparse);
+        let kept = (0.03 * (CORRELATED_SPREAD_DROP - 0.01), 0.03);
+        assert_eq!(read_noise(&d, rms / 3.0, 1.0, kept).kind, NoiseKind::Sparse);
+        // isolated outliers: a tail far above the bound, sparse whatever the rest says
+        let sp = read_noise(&sparse_displacements(), 0.01, 1.0, flat);
+        assert!(sp.tail >= VARYING_CORRELATED_TAIL);
+        assert_eq!(sp.kind, NoiseKind::Sparse);
+        assert_eq!(
+            read_noise(&gaussian(20001, 0.3, 2), 0.1, 1.0, ROUGH).label(),
+            "correlated"
+        );
     }
 
     #[test]
