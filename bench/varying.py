@@ -36,6 +36,14 @@ What it builds
       corr4two     K = 4, 0.1 h on the 40% of the part of lowest y, 0.35 h elsewhere
       corr3radw    K = 3, σ growing from 0 to 0.4 h with the distance from the centroid, plus
                    white noise of 0.05 h
+    other directions and an open part, held out (`--set other-heldout`, seed 89, 10 meshes: not
+    sphere, sharp_sphere; each pair against its own clean mesh, written beside it as
+    NAME_clean.obj):
+      rnd2lev      0.1 h where x is below its median, 0.4 h elsewhere, in random directions
+                   (a unit Gaussian vector over sqrt(3) per vertex)
+      rndramp      σ growing from 0 to 0.5 h along x, in random directions
+      open2lev     the faces whose centroid lies above the 60th percentile of y cut away, then
+                   0.1 h / 0.4 h along the normals as in rnd2lev
       (and, made with `crease noise GT -o N --sigma 0.45 --impulsive F --seed 83` for F = 0.15
       and 0.25 on cube, block, joint, part_Lp, trim-star, smooth-feature, Pyramid and sphere,
       impulsive pairs that must not read as correlated)
@@ -149,10 +157,31 @@ def correlated_heldout(v, n, h, save, ring, mesh):
     save("corr3radw", v + n * ((corr(3) * 0.4 * r + rng.normal(0, 0.05, len(v))) * h)[:, None], 0.25)
 
 
+def other_heldout(v, f, n, h, save):
+    rng = np.random.default_rng(89)
+    x = v[:, 0]
+    level = np.where(x < np.median(x), 0.1, 0.4)
+    d = rng.normal(0, 1, (len(v), 3)) / np.sqrt(3)
+    save("rnd2lev", v + d * (level * h)[:, None], f, v, f, 0.29)
+    xr = (x - x.min()) / np.ptp(x)
+    d = rng.normal(0, 1, (len(v), 3)) / np.sqrt(3)
+    save("rndramp", v + d * (0.5 * xr * h)[:, None], f, v, f, 0.29)
+    c = v[f].mean(1)
+    ff = f[c[:, 1] < np.quantile(c[:, 1], 0.6)]
+    used = np.unique(ff)
+    remap = -np.ones(len(v), int)
+    remap[used] = np.arange(len(used))
+    vo, fo, no = v[used], remap[ff], n[used]
+    xo = vo[:, 0]
+    level = np.where(xo < np.median(xo), 0.1, 0.4)
+    save("open2lev", vo + no * (rng.normal(0, 1, len(vo)) * level * h)[:, None], fo, vo, fo, 0.29)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", help="folder for noisy/ and pairs.csv")
-    ap.add_argument("--set", choices=["development", "heldout", "correlated", "correlated-heldout"],
+    ap.add_argument("--set", choices=["development", "heldout", "correlated", "correlated-heldout",
+                                      "other-heldout"],
                     default="development")
     ap.add_argument("--data", default=os.path.join(os.path.dirname(__file__), "..", "..", "shared", "data"))
     a = ap.parse_args()
@@ -164,6 +193,8 @@ def main():
     os.makedirs(os.path.join(out, "noisy"), exist_ok=True)
     rows = []
     for mn, p in MESHES.items():
+        if a.set == "other-heldout" and mn in ("sphere", "sharp_sphere"):
+            continue
         clean = os.path.join(d, p)
         m = trimesh.load(clean, process=False)
         v = np.asarray(m.vertices, float)
@@ -176,7 +207,16 @@ def main():
             trimesh.Trimesh(x, f, process=False).export(path)
             rows.append(dict(name=f"{mn}_{name}", noisy=path, clean=clean, sigma=round(float(sigma), 3)))
 
-        if a.set == "development":
+        def save_own(name, x, ff, cv, cf, sigma):
+            path = os.path.join(out, "noisy", f"{mn}_{name}.obj")
+            own = os.path.join(out, "noisy", f"{mn}_{name}_clean.obj")
+            trimesh.Trimesh(x, ff, process=False).export(path)
+            trimesh.Trimesh(cv, cf, process=False).export(own)
+            rows.append(dict(name=f"{mn}_{name}", noisy=path, clean=own, sigma=sigma))
+
+        if a.set == "other-heldout":
+            other_heldout(v, f, n, h, save_own)
+        elif a.set == "development":
             development(v, n, h, save)
         elif a.set == "heldout":
             heldout(v, n, h, save)
