@@ -723,6 +723,15 @@ mod tests {
         d
     }
 
+    /// `|N(0, σ_i)|` with `σ_i` growing linearly from 0 to 1 over the `n` values: a noise level
+    /// growing across the part (RMS / median ≈ 2.2).
+    fn growing_level(n: usize, seed: u64) -> Vec<f64> {
+        let mut rng = StableRng::new(seed);
+        (0..n)
+            .map(|i| (rng.normal() * i as f64 / n as f64).abs())
+            .collect()
+    }
+
     fn gaussian(n: usize, sigma: f64, seed: u64) -> Vec<f64> {
         let mut rng = StableRng::new(seed);
         (0..n).map(|_| (sigma * rng.normal()).abs()).collect()
@@ -792,12 +801,7 @@ mod tests {
 
     #[test]
     fn a_noise_level_growing_across_the_part_reads_as_varying_and_outliers_do_not() {
-        // |N(0, σ_i)| with σ_i growing linearly from 0 to 1: RMS / median ≈ 2.2
-        let mut rng = StableRng::new(5);
-        let n = 20001;
-        let d: Vec<f64> = (0..n)
-            .map(|i| (rng.normal() * i as f64 / n as f64).abs())
-            .collect();
+        let d = growing_level(20001, 5);
         // σ̂ close to d₁ (≈ 0.58): no correlated signature
         let r = read_noise(&d, 0.5, 1.0, ROUGH);
         assert_eq!(r.kind, NoiseKind::Sparse);
@@ -836,13 +840,8 @@ mod tests {
 
     #[test]
     fn a_heavy_tail_with_correlated_noises_signature_over_flat_pieces_is_correlated() {
-        // a level growing from 0 to 1 across the part: tail ≈ 2.2
-        let mut rng = StableRng::new(9);
-        let n = 20001;
-        let d: Vec<f64> = (0..n)
-            .map(|i| (rng.normal() * i as f64 / n as f64).abs())
-            .collect();
-        let rms = (d.iter().map(|x| x * x).sum::<f64>() / n as f64).sqrt();
+        let d = growing_level(20001, 9);
+        let rms = (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt();
         let flat = (0.15, 0.03);
         // d₁ well above σ̂ and the spread dropped by 5 over flat pieces: correlated
         let c = read_noise(&d, rms / 3.0, 1.0, flat);
