@@ -46,6 +46,17 @@ fn reword(warning: &str, b: u8) -> String {
 /// # Errors
 /// The reader's error, whose message names the file, the line or byte offset, and the problem.
 pub fn load_mesh(path: &Path) -> anyhow::Result<crease::Mesh> {
+    Ok(load_mesh_to_rewrite(path)?.0)
+}
+
+/// As [`load_mesh`], with the options that write a result in the input's encoding
+/// ([`crease::mesh::io::WriteOptions::like`]).
+///
+/// # Errors
+/// As [`load_mesh`].
+pub fn load_mesh_to_rewrite(
+    path: &Path,
+) -> anyhow::Result<(crease::Mesh, crease::mesh::io::WriteOptions)> {
     let loaded = crease::mesh::io::read_mesh(path)?;
     let b = BOUNDARY.load(Ordering::Relaxed);
     if b != Boundary::Quiet as u8 {
@@ -57,7 +68,8 @@ pub fn load_mesh(path: &Path) -> anyhow::Result<crease::Mesh> {
             );
         }
     }
-    Ok(loaded.mesh)
+    let options = crease::mesh::io::WriteOptions::like(&loaded.report);
+    Ok((loaded.mesh, options))
 }
 
 /// Prints the warnings a mesh writer returned (attributes recomputed, or dropped by the output

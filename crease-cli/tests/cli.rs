@@ -920,3 +920,56 @@ fn a_double_sided_mesh_is_denoised_and_written_with_every_face() {
     assert_eq!(written.faces_as_read().len(), 2 * f.len());
     assert_ne!(written.positions(), double.positions());
 }
+
+#[test]
+fn denoise_and_noise_write_in_the_encoding_of_their_input() {
+    use crease::mesh::io::{write_mesh_with, Encoding, WriteOptions};
+    let dir = tempfile::tempdir().unwrap();
+    let noisy = shapes::add_normal_noise(&shapes::cube(5), 0.2, 4);
+    for (name, options, encoding) in [
+        (
+            "a.stl",
+            WriteOptions {
+                stl: Encoding::Ascii,
+                ..WriteOptions::default()
+            },
+            Encoding::Ascii,
+        ),
+        (
+            "b.stl",
+            WriteOptions::default(),
+            Encoding::BinaryLittleEndian,
+        ),
+        (
+            "c.ply",
+            WriteOptions {
+                ply: Encoding::Ascii,
+                ..WriteOptions::default()
+            },
+            Encoding::Ascii,
+        ),
+        (
+            "d.ply",
+            WriteOptions {
+                ply: Encoding::BinaryBigEndian,
+                ..WriteOptions::default()
+            },
+            Encoding::BinaryBigEndian,
+        ),
+    ] {
+        let input = dir.path().join(name);
+        write_mesh_with(&input, &noisy, &options).unwrap();
+        for cmd in [
+            vec!["denoise", "--max-steps", "3"],
+            vec!["noise", "--sigma", "0.1"],
+        ] {
+            let out = dir.path().join(format!("out_{}_{name}", cmd[0]));
+            let mut args = cmd.clone();
+            args.extend([s(&input), "-o", s(&out), "-q"]);
+            let o = crease(&args, None);
+            assert!(o.status.success(), "{name} {cmd:?}: {}", err(&o));
+            let back = read_mesh(&out).unwrap();
+            assert_eq!(back.report.encoding, encoding, "{name} {cmd:?}");
+        }
+    }
+}

@@ -674,3 +674,166 @@ fn format_by_extension_any_case() {
         );
     }
 }
+
+/// A regular tetrahedron as OBJ text, with `end` as the line end and `head` before the first line.
+fn tetrahedron_obj(head: &str, end: &str) -> String {
+    let t = shapes::tetrahedron();
+    let mut s = head.to_string();
+    for p in t.positions() {
+        s += &format!("v {} {} {}{end}", p.x, p.y, p.z);
+    }
+    for f in t.faces() {
+        s += &format!("f {} {} {}{end}", f[0] + 1, f[1] + 1, f[2] + 1);
+    }
+    s
+}
+
+#[test]
+fn byte_order_marks_and_every_line_end_read_the_same_mesh() {
+    let want = read_mesh_from_bytes(tetrahedron_obj("", "\n").as_bytes(), Format::Obj, "t.obj")
+        .unwrap()
+        .mesh;
+    // a UTF-8 byte order mark took the place of the first `v`'s keyword and that vertex was lost
+    for (head, end) in [
+        ("\u{feff}", "\n"),
+        ("", "\r"),
+        ("\u{feff}", "\r\n"),
+        ("", "\r\n"),
+    ] {
+        let text = tetrahedron_obj(head, end);
+        let got = read_mesh_from_bytes(text.as_bytes(), Format::Obj, "t.obj").unwrap();
+        assert_same(&want, &got.mesh, &format!("{head:?} {end:?}"));
+    }
+    // OFF and PLY headers after a byte order mark
+    let off = bytes_of(&want, Format::Off, &WriteOptions::default());
+    let ply = bytes_of(
+        &want,
+        Format::Ply,
+        &WriteOptions {
+            ply: Encoding::Ascii,
+            ..WriteOptions::default()
+        },
+    );
+    for (bytes, format) in [(off, Format::Off), (ply, Format::Ply)] {
+        let with_bom = [b"\xEF\xBB\xBF".as_slice(), &bytes].concat();
+        let got = read_mesh_from_bytes(&with_bom, format, "t").unwrap();
+        assert_same(&want, &got.mesh, &format!("{format:?}"));
+    }
+    // an ascii STL after a byte order mark is read as ascii, not as a broken binary file
+    let stl = bytes_of(
+        &want,
+        Format::Stl,
+        &WriteOptions {
+            stl: Encoding::Ascii,
+            ..WriteOptions::default()
+        },
+    );
+    let with_bom = [b"\xEF\xBB\xBF".as_slice(), &stl].concat();
+    let got = read_mesh_from_bytes(&with_bom, Format::Stl, "t.stl").unwrap();
+    assert_eq!(got.report.encoding, Encoding::Ascii);
+    assert_same_triangles(&want, &got.mesh, |x| x, "stl");
+}
+
+/// A PLY whose coordinates have type `t` (ascii), read back with a colour property kept.
+fn typed_ply(t: &str, coords: &[[f64; 3]]) -> Vec<u8> {
+    let mut s = format!(
+        "ply\nformat ascii 1.0\nelement vertex {}\nproperty {t} x\nproperty {t} y\n\
+         property {t} z\nproperty uchar red\nelement face 4\nproperty list uchar int \
+         vertex_indices\nend_header\n",
+        coords.len()
+    );
+    for c in coords {
+        s += &format!("{} {} {} 7\n", c[0], c[1], c[2]);
+    }
+    s += "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+    s.into_bytes()
+}
+
+#[test]
+fn coordinates_the_input_type_cannot_hold_are_written_as_double() {
+    let corners = [
+        [0.0, 0.0, 0.0],
+        [10.0, 0.0, 0.0],
+        [0.0, 10.0, 0.0],
+        [0.0, 0.0, 10.0],
+    ];
+    let ascii = WriteOptions {
+        ply: Encoding::Ascii,
+        ..WriteOptions::default()
+    };
+    // integer coordinates stay integers while they are; a result that is not is not truncated
+    let read = read_mesh_from_bytes(&typed_ply("uchar", &corners), Format::Ply, "u.ply").unwrap();
+    let mut mesh = read.mesh;
+    assert!(crease::mesh::io::write_warnings(&mesh, Format::Ply, &ascii).is_empty());
+    assert!(String::from_utf8(bytes_of(&mesh, Format::Ply, &ascii))
+        .unwrap()
+        .contains("property uchar x"));
+    let moved: Vec<_> = mesh
+        .positions()
+        .iter()
+        .map(|p| *p + glam::DVec3::new(0.25, -1.5, 300.0))
+        .collect();
+    mesh.set_positions(moved.clone());
+    let warnings = crease::mesh::io::write_warnings(&mesh, Format::Ply, &ascii);
+    assert!(
+        warnings.iter().any(|w| w.contains("double")),
+        "{warnings:?}"
+    );
+    let bytes = bytes_of(&mesh, Format::Ply, &ascii);
+    let text = String::from_utf8(bytes.clone()).unwrap();
+    assert!(text.contains("property double x") && text.contains("property uchar red"));
+    let back = read_mesh_from_bytes(&bytes, Format::Ply, "u2.ply")
+        .unwrap()
+        .mesh;
+    assert_eq!(back.positions(), &moved[..]);
+    // float coordinates beyond f32's range (a result near f32::MAX) are written as double
+    let big: Vec<[f64; 3]> = corners.iter().map(|c| c.map(|x| x * 3e37)).collect();
+    let mut mesh = read_mesh_from_bytes(&typed_ply("float", &big), Format::Ply, "f.ply")
+        .unwrap()
+        .mesh;
+    let far: Vec<_> = mesh.positions().iter().map(|p| *p * 20.0).collect();
+    mesh.set_positions(far.clone());
+    for encoding in [Encoding::Ascii, Encoding::BinaryLittleEndian] {
+        let o = WriteOptions {
+            ply: encoding,
+            ..WriteOptions::default()
+        };
+        let back = read_mesh_from_bytes(&bytes_of(&mesh, Format::Ply, &o), Format::Ply, "f2")
+            .unwrap()
+            .mesh;
+        assert_eq!(back.positions(), &far[..], "{encoding:?}");
+    }
+    // binary STL holds f32 only: an error, not `inf` in the file
+    let mut out = Vec::new();
+    let e = write_mesh_to(&mut out, &mesh, Format::Stl, &WriteOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("32-bit"), "{e}");
+}
+
+#[test]
+fn a_result_keeps_the_encoding_of_its_input() {
+    let t = shapes::add_normal_noise(&shapes::icosphere(1), 0.01, 3);
+    for (format, encoding) in [
+        (Format::Stl, Encoding::Ascii),
+        (Format::Stl, Encoding::BinaryLittleEndian),
+        (Format::Ply, Encoding::Ascii),
+        (Format::Ply, Encoding::BinaryBigEndian),
+    ] {
+        let o = WriteOptions {
+            ply: encoding,
+            stl: encoding,
+        };
+        let read = read_mesh_from_bytes(&bytes_of(&t, format, &o), format, "in").unwrap();
+        assert_eq!(read.report.encoding, encoding);
+        let like = WriteOptions::like(&read.report);
+        let again = read_mesh_from_bytes(&bytes_of(&read.mesh, format, &like), format, "out");
+        assert_eq!(again.unwrap().report.encoding, encoding, "{format:?}");
+    }
+    // other formats keep the defaults
+    let read = read_mesh_from_bytes(
+        &bytes_of(&t, Format::Obj, &WriteOptions::default()),
+        Format::Obj,
+        "o",
+    )
+    .unwrap();
+    assert_eq!(WriteOptions::like(&read.report), WriteOptions::default());
+}

@@ -2,7 +2,7 @@
 //! ([`crease::eval::denoiser`]): total absolute Gaussian curvature flow (default), the naive
 //! energy's flow, mean curvature motion, bilateral normal filtering.
 
-use crate::load::load_mesh;
+use crate::load::load_mesh_to_rewrite;
 use crate::outputs::{self, Output};
 use crate::{cancel, opts, progress, report, stop};
 use anyhow::{bail, Context};
@@ -361,6 +361,7 @@ fn flow_file_report(r: &crease::flow::FlowReport) -> FlowFileReport<'_> {
 fn write_outputs(
     args: &Args,
     out: &crease::Mesh,
+    write_options: &crease::mesh::io::WriteOptions,
     report: &impl serde::Serialize,
 ) -> anyhow::Result<()> {
     if out.positions().iter().any(|p| !p.is_finite()) {
@@ -378,7 +379,7 @@ fn write_outputs(
     };
     crate::load::print_write_warnings(
         &args.output,
-        crease::mesh::io::write_mesh(&args.output, out)?,
+        crease::mesh::io::write_mesh_with(&args.output, out, write_options)?,
     );
     if let (Some(path), Some(json)) = (&args.report, json) {
         report::write(path, &json)?;
@@ -477,7 +478,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     check_outputs(&args)?;
     let (method, request) = args.request()?;
     prepare(&args);
-    let mesh = load_mesh(&args.input)?;
+    let (mesh, write_options) = load_mesh_to_rewrite(&args.input)?;
     let mode = progress::mode(args.quiet, args.verbose);
     // the curvature flows get the bar with an ETA from their stopping rule's progress
     let flow_opts = match args.method.as_str() {
@@ -541,14 +542,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         b.finish_and_clear();
     }
     if let Some(r) = output.report_as::<crease::flow::FlowReport>() {
-        write_outputs(&args, &output.mesh, &flow_file_report(r))?;
+        write_outputs(&args, &output.mesh, &write_options, &flow_file_report(r))?;
         warn_about_stop(&args, r);
         if !args.quiet {
             println!("{}", summary(&args, r));
         }
         return Ok(());
     }
-    write_outputs(&args, &output.mesh, &output.report_json())?;
+    write_outputs(&args, &output.mesh, &write_options, &output.report_json())?;
     if !args.quiet {
         println!(
             "{} -> {}: {} ({}): {}",

@@ -59,7 +59,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         crate::load::Boundary::NotMoved
     });
-    let mesh = crate::load::load_mesh(&args.input)?;
+    let (mesh, write_options) = crate::load::load_mesh_to_rewrite(&args.input)?;
     let opts = NoiseOptions {
         sigma: args.sigma,
         seed: args.seed,
@@ -71,7 +71,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         correlation: args.correlation,
     };
     let (noisy, report) = add_noise(&mesh, &opts).context("invalid noise options")?;
-    let warnings = crease::mesh::io::write_mesh(&args.output, &noisy)?;
+    let warnings = crease::mesh::io::write_mesh_with(&args.output, &noisy, &write_options)?;
     if args.quiet {
         return Ok(());
     }

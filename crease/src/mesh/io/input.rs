@@ -76,7 +76,8 @@ impl<R: Read> Input<R> {
         self.line
     }
 
-    /// The next line without its `\n` or `\r\n`, with its 1-based number; `None` at the end.
+    /// The next line without its `\n`, `\r\n` or lone `\r` (the line end of old Mac OS
+    /// files), with its 1-based number; `None` at the end.
     pub fn next_line(&mut self) -> io::Result<Option<(u64, &[u8])>> {
         Ok(self
             .next_line_range()?
@@ -86,11 +87,26 @@ impl<R: Read> Input<R> {
     /// As [`Input::next_line`], as a range into the buffer (valid until the next call), so
     /// that callers can skip lines in a loop and borrow only the one they keep.
     pub fn next_line_range(&mut self) -> io::Result<Option<(u64, usize, usize)>> {
-        let mut scanned = 0; // bytes after `start` known to hold no newline
+        let mut scanned = 0; // bytes after `start` known to hold no line end
         let (lo, hi, skip) = loop {
-            if let Some(i) = memchr::memchr(b'\n', &self.buf[self.start + scanned..self.end]) {
+            if let Some(i) =
+                memchr::memchr2(b'\n', b'\r', &self.buf[self.start + scanned..self.end])
+            {
                 let hi = self.start + scanned + i;
-                break (self.start, hi, 1);
+                if self.buf[hi] == b'\n' {
+                    break (self.start, hi, 1);
+                }
+                // `\r`: the start of `\r\n`, or a line end of its own
+                if hi + 1 < self.end {
+                    let skip = if self.buf[hi + 1] == b'\n' { 2 } else { 1 };
+                    break (self.start, hi, skip);
+                }
+                // the `\r` ends the data read so far: the next byte decides
+                scanned = hi - self.start;
+                if !self.refill()? {
+                    break (self.start, self.start + scanned, 1);
+                }
+                continue;
             }
             scanned = self.end - self.start;
             if !self.refill()? {
@@ -103,11 +119,6 @@ impl<R: Read> Input<R> {
         self.start = hi + skip;
         self.offset += (hi + skip - lo) as u64;
         self.line += 1;
-        let hi = if hi > lo && self.buf[hi - 1] == b'\r' {
-            hi - 1
-        } else {
-            hi
-        };
         Ok(Some((self.line, lo, hi)))
     }
 
@@ -248,6 +259,27 @@ mod tests {
         assert_eq!(got[1].1.len(), CHUNK + 17);
         assert_eq!(got[2], (3, Vec::new()));
         assert_eq!(got[3], (4, b"last".to_vec()));
+        assert_eq!(input.offset(), text.len() as u64);
+    }
+
+    #[test]
+    fn lone_carriage_returns_end_lines_too() {
+        // Old Mac OS line ends, a lone `\r` before a CRLF, a CRLF split between the first
+        // chunk and the second, and a `\r` as the last byte.
+        let pad = "y".repeat(CHUNK - 7);
+        let text = format!("a\rb\r\r\n{pad}\r\nc\r");
+        assert_eq!(text.as_bytes()[CHUNK - 1], b'\r');
+        let mut input = Input::new(text.as_bytes());
+        let mut got = Vec::new();
+        while let Some((n, l)) = input.next_line().unwrap() {
+            got.push((n, l.to_vec()));
+        }
+        let want: Vec<(u64, Vec<u8>)> = [&b"a"[..], b"b", b"", pad.as_bytes(), b"c"]
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (i as u64 + 1, l.to_vec()))
+            .collect();
+        assert_eq!(got, want);
         assert_eq!(input.offset(), text.len() as u64);
     }
 

@@ -288,6 +288,21 @@ pub struct WriteOptions {
     pub stl: Encoding,
 }
 
+impl WriteOptions {
+    /// The encoding a file was read in for its own format, the defaults for the others: a
+    /// result written in the input's format keeps its encoding (an ascii STL stays ascii, with
+    /// its `f64` decimals; an ascii PLY stays ascii).
+    pub fn like(report: &LoadReport) -> Self {
+        let mut o = WriteOptions::default();
+        match report.format {
+            Format::Ply => o.ply = report.encoding,
+            Format::Stl => o.stl = report.encoding,
+            Format::Obj | Format::Off => {}
+        }
+        o
+    }
+}
+
 impl Default for WriteOptions {
     fn default() -> Self {
         WriteOptions {
@@ -351,6 +366,9 @@ pub fn read_mesh_from_bytes(
     read_mesh_from_reader(bytes, Some(bytes.len() as u64), format, name)
 }
 
+/// The UTF-8 byte order mark.
+pub(crate) const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
+
 /// Reads a mesh from any reader; `size`, when known, is the total number of bytes (it bounds
 /// what a header may make the reader allocate, and tells binary from ascii STL).
 ///
@@ -372,6 +390,11 @@ pub fn read_mesh_from_reader(
         .is_empty()
     {
         return Err(IoError::Empty { file: ctx.file });
+    }
+    // A UTF-8 byte order mark, as editors on Windows write, is not part of the first line of a
+    // text format (for STL, whose binary header may hold any bytes, see `stl::read`).
+    if format != Format::Stl && input.peek(3).map_err(|e| ctx.io("cannot read", e))? == UTF8_BOM {
+        input.take(3).map_err(|e| ctx.io("cannot read", e))?;
     }
     let parsed = match format {
         Format::Obj => obj::read(&mut input, &ctx)?,
@@ -469,9 +492,17 @@ pub fn write_warnings(mesh: &Mesh, format: Format, options: &WriteOptions) -> Ve
         Format::Stl => options.stl,
         Format::Obj | Format::Off => Encoding::Ascii,
     };
-    mesh.attributes().map_or_else(Vec::new, |a| {
+    let mut warnings = mesh.attributes().map_or_else(Vec::new, |a| {
         a.conversion_warnings(mesh.num_vertices(), format, encoding)
-    })
+    });
+    if let (Format::Ply, Some(crate::mesh::Attributes::Ply(a))) = (format, mesh.attributes()) {
+        if let Some(t) = ply::widened_coordinates(mesh, a) {
+            warnings.push(format!(
+                "x, y and z written as double: the input's type ({t}) cannot hold the coordinates"
+            ));
+        }
+    }
+    warnings
 }
 
 /// Writes `mesh` in `format` to any writer (no atomicity; see [`write_mesh_with`]): the faces as

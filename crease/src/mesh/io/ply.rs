@@ -1127,12 +1127,62 @@ pub(super) fn write(
     w.write_all(&buf)
 }
 
+/// The type the input gave the coordinates, when it cannot hold those of `mesh` and they are
+/// written as `double` instead: an integer type and a coordinate that is not an integer in its
+/// range, or `float` and a coordinate beyond its range. `None` when the kept types hold them.
+pub(super) fn widened_coordinates(mesh: &Mesh, a: &PlyAttributes) -> Option<&'static str> {
+    let types: Vec<Scalar> = a
+        .elements
+        .iter()
+        .flat_map(|el| el.props.iter().zip(&el.derived))
+        .filter_map(|(p, d)| match (d, p.kind) {
+            (Derived::Position(_), Kind::Scalar(t)) => Some(t),
+            _ => None,
+        })
+        .collect();
+    let holds = |t: Scalar, x: f64| match t {
+        Scalar::F64 => true,
+        Scalar::F32 => (x as f32).is_finite(),
+        _ => {
+            let (lo, hi) = range_of(t);
+            x.fract() == 0.0 && x >= lo && x <= hi
+        }
+    };
+    types
+        .iter()
+        .find(|&&t| {
+            mesh.positions()
+                .iter()
+                .any(|p| p.to_array().iter().any(|&x| !holds(t, x)))
+        })
+        .map(|&t| type_name(t))
+}
+
+/// The range of an integer PLY type.
+fn range_of(t: Scalar) -> (f64, f64) {
+    match t {
+        Scalar::I8 => (-128.0, 127.0),
+        Scalar::U8 => (0.0, 255.0),
+        Scalar::I16 => (-32768.0, 32767.0),
+        Scalar::U16 => (0.0, 65535.0),
+        Scalar::I32 => (f64::from(i32::MIN), f64::from(i32::MAX)),
+        Scalar::U32 => (0.0, f64::from(u32::MAX)),
+        Scalar::F32 | Scalar::F64 => (f64::NEG_INFINITY, f64::INFINITY),
+    }
+}
+
 fn write_kept(
     w: &mut dyn Write,
     mesh: &Mesh,
     a: &PlyAttributes,
     encoding: Encoding,
 ) -> std::io::Result<()> {
+    // coordinates the input's type cannot hold are written as double (with a warning)
+    let widen = widened_coordinates(mesh, a).is_some();
+    let position_type = |d: &Derived, t: Scalar| match d {
+        Derived::Position(_) if widen => Scalar::F64,
+        _ => t,
+    };
     let mut head: Vec<u8> = Vec::new();
     head.extend_from_slice(b"ply\nformat ");
     head.extend_from_slice(format_line(encoding).as_bytes());
@@ -1147,10 +1197,12 @@ fn write_kept(
         head.push(b' ');
         push_uint(&mut head, el.count);
         head.push(b'\n');
-        for p in &el.props {
+        for (p, d) in el.props.iter().zip(&el.derived) {
             head.extend_from_slice(b"property ");
             match p.kind {
-                Kind::Scalar(t) => head.extend_from_slice(type_name(t).as_bytes()),
+                Kind::Scalar(t) => {
+                    head.extend_from_slice(type_name(position_type(d, t)).as_bytes())
+                }
                 Kind::List(c, i) => {
                     head.extend_from_slice(b"list ");
                     head.extend_from_slice(type_name(c).as_bytes());
@@ -1182,6 +1234,7 @@ fn write_kept(
                 match (*d, p.kind) {
                     (Derived::Position(k), Kind::Scalar(t)) => {
                         let x = positions.get(r).map_or(0.0, |q| q.to_array()[k]);
+                        let t = position_type(d, t);
                         put(&mut buf, &mut fbuf, t, x, encoding);
                     }
                     (Derived::Normal(k), Kind::Scalar(t)) => {

@@ -23,7 +23,7 @@
 
 use super::error::{Ctx, IoError, Location};
 use super::input::{parse_f64, tokens, Input};
-use super::{bounded_capacity, push_coords, push_fan, Encoding, Parsed};
+use super::{bounded_capacity, push_coords, push_fan, Encoding, Parsed, UTF8_BOM};
 use crate::mesh::Attributes;
 use crate::Mesh;
 use glam::DVec3;
@@ -122,6 +122,12 @@ pub(super) fn read<R: Read>(
         let n = u32::from_le_bytes([head[80], head[81], head[82], head[83]]);
         size == Some(84 + 50 * u64::from(n))
     };
+    // an ascii file may start with a UTF-8 byte order mark; a binary one whose size matches
+    // keeps whatever its header holds
+    if !binary_size_matches && head.starts_with(UTF8_BOM) {
+        input.take(UTF8_BOM.len()).map_err(io)?;
+        return read(input, ctx, size.map(|s| s - UTF8_BOM.len() as u64));
+    }
     let trimmed = head
         .iter()
         .position(|c| !c.is_ascii_whitespace())
@@ -332,6 +338,17 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, encoding: Encoding) -> std::
                     "too many triangles for STL",
                 )
             })?;
+            if mesh
+                .positions()
+                .iter()
+                .any(|p| p.to_array().iter().any(|&c| !(c as f32).is_finite()))
+            {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::InvalidInput,
+                    "a coordinate is beyond the range of binary STL's 32-bit floats \
+                     (an ascii STL, PLY, OBJ or OFF holds it)",
+                ));
+            }
             w.write_all(&n.to_le_bytes())?;
             let mut buf: Vec<u8> = Vec::with_capacity((1 << 16) + 64);
             for (i, (f, nrm)) in faces.iter().zip(&normals).enumerate() {
