@@ -222,7 +222,22 @@ fn denoise<'py>(
                 }
                 let Some(f) = progress else { return true };
                 match f.call1(py, (step, energy)) {
-                    Ok(r) => !r.bind(py).is(&*pyo3::types::PyBool::new(py, false)),
+                    // `None` (no return value) goes on; any false value (`False`, `0`,
+                    // numpy's `False_`) stops
+                    Ok(r) => {
+                        let r = r.bind(py);
+                        if r.is_none() {
+                            true
+                        } else {
+                            match r.is_truthy() {
+                                Ok(go) => go,
+                                Err(e) => {
+                                    stop.error = Some(e);
+                                    false
+                                }
+                            }
+                        }
+                    }
                     Err(e) => {
                         if e.is_instance_of::<PyKeyboardInterrupt>(py) {
                             stop.keyboard = true;

@@ -8,7 +8,8 @@
 //! layer's docstring and `crease.methods()`.
 
 use crease::curve::{
-    level_set_from_shape, polygon_flow, subdivide, LevelSetOptions, PolygonFlowOptions, Shape,
+    level_set_from_shape, polygon_flow, subdivide_checked, LevelSetOptions, PolygonFlowOptions,
+    Shape,
 };
 use crease::eval::denoiser::{self, MethodProgress, OptionKind, Request};
 use crease::flow::Energy;
@@ -166,12 +167,22 @@ pub fn run_curve(
     opts: &CurveOptions,
 ) -> Result<(Shape, String, Option<String>), String> {
     let input = Shape::new(polygons).map_err(|e| format!("invalid shape: {e}"))?;
+    // an option of the other model is an error, as on the command line
+    match (model, opts.spacing.is_some(), opts.cell.is_some()) {
+        ("polygon", _, true) => {
+            return Err("cell applies to the level-set model, not to 'polygon'".to_string())
+        }
+        ("levelset", true, _) => {
+            return Err("spacing applies to the polygon model, not to 'levelset'".to_string())
+        }
+        _ => {}
+    }
     match model {
         "polygon" => {
             let mut o = PolygonFlowOptions::default();
             opts.apply(&mut o.epsilon, &mut o.lambda, &mut o.time, &mut o.max_steps);
             let shape = match opts.spacing {
-                Some(s) => subdivide(&input, s),
+                Some(s) => subdivide_checked(&input, s).map_err(|e| e.to_string())?,
                 None => input,
             };
             shape

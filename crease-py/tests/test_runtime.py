@@ -229,3 +229,51 @@ def test_curve_with_a_hole_and_the_level_set():
         crease.curve(np.array([[0.0, 0.0], [1.0, 0.0]]))
     with pytest.raises(ValueError, match="shape"):
         crease.curve(np.zeros((5, 3)))
+
+
+def test_any_false_value_from_progress_cancels_and_none_goes_on(noisy_box):
+    v, f = noisy_box
+    for false in (np.False_, 0):
+        _, report = crease.denoise(
+            v, f, progress=lambda step, e, false=false: false if step >= 2 else True
+        )
+        assert report["stop_reason"] == "cancelled" and report["steps_taken"] == 2, false
+    # a callback without a return value does not stop the run
+    _, report = crease.denoise(v, f, max_steps=4, progress=lambda step, e: None)
+    assert report["stop_reason"] != "cancelled"
+
+
+def test_curve_options_are_checked_before_the_run():
+    sq = _square()
+    # a spacing or cell far below the shape's size asked for more memory than there is and
+    # aborted the process
+    with pytest.raises(ValueError, match="spacing"):
+        crease.curve(sq, spacing=1e-9)
+    with pytest.raises(ValueError, match="cell"):
+        crease.curve(sq, "levelset", cell=1e-6)
+    # options of the other model are errors, as on the command line
+    with pytest.raises(ValueError, match="level-set"):
+        crease.curve(sq, cell=0.1)
+    with pytest.raises(ValueError, match="polygon model"):
+        crease.curve(sq, "levelset", spacing=0.1)
+    # values JSON cannot hold, and numpy scalars
+    with pytest.raises(ValueError, match="time must be a finite"):
+        crease.curve(sq, time=float("nan"))
+    with pytest.raises(TypeError, match="lambda_"):
+        crease.curve(sq, lambda_=None)
+    a, _ = crease.curve(sq, max_steps=np.int64(5), time=np.float32(0.5))
+    b, _ = crease.curve(sq, max_steps=5, time=0.5)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+
+
+def test_noise_seed_and_with_vertices_are_checked(noisy_box):
+    v, f = noisy_box
+    with pytest.raises(ValueError, match="seed"):
+        crease.noise(v, f, 0.1, seed=-1)
+    with pytest.raises(TypeError, match="seed"):
+        crease.noise(v, f, 0.1, seed=1.7)
+    a, _ = crease.noise(v, f, 0.1, seed=np.uint64(7))
+    b, _ = crease.noise(v, f, 0.1, seed=7)
+    assert np.array_equal(a, b)
+    with pytest.raises(ValueError, match="vertices"):
+        crease.with_vertices((v, f), v[:-1])

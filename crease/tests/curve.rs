@@ -533,3 +533,18 @@ fn csv_svg_png_round_trips_and_clear_errors() {
         .collect();
     assert!(left.is_empty());
 }
+
+#[test]
+fn spacings_and_cells_far_below_the_shape_are_errors_not_allocations() {
+    let l = shapes::l_shape(0.25);
+    // a spacing of 1e-9 on a shape of size 2 asked for some 10⁹ points per edge and aborted
+    let e = subdivide_checked(&l, 1e-9).unwrap_err().to_string();
+    assert!(e.contains("spacing"), "{e}");
+    assert!(subdivide_checked(&l, 0.0).is_err() && subdivide_checked(&l, f64::NAN).is_err());
+    let fine = subdivide_checked(&l, 0.05).unwrap();
+    assert_eq!(fine.vertex_count(), subdivide(&l, 0.05).vertex_count());
+    let e = level_set_from_shape(&l, 1e-6, 4, &LevelSetOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cell"), "{e}");
+}

@@ -459,3 +459,33 @@ fn repeated_faces_are_left_out_of_the_computation_and_kept_in_the_output() {
         }
     }
 }
+
+#[test]
+fn mcf_names_the_time_given_and_a_mesh_without_length() {
+    let m = shapes::add_normal_noise(&shapes::icosphere(2), 0.1, 3);
+    let req = |time: f64, steps: f64| Request {
+        options: option_map([("time", time), ("steps", steps)]),
+        pins: vec![],
+    };
+    // the per-step time was reported instead (−1 given, "−0.25" said with four steps)
+    let msg = run("mcf", &m, &req(-1.0, 4.0)).unwrap_err().to_string();
+    assert!(msg.contains("got -1"), "{msg}");
+    // every vertex in one place: no length scale, not an invalid time
+    let mut flat = m.clone();
+    flat.set_positions(vec![glam::DVec3::ZERO; m.num_vertices()]);
+    for steps in [1.0, 4.0] {
+        let msg = run("mcf", &flat, &req(0.5, steps)).unwrap_err().to_string();
+        assert!(msg.contains("positive length"), "{msg}");
+    }
+    // a mesh whose h² leaves the floats gives the result of the same mesh at unit size, scaled
+    let unit = run("mcf", &m, &req(0.5, 4.0)).unwrap().mesh;
+    let mut big = m.clone();
+    big.scale_by_pow2(900);
+    let big = run("mcf", &big, &req(0.5, 4.0)).unwrap().mesh;
+    for (a, b) in unit.positions().iter().zip(big.positions()) {
+        assert!(
+            (*a - *b * 2f64.powi(-900)).length() < 1e-12 * a.length().max(1.0),
+            "{a} {b}"
+        );
+    }
+}

@@ -6,7 +6,7 @@ use crate::outputs::{self, Output};
 use anyhow::Context;
 use crease::curve::io::{self, CurveInput, Raster};
 use crease::curve::{
-    level_set_from_mask, level_set_from_shape, marching_squares, polygon_flow, subdivide,
+    level_set_from_mask, level_set_from_shape, marching_squares, polygon_flow, subdivide_checked,
     CurveReport, LevelSetOptions, PolygonFlowOptions, Shape,
 };
 use std::path::PathBuf;
@@ -147,7 +147,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 opts.max_steps = m;
             }
             let shape = match args.spacing {
-                Some(s) => subdivide(&input_shape, s),
+                Some(s) => subdivide_checked(&input_shape, s)
+                    .with_context(|| format!("{}: --spacing", args.input.display()))?,
                 None => input_shape.clone(),
             };
             shape

@@ -120,6 +120,10 @@ def with_vertices(mesh: Any, vertices: np.ndarray) -> Any:
     """
     vertices = _vertices_array(vertices)
     if isinstance(mesh, tuple) and len(mesh) == 2:
+        if len(vertices) != len(mesh[0]):
+            raise ValueError(
+                f"the mesh has {len(mesh[0])} vertices but {len(vertices)} were given"
+            )
         return vertices, mesh[1]
     if not (hasattr(mesh, "vertices") and hasattr(mesh, "faces")):
         raise TypeError("with_vertices needs an object with .vertices and .faces")
@@ -217,8 +221,8 @@ def denoise(
         rather than ignore them. Boundary and non-manifold vertices are held fixed too unless
         the method's ``move_boundary`` is true.
       progress: ``progress(step, energy)`` is called after every iteration, with the GIL held
-        (``energy`` is ``None`` for methods without one: mcf, bnf); returning ``False`` stops
-        the run and returns the current iterate, its report saying so (``stop_reason`` /
+        (``energy`` is ``None`` for methods without one: mcf, bnf); returning a false value
+        (``False``, ``0``, ``numpy.False_``; ``None`` goes on) stops the run and returns the current iterate, its report saying so (``stop_reason`` /
         ``stop`` ``"cancelled"``, mcf ``cancelled: True``); an exception it raises stops the
         run and propagates.
       interrupt: on ``KeyboardInterrupt`` (Ctrl-C) during the run, ``"return"`` (default)
@@ -362,6 +366,11 @@ def noise(
     impulsive: displace only this fraction in (0, 1] of the vertices, chosen by the seed.
     """
     v, f = _mesh(vertices, faces)
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+        raise TypeError(f"seed must be an integer, got {type(seed).__name__}")
+    seed = int(seed)
+    if not 0 <= seed < 2**64:
+        raise ValueError(f"seed must be in [0, 2**64), got {seed}")
     out, report_json = _crease.noise(
         v, f, float(sigma), int(seed), direction, None if impulsive is None else float(impulsive)
     )
@@ -445,13 +454,33 @@ def curve(
         if a.ndim != 2 or a.shape[1] != 2:
             raise ValueError(f"polygon {i} must be an array of shape (k, 2), got shape {a.shape}")
         arrays.append(a)
+    def number(name: str, v: Any, integer: bool = False) -> Any:
+        # the options cross to Rust as JSON: numpy scalars become plain numbers, and a value
+        # JSON cannot hold (NaN, inf) or of the wrong type is an error naming the option
+        if v is None:
+            return None
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise TypeError(f"{name} must be a number, got {type(v).__name__}")
+        if integer:
+            if isinstance(v, (float, np.floating)) and not float(v).is_integer():
+                raise TypeError(f"{name} must be an integer, got {v!r}")
+            if v < 0:
+                raise ValueError(f"{name} must be a non-negative integer, got {v!r}")
+            return int(v)
+        f = float(v)
+        if not np.isfinite(f):
+            raise ValueError(f"{name} must be a finite number, got {f!r}")
+        return f
+
+    if lambda_ is None:
+        raise TypeError("lambda_ must be a number, got None")
     options = {
-        "epsilon": epsilon,
-        "lambda": float(lambda_),
-        "time": time,
-        "max_steps": max_steps,
-        "spacing": spacing,
-        "cell": cell,
+        "epsilon": number("epsilon", epsilon),
+        "lambda": number("lambda_", lambda_),
+        "time": number("time", time),
+        "max_steps": number("max_steps", max_steps, integer=True),
+        "spacing": number("spacing", spacing),
+        "cell": number("cell", cell),
     }
     out, report_json, warning = _crease.curve(arrays, model, _json.dumps(options))
     if warning:

@@ -654,6 +654,9 @@ pub fn level_set_from_mask(
     Ok((r, rep))
 }
 
+/// Most grid cells [`level_set_from_shape`] lays over a shape (8192², some 4 GB of grids).
+pub const MAX_GRID_CELLS: usize = 1 << 26;
+
 /// The level-set flow of a polygon shape on a grid of spacing `dx` covering it with `margin`
 /// cells on every side: φ₀ is the exact signed distance to the shape and Ω the nodes inside it.
 ///
@@ -667,6 +670,19 @@ pub fn level_set_from_shape(
 ) -> Result<(LevelSetResult, CurveReport), CurveError> {
     if !(dx > 0.0 && dx.is_finite()) {
         return Err(CurveError::InvalidOption("dx must be > 0".to_string()));
+    }
+    // the grid's size before it is allocated: a cell far smaller than the shape asked for
+    // terabytes and aborted the process
+    let (lo, hi) = shape.bounding_box();
+    let cells = ((hi.x - lo.x) / dx + 2.0 * margin as f64 + 2.0)
+        * ((hi.y - lo.y) / dx + 2.0 * margin as f64 + 2.0);
+    if cells.is_nan() || cells > MAX_GRID_CELLS as f64 {
+        return Err(CurveError::InvalidOption(format!(
+            "a grid cell of {dx} makes a grid of {cells:.3e} cells over the shape's {} × {} \
+             bounding box, more than {MAX_GRID_CELLS}; give a larger cell",
+            hi.x - lo.x,
+            hi.y - lo.y
+        )));
     }
     let mask = Mask::covering(shape, dx, margin);
     let phi = signed_distance_to_shape(shape, mask.nx, mask.ny, mask.origin, dx);

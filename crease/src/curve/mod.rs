@@ -50,7 +50,7 @@ pub use noise::{
     MIN_NOISE_SAMPLES, NOISE_CALIBRATION, NOISE_WINDOW,
 };
 pub use polygon_flow::{polygon_flow, PolygonFlowOptions, Regulariser, DEFAULT_TIME};
-pub use redistribute::{redistribute_tangentially, subdivide};
+pub use redistribute::{redistribute_tangentially, subdivide, subdivide_checked};
 pub use reinit::{reinitialise, signed_distance_to_shape};
 pub use report::{CurveReport, StepRecord, StopReason};
 pub use shape::Shape;

@@ -12,6 +12,7 @@
 //! **Subdivision.** [`subdivide`] splits every edge longer than `max_edge` into equal parts and
 //! keeps every input vertex (so corners of the input stay vertices).
 
+use super::error::CurveError;
 use super::shape::Shape;
 use glam::DVec2;
 
@@ -54,6 +55,36 @@ pub fn redistribute_tangentially(shape: &mut Shape, rate: f64) {
     for p in &mut shape.polygons {
         redistribute_polygon(p, rate, &mut scratch);
     }
+}
+
+/// Most vertices [`subdivide_checked`] makes.
+pub const MAX_SUBDIVIDED_VERTICES: usize = 1 << 24;
+
+/// [`subdivide`], refusing a `max_edge` that would make more than [`MAX_SUBDIVIDED_VERTICES`]
+/// vertices (a spacing far below the shape's size asked for more memory than there is and
+/// aborted the process) or that is not a positive finite length.
+///
+/// # Errors
+/// [`CurveError::InvalidOption`] naming the spacing and the count it would make.
+pub fn subdivide_checked(shape: &Shape, max_edge: f64) -> Result<Shape, CurveError> {
+    if !(max_edge > 0.0 && max_edge.is_finite()) {
+        return Err(CurveError::InvalidOption(format!(
+            "spacing must be a positive finite length, got {max_edge}"
+        )));
+    }
+    let count: f64 = shape
+        .polygons
+        .iter()
+        .flat_map(|p| (0..p.len()).map(move |i| (p[i], p[(i + 1) % p.len()])))
+        .map(|(a, b)| (a.distance(b) / max_edge).ceil().max(1.0))
+        .sum();
+    if count.is_nan() || count > MAX_SUBDIVIDED_VERTICES as f64 {
+        return Err(CurveError::InvalidOption(format!(
+            "a spacing of {max_edge} makes {count:.3e} vertices, more than \
+             {MAX_SUBDIVIDED_VERTICES}; give a larger spacing"
+        )));
+    }
+    Ok(subdivide(shape, max_edge))
 }
 
 /// Splits every edge longer than `max_edge` into `⌈|e|/max_edge⌉` equal parts, keeping every

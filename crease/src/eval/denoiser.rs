@@ -32,7 +32,7 @@
 //! on the factor).
 
 use crate::flow::bnf::{bilateral_normal_filter, BnfOptions, BnfReport, BnfStop};
-use crate::flow::mcf::{mean_curvature_flow, McfOptions, McfReport};
+use crate::flow::mcf::{mean_curvature_flow, McfError, McfOptions, McfReport};
 use crate::flow::{
     curvature_flow, estimate_noise, AreaKind, Descent, Energy, FlowOptions, FlowReport, Init,
     Projection, StopReason, Strength,
@@ -1142,6 +1142,13 @@ impl Method for McfMethod {
             });
         }
         let strength = format!("time {} h²", opts.time);
+        // the time given, not the per-step time derived from it, is what a message names
+        if !opts.time.is_finite() || opts.time < 0.0 {
+            return Err(failed(
+                self.name(),
+                McfError::InvalidOption(format!("time must be finite and ≥ 0, got {}", opts.time)),
+            ));
+        }
         let start = Instant::now();
         if opts.steps <= 1 {
             let (out, report) =
@@ -1173,8 +1180,17 @@ impl Method for McfMethod {
         let mut cancelled = false;
         for k in 0..opts.steps {
             let hk = cur.mean_edge_length();
+            if !(hk > 0.0 && hk.is_finite()) {
+                return Err(failed(self.name(), McfError::NoEdges));
+            }
+            // `dt / hk²`, through the ratio of the lengths where `h²` leaves the floats
+            // (meshes beyond about 1e±150 in size)
+            let mut time = dt / (hk * hk);
+            if !time.is_finite() || (time == 0.0 && opts.time > 0.0) {
+                time = opts.time / opts.steps as f64 * (h / hk) * (h / hk);
+            }
             let one = McfOptions {
-                time: dt / (hk * hk),
+                time,
                 steps: 1,
                 ..opts.clone()
             };

@@ -157,7 +157,7 @@ pub enum BnfError {
     #[error("invalid option: {0}")]
     InvalidOption(String),
     /// The mesh has no edges, so there is no length scale.
-    #[error("the mesh has no edges")]
+    #[error("the mesh has no edge of positive length (no length scale)")]
     NoEdges,
     /// A pinned vertex index is out of range.
     #[error("pinned vertex {0} does not exist (the mesh has {1} vertices)")]

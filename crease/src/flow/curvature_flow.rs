@@ -429,7 +429,7 @@ pub enum FlowError {
     #[error("invalid option: {0}")]
     InvalidOption(String),
     /// The mesh has no edges, so there is no length scale.
-    #[error("the mesh has no edges")]
+    #[error("the mesh has no edge of positive length (no length scale)")]
     NoEdges,
     /// A non-finite value appeared (nothing is returned).
     #[error("the flow produced a non-finite value at step {0}")]

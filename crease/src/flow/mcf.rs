@@ -125,7 +125,7 @@ pub enum McfError {
     #[error("invalid option: {0}")]
     InvalidOption(String),
     /// The mesh has no edges, so there is no length scale.
-    #[error("the mesh has no edges")]
+    #[error("the mesh has no edge of positive length (no length scale)")]
     NoEdges,
     /// Area restoration was asked for a mesh with fixed vertices, which scaling would move.
     #[error(
@@ -204,6 +204,9 @@ fn flow_unit(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfReport), McfErr
         return Err(McfError::NoEdges);
     }
     let h = mesh.mean_edge_length();
+    if !(h > 0.0 && h.is_finite()) {
+        return Err(McfError::NoEdges);
+    }
     let n = mesh.num_vertices();
     // collapsed faces are opened first (their cotangents are undefined and the system is then
     // not positive definite), holding the vertices the flow holds
