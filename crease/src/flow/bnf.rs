@@ -12,7 +12,12 @@
 //! ```
 //!
 //! where `N(i)` is the set of the other faces sharing at least one vertex with face `i` (face
-//! `i` itself is not in it: its own normal enters only through the range weights), `σ_c` the mean distance between the centroids of edge-adjacent faces of the input
+//! `i` itself is not in it: its own normal enters only through the range weights), through the
+//! vertices with at most [`MAX_FAN`] faces: the centre of a large fan (a cylinder's cap in a CAD
+//! tessellation, a polygon fan-triangulated) adds only the faces that share an edge with `i`,
+//! which come through `i`'s other vertices, because with the whole fan in each of its faces'
+//! neighbourhoods the kernel grows with the square of the fan (6.4 GB for a 20000-face fan),
+//! `σ_c` the mean distance between the centroids of edge-adjacent faces of the input
 //! and `σ_s` the range parameter ([`BnfOptions::sigma_s`], a distance between unit normals, so
 //! dimensionless). All normals of one iteration are computed from the previous iteration's
 //! (Jacobi); areas and centroids stay those of the input. Then each vertex iteration moves every
@@ -164,12 +169,21 @@ pub enum BnfError {
     PinOutOfRange(u32, usize),
 }
 
-/// The faces sharing a vertex with face `fi` (itself excluded), sorted and distinct, into `l`.
+/// Most faces a vertex may have for all of them to join the neighbourhood `N(i)` of each of its
+/// faces (see the module docs).
+pub const MAX_FAN: usize = 64;
+
+/// The faces sharing a vertex with face `fi` (itself excluded), sorted and distinct, into `l`;
+/// a vertex with more than [`MAX_FAN`] faces adds none (its faces that share an edge with `fi`
+/// come through `fi`'s other vertices).
 fn neighbours_of(mesh: &Mesh, fi: usize, l: &mut Vec<u32>) {
     let topo = mesh.topology();
     l.clear();
     for &v in &mesh.faces()[fi] {
-        l.extend_from_slice(topo.faces_of(v as usize));
+        let fan = topo.faces_of(v as usize);
+        if fan.len() <= MAX_FAN {
+            l.extend_from_slice(fan);
+        }
     }
     l.sort_unstable();
     l.dedup();
@@ -975,6 +989,22 @@ struct Filtered {
 mod tests {
     use super::*;
     use crate::shapes;
+
+    #[test]
+    fn the_centre_of_a_large_fan_does_not_join_the_neighbourhoods() {
+        // every face of a fan shares its centre: up to MAX_FAN faces they are all neighbours
+        let small = shapes::cone_patch(MAX_FAN, 0.3);
+        let (_, r) =
+            bilateral_normal_filter(&small, &BnfOptions::default(), &mut |_| true).unwrap();
+        assert_eq!(r.mean_neighbourhood, (MAX_FAN - 1) as f64);
+        // beyond, a face's neighbours are the two that share an edge with it: the kernel of a
+        // 20000-face fan took 6.4 GB
+        let large = shapes::cone_patch(20_000, 0.3);
+        let (out, r) =
+            bilateral_normal_filter(&large, &BnfOptions::default(), &mut |_| true).unwrap();
+        assert_eq!(r.mean_neighbourhood, 2.0);
+        assert!(out.positions().iter().all(|p| p.is_finite()));
+    }
 
     #[test]
     fn exp_neg_matches_the_library_exponential() {
