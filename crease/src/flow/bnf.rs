@@ -445,8 +445,35 @@ pub fn bilateral_normal_filter(
     opts: &BnfOptions,
     progress: &mut dyn FnMut(&BnfProgress) -> bool,
 ) -> Result<(Mesh, BnfReport), BnfError> {
-    filter(mesh, opts, None, progress).map(|f| (f.mesh, f.report))
+    use crate::mesh::scale::{pow2_exponent, scale_point_pow2, scale_pow2};
+    let k = pow2_exponent(mesh);
+    if k.abs() <= UNSCALED_POW2 {
+        return filter(mesh, opts, None, progress).map(|f| (f.mesh, f.report));
+    }
+    // Far from unit size the squared lengths of the area vectors leave the floats (the filter
+    // returned its input at 1e±80): it runs on the mesh scaled by 2⁻ᵏ into a unit box, which is
+    // exact, and its result is scaled back (the same bits as at unit size, scaled).
+    let (unit, _) = mesh.pow2_normalised();
+    let mut scaled = Vec::new();
+    let f = filter(&unit, opts, None, &mut |p| {
+        scaled.clear();
+        scaled.extend(p.positions.iter().map(|q| scale_point_pow2(*q, k)));
+        progress(&BnfProgress {
+            step: p.step,
+            total: p.total,
+            positions: &scaled,
+        })
+    })?;
+    let (mut out, mut report) = (f.mesh, f.report);
+    out.scale_by_pow2(k);
+    report.mean_edge_length = scale_pow2(report.mean_edge_length, k);
+    report.sigma_c = scale_pow2(report.sigma_c, k);
+    Ok((out, report))
 }
+
+/// Meshes whose size is within `2^±UNSCALED_POW2` of a unit box are filtered as they are
+/// ([`bilateral_normal_filter`]).
+const UNSCALED_POW2: i32 = 64;
 
 /// Bilateral normal filtering whose number of normal iterations is set by the discrepancy
 /// principle: after normal iteration `k` of a schedule (every iteration from [`FIRST_CHECK`] to
@@ -1004,6 +1031,33 @@ mod tests {
             bilateral_normal_filter(&large, &BnfOptions::default(), &mut |_| true).unwrap();
         assert_eq!(r.mean_neighbourhood, 2.0);
         assert!(out.positions().iter().all(|p| p.is_finite()));
+    }
+
+    #[test]
+    fn far_from_unit_size_the_result_is_the_unit_result_scaled() {
+        let m = shapes::add_normal_noise(&shapes::cube(6), 0.3, 2);
+        let (unit, ru) =
+            bilateral_normal_filter(&m, &BnfOptions::default(), &mut |_| true).unwrap();
+        // at 2^±300 the filter returned its input unchanged
+        for k in [300, -300] {
+            let mut big = m.clone();
+            big.scale_by_pow2(k);
+            let mut steps = 0;
+            let (out, r) = bilateral_normal_filter(&big, &BnfOptions::default(), &mut |p| {
+                steps += 1;
+                assert!(
+                    p.positions[0].length() > 2f64.powi(k - 2),
+                    "progress in input units"
+                );
+                true
+            })
+            .unwrap();
+            assert!(steps > 0);
+            let mut back = out.clone();
+            back.scale_by_pow2(-k);
+            assert_eq!(back.positions(), unit.positions(), "2^{k}");
+            assert_eq!(r.mean_edge_length, ru.mean_edge_length * 2f64.powi(k));
+        }
     }
 
     #[test]
