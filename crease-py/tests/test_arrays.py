@@ -203,3 +203,16 @@ def test_the_registry_lists_every_method_with_its_options():
         for option, spec in method["options"].items():
             assert spec["kind"] in ("number", "count", "flag", "choice"), (name, option)
             assert bool(spec["choices"]) == (spec["kind"] == "choice"), (name, option)
+
+
+def test_paths_may_be_bytes_or_pathlike_and_other_objects_are_type_errors(tmp_path):
+    v, f = box(2)
+    path = tmp_path / "U.OBJ"
+    # str(b"...") named a format "OBJ'" that does not exist
+    crease.write(bytes(path), v, f)
+    v2, f2 = crease.read(bytes(path))
+    assert np.array_equal(v, v2) and np.array_equal(f, f2)
+    v3, _ = crease.read(path)
+    assert np.array_equal(v, v3)
+    with pytest.raises(TypeError, match="path"):
+        crease.read(None)

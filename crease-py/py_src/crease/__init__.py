@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import json as _json
 import keyword as _keyword
+import os as _os
 import textwrap as _textwrap
 import warnings as _warnings
 from dataclasses import dataclass
@@ -389,6 +390,13 @@ def compare(result: Any, reference: Any) -> Dict[str, Any]:
     return _json.loads(_crease.compare(rv, rf, cv, cf))
 
 
+def _path(path: Any) -> str:
+    # str, bytes or os.PathLike (pathlib), as open() takes them; str(b"x.obj") is "b'x.obj'"
+    if isinstance(path, (str, bytes)) or hasattr(path, "__fspath__"):
+        return _os.fsdecode(path)
+    raise TypeError(f"path must be a str, bytes or os.PathLike, got {type(path).__name__}")
+
+
 def read(path: Any) -> Tuple[np.ndarray, np.ndarray]:
     """Read a mesh file (OBJ, OFF, PLY or STL, by extension): ``(vertices, faces)``.
 
@@ -397,7 +405,7 @@ def read(path: Any) -> Tuple[np.ndarray, np.ndarray]:
     :class:`CreaseWarning`. Raises ``OSError`` (``FileNotFoundError`` for a missing file) with
     a message naming the file and the line or byte offset.
     """
-    v, f, warnings = _crease.read(str(path))
+    v, f, warnings = _crease.read(_path(path))
     for w in warnings:
         _warnings.warn(w, CreaseWarning, stacklevel=2)
     return v, f
@@ -409,7 +417,7 @@ def write(path: Any, vertices: Any, faces: Any = None) -> None:
     Floats are written so that they read back bit-identical. Raises ``OSError``.
     """
     v, f = _mesh(vertices, faces)
-    _crease.write(str(path), v, f)
+    _crease.write(_path(path), v, f)
 
 
 def curve(
