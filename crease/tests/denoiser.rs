@@ -489,3 +489,21 @@ fn mcf_names_the_time_given_and_a_mesh_without_length() {
         );
     }
 }
+
+#[test]
+fn the_discrepancy_rule_reads_the_noise_of_a_mesh_far_from_unit_size() {
+    // at 2^300 the check's vertex normals overflowed and `naive` said the estimate was 0
+    let m = shapes::add_normal_noise(&shapes::icosphere(2), 0.2, 5);
+    let req = Request {
+        options: option_map([("max_steps", 5.0)]),
+        pins: vec![],
+    };
+    let unit = run("naive", &m, &req).unwrap().mesh;
+    for k in [300, -300] {
+        let mut far = m.clone();
+        far.scale_by_pow2(k);
+        let mut out = run("naive", &far, &req).unwrap().mesh;
+        out.scale_by_pow2(-k);
+        assert_eq!(out.positions(), unit.positions(), "2^{k}");
+    }
+}

@@ -693,8 +693,13 @@ impl CurvatureFlowMethod {
     /// the mesh gives no noise estimate.
     fn check_noise(&self, mesh: &Mesh, opts: &FlowOptions) -> Result<(), DenoiseError> {
         if let Strength::Discrepancy(_) = opts.strength {
-            let h = mesh.mean_edge_length();
-            let est = estimate_noise(mesh) / h;
+            let relative = |m: &Mesh| estimate_noise(m) / m.mean_edge_length();
+            let mut est = relative(mesh);
+            if !(est.is_finite() && est > 0.0) {
+                // far from unit size the vertex normals of the estimate leave the floats (the
+                // flow itself runs scaled into a unit box)
+                est = relative(&mesh.pow2_normalised().0);
+            }
             if !(est.is_finite() && est > 0.0) {
                 return Err(DenoiseError::NoNoiseEstimate {
                     method: self.name().into(),
