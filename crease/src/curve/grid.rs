@@ -84,11 +84,18 @@ impl Mask {
     /// A grid covering `shape`'s bounding box with `margin` empty nodes on every side, and the
     /// mask of `shape` on it.
     pub fn covering(shape: &Shape, dx: f64, margin: usize) -> Mask {
-        let (lo, hi) = shape.bounding_box();
+        let (lo, _) = shape.bounding_box();
         let origin = lo - DVec2::splat(margin as f64 * dx);
-        let nx = ((hi.x - lo.x) / dx).ceil() as usize + 2 * margin + 1;
-        let ny = ((hi.y - lo.y) / dx).ceil() as usize + 2 * margin + 1;
-        Mask::from_shape(shape, nx, ny, origin, dx)
+        let (nx, ny) = Mask::covering_size(shape, dx, margin);
+        Mask::from_shape(shape, nx as usize, ny as usize, origin, dx)
+    }
+
+    /// The node counts `(nx, ny)` of [`Mask::covering`], as floats: what the grid would take,
+    /// known before it is allocated.
+    pub fn covering_size(shape: &Shape, dx: f64, margin: usize) -> (f64, f64) {
+        let (lo, hi) = shape.bounding_box();
+        let n = |extent: f64| (extent / dx).ceil() + (2 * margin + 1) as f64;
+        (n(hi.x - lo.x), n(hi.y - lo.y))
     }
 
     /// Number of inside nodes.

@@ -673,10 +673,10 @@ pub fn level_set_from_shape(
     }
     // the grid's size before it is allocated: a cell far smaller than the shape asked for
     // terabytes and aborted the process
-    let (lo, hi) = shape.bounding_box();
-    let cells = ((hi.x - lo.x) / dx + 2.0 * margin as f64 + 2.0)
-        * ((hi.y - lo.y) / dx + 2.0 * margin as f64 + 2.0);
+    let (nx, ny) = Mask::covering_size(shape, dx, margin);
+    let cells = nx * ny;
     if cells.is_nan() || cells > MAX_GRID_CELLS as f64 {
+        let (lo, hi) = shape.bounding_box();
         return Err(CurveError::InvalidOption(format!(
             "a grid cell of {dx} makes a grid of {cells:.3e} cells over the shape's {} × {} \
              bounding box, more than {MAX_GRID_CELLS}; give a larger cell",

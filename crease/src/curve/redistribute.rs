@@ -57,6 +57,11 @@ pub fn redistribute_tangentially(shape: &mut Shape, rate: f64) {
     }
 }
 
+/// The parts [`subdivide`] splits the edge `a b` into: `⌈|e|/max_edge⌉`, at least 1.
+fn pieces(a: DVec2, b: DVec2, max_edge: f64) -> usize {
+    ((a.distance(b) / max_edge).ceil() as usize).max(1)
+}
+
 /// Most vertices [`subdivide_checked`] makes.
 pub const MAX_SUBDIVIDED_VERTICES: usize = 1 << 24;
 
@@ -76,7 +81,7 @@ pub fn subdivide_checked(shape: &Shape, max_edge: f64) -> Result<Shape, CurveErr
         .polygons
         .iter()
         .flat_map(|p| (0..p.len()).map(move |i| (p[i], p[(i + 1) % p.len()])))
-        .map(|(a, b)| (a.distance(b) / max_edge).ceil().max(1.0))
+        .map(|(a, b)| pieces(a, b, max_edge) as f64)
         .sum();
     if count.is_nan() || count > MAX_SUBDIVIDED_VERTICES as f64 {
         return Err(CurveError::InvalidOption(format!(
@@ -101,7 +106,7 @@ pub fn subdivide(shape: &Shape, max_edge: f64) -> Shape {
             let mut out = Vec::with_capacity(n);
             for i in 0..n {
                 let (a, b) = (p[i], p[(i + 1) % n]);
-                let k = ((a.distance(b) / max_edge).ceil() as usize).max(1);
+                let k = pieces(a, b, max_edge);
                 for s in 0..k {
                     out.push(a.lerp(b, s as f64 / k as f64));
                 }
