@@ -392,16 +392,20 @@ fn other_formats_keep_colours_and_name_what_they_drop() {
         .unwrap();
     for format in [Format::Ply, Format::Off] {
         let (bytes, warnings) = write(&a.mesh, format, &WriteOptions::default());
-        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert_eq!(warnings.len(), 2, "{warnings:?}");
+        assert!(
+            warnings[0].contains("normals were recomputed"),
+            "{warnings:?}"
+        );
         for needle in [
             "texture coordinates",
-            "normals",
             "material",
             "group",
-            "vertex colours kept",
+            "vertex colours and normals kept",
         ] {
-            assert!(warnings[0].contains(needle), "{needle}: {}", warnings[0]);
+            assert!(warnings[1].contains(needle), "{needle}: {}", warnings[1]);
         }
+        assert!(!warnings[1].contains("(vn)"), "{}", warnings[1]);
         let b = read(&bytes, format);
         let got = b
             .mesh
@@ -418,14 +422,128 @@ fn other_formats_keep_colours_and_name_what_they_drop() {
     }
     let (_, warnings) = write(&a.mesh, Format::Stl, &WriteOptions::default());
     assert!(warnings[0].contains("vertex colours") && !warnings[0].contains("kept"));
+    assert!(warnings[0].contains("normals (vn)"), "{}", warnings[0]);
     // And from PLY to OBJ: colours kept as `v x y z r g b`.
     let p = read(&rich_ply(Encoding::Ascii), Format::Ply);
     let (bytes, warnings) = write(&p.mesh, Format::Obj, &WriteOptions::default());
     assert!(
-        warnings[0].contains("the 'material' element"),
+        warnings[1].contains("the 'material' element")
+            && warnings[1].contains("vertex properties quality tags")
+            && !warnings[1].contains("red")
+            && !warnings[1].contains("nx"),
         "{warnings:?}"
     );
     let o = read(&bytes, Format::Obj);
     let c = o.mesh.attributes().unwrap().vertex_colours(5).unwrap();
     assert!((c[1][1] - 199.0 / 255.0).abs() < 1e-6, "{:?}", c[1]);
+}
+
+/// The unit normals written on the vertex lines of an ascii file: `vn` lines for OBJ, the three
+/// values after `x y z` for OFF (`N` keyword) and PLY (`nx ny nz` right after `x y z`).
+fn written_normals(bytes: &[u8], format: Format, num_vertices: usize) -> Vec<DVec3> {
+    let text = std::str::from_utf8(bytes).unwrap();
+    let nums = |l: &str, skip: usize| -> DVec3 {
+        let v: Vec<f64> = l
+            .split_whitespace()
+            .skip(skip)
+            .take(3)
+            .map(|t| t.parse().unwrap())
+            .collect();
+        DVec3::new(v[0], v[1], v[2])
+    };
+    match format {
+        Format::Obj => text
+            .lines()
+            .filter(|l| l.starts_with("vn "))
+            .map(|l| nums(l, 1))
+            .collect(),
+        Format::Off => text
+            .lines()
+            .skip(2)
+            .take(num_vertices)
+            .map(|l| nums(l, 3))
+            .collect(),
+        _ => {
+            let body = text.split("end_header\n").nth(1).unwrap();
+            body.lines()
+                .take(num_vertices)
+                .map(|l| nums(l, 3))
+                .collect()
+        }
+    }
+}
+
+#[test]
+fn other_formats_carry_vertex_normals_recomputed_from_the_new_geometry() {
+    // An OBJ with `vn` (those of the unmoved cube) and colours, then moved: the normals written
+    // into OFF and PLY are the moved mesh's, not the file's, and read back as vertex normals.
+    let cube = shapes::cube(2);
+    let (text, _) = textured_obj(&cube);
+    let a = read(text.as_bytes(), Format::Obj);
+    let m = moved(&a.mesh);
+    let want = m.vertex_normals();
+    let n = m.num_vertices();
+    let ascii = WriteOptions {
+        ply: Encoding::Ascii,
+        ..WriteOptions::default()
+    };
+    let stale = cube.vertex_normals();
+    for format in [Format::Ply, Format::Off] {
+        let (bytes, _) = write(&m, format, &ascii);
+        let got = written_normals(&bytes, format, n);
+        assert_eq!(got.len(), n);
+        let mut differs = false;
+        for ((g, w), s) in got.iter().zip(&want).zip(&stale) {
+            assert!((*g - *w).length() < 1e-6, "{format:?}: {g} against {w}");
+            differs |= (*w - *s).length() > 1e-3;
+        }
+        assert!(
+            differs,
+            "the moved normals are the stale ones: the test proves nothing"
+        );
+        let b = read(&bytes, format);
+        let attrs = b.mesh.attributes().unwrap();
+        assert!(attrs.has_vertex_normals(), "{format:?}");
+        assert!(attrs.vertex_colours(n).is_some(), "{format:?}");
+        if format == Format::Off {
+            assert!(bytes.starts_with(b"CNOFF\n"));
+        }
+        // And on to OBJ: one `vn` per vertex, faces `f a//a b//b c//c`, read back as normals.
+        let (obj_bytes, warnings) = write(&b.mesh, Format::Obj, &ascii);
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.contains("normals were recomputed")),
+            "{warnings:?}"
+        );
+        let o = read(&obj_bytes, Format::Obj);
+        assert_eq!(o.mesh.faces(), m.faces());
+        let Some(Attributes::Obj(oa)) = o.mesh.attributes() else {
+            panic!("no OBJ attributes");
+        };
+        assert_eq!(oa.normals(), n);
+        let got = written_normals(&obj_bytes, Format::Obj, n);
+        for (g, w) in got.iter().zip(&want) {
+            assert!(
+                (*g - *w).length() < 1e-6,
+                "OBJ from {format:?}: {g} against {w}"
+            );
+        }
+        let f0 = m.faces()[0];
+        let line = format!(
+            "f {0}//{0} {1}//{1} {2}//{2}\n",
+            f0[0] + 1,
+            f0[1] + 1,
+            f0[2] + 1
+        );
+        assert!(std::str::from_utf8(&obj_bytes).unwrap().contains(&line));
+    }
+    // A file without normals gets none.
+    let plain = read(
+        b"v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\n",
+        Format::Obj,
+    );
+    let (bytes, warnings) = write(&plain.mesh, Format::Off, &ascii);
+    assert!(bytes.starts_with(b"COFF\n"), "{warnings:?}");
+    assert!(warnings.is_empty(), "{warnings:?}");
 }

@@ -4,9 +4,10 @@
 //! Each format keeps its own data in its own terms (see [`ObjAttributes`], [`OffAttributes`],
 //! [`PlyAttributes`], [`StlAttributes`] for exactly what); the writer of the same format writes it
 //! all back with the mesh's current positions, and recomputes stored vertex normals from the new
-//! geometry. Writing into another format keeps what that format can hold (vertex colours, which
-//! OBJ, OFF and PLY all hold) and [`Attributes::conversion_warnings`] names the rest, which is
-//! dropped.
+//! geometry. Writing into another format keeps the per-vertex data that OBJ, OFF and PLY all
+//! hold: vertex colours, and vertex normals (recomputed from the new geometry, one per vertex:
+//! OBJ `vn` with `f a//a …`, OFF `NOFF`, PLY `float nx ny nz`). [`Attributes::conversion_warnings`]
+//! names the rest, which is dropped.
 
 pub use super::io::obj::ObjAttributes;
 pub use super::io::off::OffAttributes;
@@ -41,11 +42,29 @@ impl Attributes {
 
     /// What the data holds, as phrases for messages ("3225 texture coordinates (vt) …").
     pub fn describe(&self, num_vertices: usize) -> Vec<String> {
+        self.describe_except(num_vertices, Carried::NOTHING)
+    }
+
+    /// [`Attributes::describe`] without the vertex colours and normals that `carried` says
+    /// another format takes over.
+    fn describe_except(&self, num_vertices: usize, carried: Carried) -> Vec<String> {
         match self {
-            Attributes::Obj(a) => a.describe(num_vertices),
-            Attributes::Off(a) => a.describe(num_vertices),
-            Attributes::Ply(a) => a.describe(),
+            Attributes::Obj(a) => a.describe_except(num_vertices, carried),
+            Attributes::Off(a) => a.describe_except(num_vertices, carried),
+            Attributes::Ply(a) => a.describe_except(carried),
             Attributes::Stl(a) => a.describe(),
+        }
+    }
+
+    /// What writing this data as `format` carries over from the input's format (nothing when
+    /// the format is the same: its own writer keeps everything).
+    pub fn carried_to(&self, num_vertices: usize, format: Format) -> Carried {
+        if self.format() == format || format == Format::Stl {
+            return Carried::NOTHING;
+        }
+        Carried {
+            colours: self.vertex_colours(num_vertices).is_some(),
+            normals: self.has_vertex_normals(),
         }
     }
 
@@ -98,21 +117,43 @@ impl Attributes {
             }
             return w;
         }
-        let colours = format != Format::Stl && self.vertex_colours(num_vertices).is_some();
-        let dropped: Vec<String> = self
-            .describe(num_vertices)
-            .into_iter()
-            .filter(|d| !(colours && d == "vertex colours"))
-            .collect();
+        let carried = self.carried_to(num_vertices, format);
+        if carried.normals {
+            w.push("vertex normals were recomputed from the new geometry".to_string());
+        }
+        let dropped = self.describe_except(num_vertices, carried);
         if !dropped.is_empty() {
             w.push(format!(
-                "{} cannot carry what the {} input had: dropped {}{}",
-                format.extension().to_ascii_uppercase(),
+                "not converted from the {} input to {} and dropped: {}{}",
                 self.format().extension().to_ascii_uppercase(),
+                format.extension().to_ascii_uppercase(),
                 dropped.join(", "),
-                if colours { "; vertex colours kept" } else { "" }
+                match (carried.colours, carried.normals) {
+                    (true, true) => "; vertex colours and normals kept",
+                    (true, false) => "; vertex colours kept",
+                    (false, true) => "; vertex normals kept",
+                    (false, false) => "",
+                }
             ));
         }
         w
     }
+}
+
+/// The per-vertex data that a write into another format takes over from the input's
+/// attributes ([`Attributes::carried_to`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Carried {
+    /// Vertex colours.
+    pub colours: bool,
+    /// Vertex normals (written recomputed from the new geometry).
+    pub normals: bool,
+}
+
+impl Carried {
+    /// Nothing carried over.
+    pub const NOTHING: Carried = Carried {
+        colours: false,
+        normals: false,
+    };
 }

@@ -37,7 +37,7 @@ pub(crate) mod spatial_order;
 mod topology;
 
 pub use attributes::{
-    Attributes, ObjAttributes, OffAttributes, PlyAttributes, PlyProperty, StlAttributes,
+    Attributes, Carried, ObjAttributes, OffAttributes, PlyAttributes, PlyProperty, StlAttributes,
 };
 pub use scale::{pow2_exponent, scale_pow2};
 pub use topology::{Topology, VertexKind};

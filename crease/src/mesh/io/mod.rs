@@ -17,8 +17,9 @@
 //! # Attributes and orientation
 //! A mesh read from a file carries the file's other data ([`crate::mesh::Attributes`]) through
 //! every computation that moves its vertices; the writer of the same format writes it back (vertex
-//! normals recomputed from the new geometry), another format keeps what it can hold (vertex
-//! colours) and the writer returns warnings naming what was dropped. On load the faces are
+//! normals recomputed from the new geometry), another format keeps the per-vertex data that OBJ,
+//! OFF and PLY all hold (vertex colours, and vertex normals recomputed from the new geometry;
+//! [`crate::mesh::Carried`]) and the writer returns warnings naming what was dropped. On load the faces are
 //! re-oriented coherently for the computations ([`Mesh::orient_coherently`]); the writers write
 //! the faces as read ([`Mesh::faces_as_read`]), so an output file has exactly the input's faces.
 //!
@@ -60,6 +61,7 @@ pub use atomic::write_atomically;
 pub use error::{IoError, Location};
 pub use issues::{find_issues, MeshIssues};
 
+use crate::mesh::Carried;
 use crate::Mesh;
 use error::Ctx;
 use glam::DVec3;
@@ -484,8 +486,8 @@ pub fn write_mesh_with(
 }
 
 /// What writing `mesh` as `format` with `options` does to the attributes it carries: the
-/// sentences say which are recomputed (vertex normals) and which the format cannot hold and are
-/// dropped. Empty for a mesh without attributes.
+/// sentences say which are recomputed (vertex normals) and which are not converted into the
+/// format and are dropped. Empty for a mesh without attributes.
 pub fn write_warnings(mesh: &Mesh, format: Format, options: &WriteOptions) -> Vec<String> {
     let encoding = match format {
         Format::Ply => options.ply,
@@ -518,19 +520,34 @@ pub fn write_mesh_to(
     options: &WriteOptions,
 ) -> std::io::Result<Vec<String>> {
     let warnings = write_warnings(mesh, format, options);
-    // Vertex colours from another format, for the formats that hold them.
+    // Vertex colours and normals from another format, for the formats that hold them.
+    let carried = mesh.attributes().map_or(Carried::NOTHING, |a| {
+        a.carried_to(mesh.num_vertices(), format)
+    });
     let colours = mesh
         .attributes()
-        .filter(|a| a.format() != format)
+        .filter(|_| carried.colours)
         .and_then(|a| a.vertex_colours(mesh.num_vertices()));
-    let colours = colours.as_deref();
+    let normals = carried.normals.then(|| unit_vertex_normals(mesh));
+    let other = Converted {
+        colours: colours.as_deref(),
+        normals: normals.as_deref(),
+    };
     match format {
-        Format::Obj => obj::write(w, mesh, colours)?,
-        Format::Off => off::write(w, mesh, colours)?,
-        Format::Ply => ply::write(w, mesh, options.ply, colours)?,
+        Format::Obj => obj::write(w, mesh, other)?,
+        Format::Off => off::write(w, mesh, other)?,
+        Format::Ply => ply::write(w, mesh, options.ply, other)?,
         Format::Stl => stl::write(w, mesh, options.stl)?,
     }
     Ok(warnings)
+}
+
+/// Per-vertex data taken over from a file of another format ([`Carried`]): RGBA colours (0–1)
+/// and unit normals, one per vertex.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct Converted<'a> {
+    pub colours: Option<&'a [[f32; 4]]>,
+    pub normals: Option<&'a [DVec3]>,
 }
 
 /// Area-weighted unit vertex normals of the coherent faces, computed on the mesh scaled to a unit

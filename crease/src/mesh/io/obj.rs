@@ -21,8 +21,8 @@
 
 use super::error::{Ctx, IoError, Location};
 use super::input::{parse_f64, parse_i64, tokens, Input};
-use super::{push_coords, push_fan, push_uint, Encoding, Parsed};
-use crate::mesh::Attributes;
+use super::{push_coords, push_fan, push_uint, Converted, Encoding, Parsed};
+use crate::mesh::{Attributes, Carried};
 use crate::Mesh;
 use glam::DVec3;
 use std::io::{Read, Write};
@@ -111,6 +111,11 @@ impl ObjAttributes {
 
     /// What this data holds, as phrases for messages ("3225 texture coordinates (vt)" …).
     pub fn describe(&self, num_vertices: usize) -> Vec<String> {
+        self.describe_except(num_vertices, Carried::NOTHING)
+    }
+
+    /// [`ObjAttributes::describe`] without what `carried` says another format takes over.
+    pub(crate) fn describe_except(&self, num_vertices: usize, carried: Carried) -> Vec<String> {
         let mut d = Vec::new();
         if self.texcoords > 0 {
             d.push(format!(
@@ -118,12 +123,14 @@ impl ObjAttributes {
                 self.texcoords
             ));
         }
-        if !self.normals.is_empty() {
+        if !self.normals.is_empty() && !carried.normals {
             d.push(format!("{} normals (vn)", self.normals.len()));
         }
         if !self.tail_ends.is_empty() {
             if self.vertex_colours(num_vertices).is_some() {
-                d.push("vertex colours".to_string());
+                if !carried.colours {
+                    d.push("vertex colours".to_string());
+                }
             } else {
                 d.push("extra values on 'v' lines".to_string());
             }
@@ -364,13 +371,10 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
 }
 
 /// Writes `mesh` as OBJ: with its OBJ attributes, the input's lines with new coordinates and
-/// recomputed normals; otherwise `v` lines and triangles. `colours`, when given (vertex colours
-/// from another format), are written as `v x y z r g b`.
-pub(super) fn write(
-    w: &mut dyn Write,
-    mesh: &Mesh,
-    colours: Option<&[[f32; 4]]>,
-) -> std::io::Result<()> {
+/// recomputed normals; otherwise `v` lines and triangles, with what `other` takes over from
+/// another format: vertex colours as `v x y z r g b`, normals as one `vn` per vertex and faces
+/// `f a//a b//b c//c`.
+pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io::Result<()> {
     let faces = mesh.faces_as_read();
     let mut out = Writer {
         w,
@@ -382,8 +386,16 @@ pub(super) fn write(
         _ => None,
     };
     let Some(a) = obj else {
-        out.vertices(mesh, 0, mesh.num_vertices(), None, colours)?;
-        out.faces(&faces, 0, faces.len())?;
+        out.vertices(mesh, 0, mesh.num_vertices(), None, other.colours)?;
+        if let Some(normals) = other.normals {
+            for nv in normals {
+                out.line.extend_from_slice(b"vn ");
+                push_coords(&mut out.line, &mut out.buf, *nv);
+                out.line.push(b'\n');
+                out.flush_if_full()?;
+            }
+        }
+        out.faces(&faces, 0, faces.len(), other.normals.is_some())?;
         return out.flush_all();
     };
     let normals = recomputed_normals(mesh, a);
@@ -412,7 +424,7 @@ pub(super) fn write(
             }
             ObjItem::Faces(c) => {
                 let hi = (f + c as usize).min(faces.len());
-                out.faces(&faces, f, hi)?;
+                out.faces(&faces, f, hi, false)?;
                 f = hi;
             }
         }
@@ -420,7 +432,7 @@ pub(super) fn write(
     // Nothing is left over for data read from a file; guard against a mismatch all the same.
     out.vertices(mesh, v, mesh.num_vertices(), Some(a), None)?;
     if f < faces.len() {
-        out.faces(&faces, f, faces.len())?;
+        out.faces(&faces, f, faces.len(), false)?;
     }
     out.flush_all()
 }
@@ -498,12 +510,24 @@ impl Writer<'_> {
         Ok(())
     }
 
-    fn faces(&mut self, faces: &[[u32; 3]], lo: usize, hi: usize) -> std::io::Result<()> {
+    /// Triangles `lo..hi` as `f a b c`, or `f a//a b//b c//c` with `normals` (one `vn` per
+    /// vertex).
+    fn faces(
+        &mut self,
+        faces: &[[u32; 3]],
+        lo: usize,
+        hi: usize,
+        normals: bool,
+    ) -> std::io::Result<()> {
         for f in &faces[lo..hi] {
             self.line.push(b'f');
             for &v in f {
                 self.line.push(b' ');
                 push_uint(&mut self.line, u64::from(v) + 1);
+                if normals {
+                    self.line.extend_from_slice(b"//");
+                    push_uint(&mut self.line, u64::from(v) + 1);
+                }
             }
             self.line.push(b'\n');
             self.flush_if_full()?;

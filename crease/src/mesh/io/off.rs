@@ -20,8 +20,8 @@
 
 use super::error::{Ctx, IoError, Location};
 use super::input::{parse_f64, parse_u64, tokens, Input};
-use super::{bounded_capacity, push_coords, push_fan, push_uint, Encoding, Parsed};
-use crate::mesh::Attributes;
+use super::{bounded_capacity, push_coords, push_fan, push_uint, Converted, Encoding, Parsed};
+use crate::mesh::{Attributes, Carried};
 use crate::Mesh;
 use glam::DVec3;
 use std::io::{Read, Write};
@@ -97,11 +97,26 @@ impl OffAttributes {
 
     /// What this data holds, as phrases for messages.
     pub fn describe(&self, num_vertices: usize) -> Vec<String> {
+        self.describe_except(num_vertices, Carried::NOTHING)
+    }
+
+    /// [`OffAttributes::describe`] without what `carried` says another format takes over.
+    pub(crate) fn describe_except(&self, num_vertices: usize, carried: Carried) -> Vec<String> {
         let mut d = Vec::new();
         if !self.vertex_tail_ends.is_empty() {
-            if self.vertex_colours(num_vertices).is_some() {
+            let k = &self.keyword[..self.keyword.len().saturating_sub(3)];
+            let colours = k.contains(&b'C') && self.vertex_colours(num_vertices).is_some();
+            let normals = self.has_normals();
+            if normals && !carried.normals {
+                d.push("vertex normals".to_string());
+            }
+            if colours && !carried.colours {
                 d.push("vertex colours".to_string());
-            } else {
+            }
+            if k.starts_with(b"ST") {
+                d.push("texture coordinates (ST)".to_string());
+            }
+            if !colours && !normals && !k.starts_with(b"ST") {
                 d.push("extra values on vertex lines".to_string());
             }
         }
@@ -302,12 +317,10 @@ pub(super) fn read<R: Read>(
 }
 
 /// Writes `mesh` as OFF: with its OFF attributes, the input's keyword, polygons and extra values
-/// (normals recomputed); otherwise triangles, with `colours` (from another format) as `COFF`.
-pub(super) fn write(
-    w: &mut dyn Write,
-    mesh: &Mesh,
-    colours: Option<&[[f32; 4]]>,
-) -> std::io::Result<()> {
+/// (normals recomputed); otherwise triangles, with what `other` takes over from another format:
+/// `x y z [nx ny nz] [r g b a]` under the keyword `OFF`, `NOFF`, `COFF` or `CNOFF`.
+pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io::Result<()> {
+    let colours = other.colours;
     let mut buf = ryu::Buffer::new();
     let mut line: Vec<u8> = Vec::with_capacity(1 << 16);
     let faces = mesh.faces_as_read();
@@ -318,10 +331,12 @@ pub(super) fn write(
     let normals = a
         .filter(|a| a.has_normals())
         .map(|_| super::unit_vertex_normals(mesh));
-    let keyword: &[u8] = match (a, colours) {
-        (Some(a), _) => &a.keyword,
-        (None, Some(_)) => b"COFF",
-        (None, None) => b"OFF",
+    let keyword: &[u8] = match (a, colours, other.normals) {
+        (Some(a), _, _) => &a.keyword,
+        (None, Some(_), Some(_)) => b"CNOFF",
+        (None, Some(_), None) => b"COFF",
+        (None, None, Some(_)) => b"NOFF",
+        (None, None, None) => b"OFF",
     };
     let polygons = a.map_or(0, |a| a.polygon_sizes.len());
     let nfaces = if polygons > 0 { polygons } else { faces.len() };
@@ -352,10 +367,16 @@ pub(super) fn write(
                 line.push(b' ');
                 line.extend_from_slice(tail);
             }
-        } else if let Some(c) = colours.and_then(|c| c.get(v)) {
-            for x in c {
+        } else {
+            if let Some(n) = other.normals.and_then(|n| n.get(v)) {
                 line.push(b' ');
-                push_uint(&mut line, (x.clamp(0.0, 1.0) * 255.0).round() as u64);
+                push_coords(&mut line, &mut buf, *n);
+            }
+            if let Some(c) = colours.and_then(|c| c.get(v)) {
+                for x in c {
+                    line.push(b' ');
+                    push_uint(&mut line, (x.clamp(0.0, 1.0) * 255.0).round() as u64);
+                }
             }
         }
         line.push(b'\n');

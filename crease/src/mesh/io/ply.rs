@@ -27,8 +27,8 @@
 
 use super::error::{quote, Ctx, IoError, Location};
 use super::input::{parse_f64, parse_i64, tokens, Input};
-use super::{bounded_capacity, push_fan, push_uint, Encoding, Parsed};
-use crate::mesh::Attributes;
+use super::{bounded_capacity, push_fan, push_uint, Converted, Encoding, Parsed};
+use crate::mesh::{Attributes, Carried};
 use crate::Mesh;
 use glam::DVec3;
 use std::io::{Read, Write};
@@ -206,14 +206,38 @@ impl PlyAttributes {
 
     /// What this data holds, as phrases for messages.
     pub fn describe(&self) -> Vec<String> {
+        self.describe_except(Carried::NOTHING)
+    }
+
+    /// [`PlyAttributes::describe`] without the vertex properties that `carried` says another
+    /// format takes over (the colour properties, `nx ny nz`).
+    pub(crate) fn describe_except(&self, carried: Carried) -> Vec<String> {
+        let colours = carried.colours && self.vertex_colours().is_some();
         let mut d = Vec::new();
         for el in &self.elements {
             let name = String::from_utf8_lossy(&el.name);
+            let is_vertex = el.name == b"vertex";
             let kept: Vec<String> = el
                 .props
                 .iter()
                 .zip(&el.derived)
                 .filter(|(_, d)| !matches!(d, Derived::Position(_) | Derived::FaceIndices))
+                .filter(|(_, d)| !(is_vertex && carried.normals && matches!(d, Derived::Normal(_))))
+                .filter(|(p, _)| {
+                    !(is_vertex
+                        && colours
+                        && [
+                            &b"red"[..],
+                            b"green",
+                            b"blue",
+                            b"alpha",
+                            b"r",
+                            b"g",
+                            b"b",
+                            b"a",
+                        ]
+                        .contains(&p.name.as_slice()))
+                })
                 .map(|(p, _)| String::from_utf8_lossy(&p.name).into_owned())
                 .collect();
             match el.name.as_slice() {
@@ -1076,17 +1100,23 @@ fn format_line(encoding: Encoding) -> &'static str {
 }
 
 /// Writes `mesh` as PLY in `encoding`: with its PLY attributes, the input's header and values
-/// (see the module docs); otherwise `double x y z` (with `uchar red green blue alpha` when
-/// `colours` come from another format) and `list uchar uint vertex_indices`.
+/// (see the module docs); otherwise `double x y z`, with what `other` takes over from another
+/// format (`float nx ny nz`, `uchar red green blue alpha`), and `list uchar uint vertex_indices`.
 pub(super) fn write(
     w: &mut dyn Write,
     mesh: &Mesh,
     encoding: Encoding,
-    colours: Option<&[[f32; 4]]>,
+    other: Converted,
 ) -> std::io::Result<()> {
     if let Some(Attributes::Ply(a)) = mesh.attributes() {
         return write_kept(w, mesh, a, encoding);
     }
+    let colours = other.colours;
+    let normal_props = if other.normals.is_some() {
+        "property float nx\nproperty float ny\nproperty float nz\n"
+    } else {
+        ""
+    };
     let colour_props = if colours.is_some() {
         "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n"
     } else {
@@ -1095,8 +1125,8 @@ pub(super) fn write(
     write!(
         w,
         "ply\nformat {} 1.0\ncomment written by crease\nelement vertex {}\n\
-         property double x\nproperty double y\nproperty double z\n{colour_props}element face {}\n\
-         property list uchar uint vertex_indices\nend_header\n",
+         property double x\nproperty double y\nproperty double z\n{normal_props}{colour_props}\
+         element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
         format_line(encoding),
         mesh.num_vertices(),
         mesh.num_faces()
@@ -1106,6 +1136,11 @@ pub(super) fn write(
     for (v, p) in mesh.positions().iter().enumerate() {
         for c in p.to_array() {
             put(&mut buf, &mut fbuf, Scalar::F64, c, encoding);
+        }
+        if let Some(n) = other.normals.and_then(|n| n.get(v)) {
+            for c in n.to_array() {
+                put(&mut buf, &mut fbuf, Scalar::F32, c, encoding);
+            }
         }
         if let Some(c) = colours.and_then(|c| c.get(v)) {
             for x in c {
