@@ -415,6 +415,23 @@ fn summary(args: &Args, r: &crease::flow::FlowReport) -> String {
     )
 }
 
+/// What the unfolding after the filtering start did, for [`start_summary`]: ", 3 folded faces
+/// unfolded", or both counts when it left more folds than it found (a face next to a vertex far
+/// out can fold as its neighbours move).
+fn unfolded_summary(u: Option<crease::flow::untangle::UntangleReport>) -> String {
+    match u {
+        Some(u) if u.folded_after > u.folded_before => format!(
+            ", folded faces {} before the unfolding and {} after",
+            u.folded_before, u.folded_after
+        ),
+        Some(u) if u.folded_before > 0 => format!(
+            ", {} folded faces unfolded",
+            u.folded_before - u.folded_after
+        ),
+        _ => String::new(),
+    }
+}
+
 /// How the descent started, when it started from the filtering initialisation: "bilateral
 /// start (σ_s 0.35, 12 normal iterations, noise read as correlated, 3 folded faces unfolded),
 /// then " (the noise kind only when it is not white).
@@ -422,13 +439,7 @@ fn start_summary(r: &crease::flow::FlowReport) -> String {
     let (crease::flow::Init::Bnf, Some(b)) = (r.init_used, &r.init_report) else {
         return String::new();
     };
-    let unfolded = match r.init_untangle {
-        Some(u) if u.folded_before > 0 => format!(
-            ", {} folded faces unfolded",
-            u.folded_before - u.folded_after
-        ),
-        _ => String::new(),
-    };
+    let unfolded = unfolded_summary(r.init_untangle);
     let noise = match (b.noise, b.narrowed_from) {
         (Some(n), _) if n.kind != crease::flow::noise_kind::NoiseKind::White => {
             format!(", noise read as {}", n.label())
@@ -561,4 +572,29 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::unfolded_summary;
+    use crease::flow::untangle::UntangleReport;
+
+    #[test]
+    fn the_unfolding_summary_never_wraps_below_zero() {
+        let r = |folded_before, folded_after| {
+            unfolded_summary(Some(UntangleReport {
+                folded_before,
+                folded_after,
+                passes: 10,
+            }))
+        };
+        assert_eq!(r(5, 2), ", 3 folded faces unfolded");
+        // a regression: 2 before and 11 after printed 18446744073709551607 faces unfolded
+        assert_eq!(
+            r(2, 11),
+            ", folded faces 2 before the unfolding and 11 after"
+        );
+        assert_eq!(r(0, 0), "");
+        assert_eq!(unfolded_summary(None), "");
+    }
 }

@@ -55,7 +55,7 @@ use super::normal_spread::median_adjacent_normal_distance;
 use super::step::{Outcome, Problem, Stepper};
 use super::stop::StopRules;
 use super::untangle::{
-    collapsed_faces, untangle, with_collapsed_opened, OpenReport, UntangleReport,
+    collapse_length, collapsed_faces, untangle, with_collapsed_opened, OpenReport, UntangleReport,
 };
 use crate::mesh::spatial_order::SpatialOrder;
 use crate::mesh::{Mesh, VertexKind};
@@ -545,13 +545,14 @@ fn flow_on(
         .held_vertices(opts.fix_boundary, &opts.pins)
         .map_err(|pv| FlowError::PinOutOfRange(pv, n))?;
     // collapsed faces are opened first: the flow is not defined on them
-    let opened = with_collapsed_opened(mesh, &held, h, OPEN_COLLAPSED_PASSES);
+    let h_collapse = collapse_length(mesh);
+    let opened = with_collapsed_opened(mesh, &held, h_collapse, OPEN_COLLAPSED_PASSES);
     let collapsed = opened.as_ref().map(|(_, r)| *r);
     let mesh = opened.as_ref().map_or(mesh, |(m, _)| m);
     let f0: Vec<DVec3> = mesh.positions().to_vec();
     // the opening's count says whether any face is left collapsed (none without an opening)
     let fixed = match collapsed {
-        Some(r) if r.collapsed_after > 0 => fixed_vertices(mesh, held, h),
+        Some(r) if r.collapsed_after > 0 => fixed_vertices(mesh, held, h_collapse),
         _ => held,
     };
     let fixed_count = fixed.iter().filter(|&&x| x).count();
@@ -836,7 +837,7 @@ fn accept_start(
         return None;
     }
     let start = out.positions();
-    let h = mesh.mean_edge_length();
+    let h = collapse_length(mesh);
     let collapsed = mesh.faces().par_iter().any(|f| {
         let [a, b, c] = [f[0] as usize, f[1] as usize, f[2] as usize];
         let p = mesh.positions();

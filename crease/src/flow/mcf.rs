@@ -39,7 +39,7 @@
 //!   sequentially, so results are bit-identical for any thread count.
 
 use super::laplacian::{face_edges, lumped_mass, CotanLaplacian, MassKind};
-use super::untangle::{with_collapsed_opened, OpenReport};
+use super::untangle::{collapse_length, with_collapsed_opened, OpenReport};
 use crate::mesh::{Mesh, VertexKind};
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
@@ -218,7 +218,7 @@ fn flow_unit(mesh: &Mesh, opts: &McfOptions) -> Result<(Mesh, McfReport), McfErr
     let opened = with_collapsed_opened(
         mesh,
         &held,
-        h,
+        collapse_length(mesh),
         crate::flow::curvature_flow::OPEN_COLLAPSED_PASSES,
     );
     let collapsed = opened.as_ref().map(|(_, r)| *r);

@@ -39,7 +39,7 @@
 //! **Collapsed faces** ([`open_collapsed`]) get the same move. A face is collapsed when
 //!
 //! ```text
-//! |(x_b − x_a) × (x_c − x_a)| ≤ COLLAPSED h²       (h the mean edge length)
+//! |(x_b − x_a) × (x_c − x_a)| ≤ COLLAPSED h²       (h the median edge length, [`collapse_length`])
 //! ```
 //!
 //! — two corners coincident or three collinear, as coordinates quantised to a grid leave them
@@ -123,7 +123,19 @@ pub fn untangle(
 /// `COLLAPSED h²` (see the module docs).
 pub const COLLAPSED: f64 = 1e-14;
 
-/// The collapsed faces of `positions`, `h` the mean edge length (see the module docs).
+/// The length `h` of the collapsed-face test: the median edge length of `mesh` (the mean when
+/// more than half of the edges have zero length). A typical edge, not the mean: one vertex far
+/// out (10⁹ times the part's size) made the mean so long that every face read as collapsed.
+pub fn collapse_length(mesh: &Mesh) -> f64 {
+    let m = mesh.median_edge_length();
+    if m > 0.0 {
+        m
+    } else {
+        mesh.mean_edge_length()
+    }
+}
+
+/// The collapsed faces of `positions`, `h` from [`collapse_length`] (see the module docs).
 pub fn collapsed_faces(positions: &[DVec3], faces: &[[u32; 3]], h: f64) -> Vec<bool> {
     let limit = COLLAPSED * h * h;
     faces
@@ -144,7 +156,7 @@ pub struct OpenReport {
 }
 
 /// Opens the collapsed faces of `positions` in place (at most `max_passes` passes), holding the
-/// vertices with `fixed[v]`; `h` is the mean edge length (see the module docs).
+/// vertices with `fixed[v]`; `h` is from [`collapse_length`] (see the module docs).
 pub fn open_collapsed(
     positions: &mut [DVec3],
     faces: &[[u32; 3]],
@@ -165,7 +177,7 @@ pub fn open_collapsed(
 }
 
 /// `mesh` with its collapsed faces opened ([`open_collapsed`], the vertices with `held[v]`
-/// fixed), and what that did; `None` when no face is collapsed. `h` is the mean edge length.
+/// fixed), and what that did; `None` when no face is collapsed. `h` is from [`collapse_length`].
 pub fn with_collapsed_opened(
     mesh: &Mesh,
     held: &[bool],
@@ -316,6 +328,43 @@ mod tests {
         let mut q2 = p.clone();
         untangle(&mut q2, mesh.faces(), topo, &held, 10);
         assert_eq!(q2[v], p[v]);
+    }
+
+    #[test]
+    fn one_far_outlier_does_not_make_every_face_collapsed() {
+        // A noisy cube with one vertex moved 10⁹ times the cube's size away: the mean edge
+        // length grows by some 10⁵ (every face then read as collapsed against it), the median
+        // stays a typical edge and only the faces that really are degenerate are marked.
+        let mut mesh = shapes::add_normal_noise(&shapes::cube(8), 0.1, 4);
+        let typical = mesh.median_edge_length();
+        let mut p = mesh.positions().to_vec();
+        p[17] = DVec3::new(2e9, -1e9, 3e9);
+        mesh.set_positions(p);
+        let mean = mesh.mean_edge_length();
+        assert!(mean > 1e4 * typical, "{mean} against {typical}");
+        // against the mean, every face but the outlier's own reads as collapsed
+        let marked = collapsed_faces(mesh.positions(), mesh.faces(), mean);
+        for (f, face) in mesh.faces().iter().enumerate() {
+            assert_eq!(marked[f], !face.contains(&17), "face {f}");
+        }
+        let h = collapse_length(&mesh);
+        assert_eq!(h, mesh.median_edge_length());
+        assert!((h / typical - 1.0).abs() < 0.05, "{h} against {typical}");
+        assert!(!collapsed_faces(mesh.positions(), mesh.faces(), h).contains(&true));
+        // the flow opens nothing
+        let (_, report) =
+            crate::flow::curvature_flow(&mesh, &crate::flow::FlowOptions::default(), &mut |_| true)
+                .unwrap();
+        assert!(report.collapsed.is_none(), "{:?}", report.collapsed);
+        // a mesh whose edges are mostly of length zero falls back to the mean
+        let tri = Mesh::new(
+            vec![DVec3::ZERO, DVec3::ZERO, DVec3::X, DVec3::ZERO],
+            vec![[0, 1, 2], [0, 1, 3]],
+        )
+        .unwrap();
+        assert_eq!(tri.median_edge_length(), 0.0);
+        assert_eq!(collapse_length(&tri), tri.mean_edge_length());
+        assert!(collapse_length(&tri) > 0.0);
     }
 
     #[test]

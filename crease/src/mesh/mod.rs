@@ -387,25 +387,58 @@ impl Mesh {
         if edges.is_empty() {
             return 0.0;
         }
-        let k = pow2_exponent(self);
-        let k = if (-250..=250).contains(&k) { 0 } else { k };
-        let p = &self.positions;
-        let d = |a: u32, b: u32| -> DVec3 {
-            let v = p[a as usize] - p[b as usize];
-            if k == 0 {
-                v
-            } else {
-                // Halved first: the difference of coordinates of opposite sign may overflow.
-                let h = p[a as usize] * 0.5 - p[b as usize] * 0.5;
-                DVec3::new(
-                    scale_pow2(h.x, 1 - k),
-                    scale_pow2(h.y, 1 - k),
-                    scale_pow2(h.z, 1 - k),
-                )
-            }
-        };
-        let sum: f64 = edges.iter().map(|&[a, b]| d(a, b).length()).sum();
+        let k = self.edge_scale();
+        let sum: f64 = edges
+            .iter()
+            .map(|&[a, b]| self.scaled_edge_length(k, a, b))
+            .sum();
         scale_pow2(sum / edges.len() as f64, k)
+    }
+
+    /// Median length of the distinct edges (the lower median; 0 for a mesh with no faces): a
+    /// typical edge, which one far outlier vertex does not move. The collapsed-face test is
+    /// relative to it ([`crate::flow::untangle::collapsed_faces`]).
+    pub fn median_edge_length(&self) -> f64 {
+        let edges = &self.topology().edges;
+        if edges.is_empty() {
+            return 0.0;
+        }
+        let k = self.edge_scale();
+        let mut lengths: Vec<f64> = edges
+            .iter()
+            .map(|&[a, b]| self.scaled_edge_length(k, a, b))
+            .collect();
+        let mid = (lengths.len() - 1) / 2;
+        let (_, m, _) = lengths.select_nth_unstable_by(mid, f64::total_cmp);
+        scale_pow2(*m, k)
+    }
+
+    /// The power of two `k` by which [`Mesh::scaled_edge_length`] divides: 0 for coordinates
+    /// within `2^±250`, where the direct differences neither overflow nor underflow.
+    fn edge_scale(&self) -> i32 {
+        let k = pow2_exponent(self);
+        if (-250..=250).contains(&k) {
+            0
+        } else {
+            k
+        }
+    }
+
+    /// `|x_a − x_b| / 2^k`, for `k` from [`Mesh::edge_scale`].
+    #[inline]
+    fn scaled_edge_length(&self, k: i32, a: u32, b: u32) -> f64 {
+        let p = &self.positions;
+        if k == 0 {
+            return (p[a as usize] - p[b as usize]).length();
+        }
+        // Halved first: the difference of coordinates of opposite sign may overflow.
+        let h = p[a as usize] * 0.5 - p[b as usize] * 0.5;
+        DVec3::new(
+            scale_pow2(h.x, 1 - k),
+            scale_pow2(h.y, 1 - k),
+            scale_pow2(h.z, 1 - k),
+        )
+        .length()
     }
 
     /// Axis-aligned bounding box `(min, max)`; `None` for a mesh without vertices.
