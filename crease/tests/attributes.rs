@@ -547,3 +547,86 @@ fn other_formats_carry_vertex_normals_recomputed_from_the_new_geometry() {
     assert!(bytes.starts_with(b"COFF\n"), "{warnings:?}");
     assert!(warnings.is_empty(), "{warnings:?}");
 }
+
+#[test]
+fn per_vertex_texture_coordinates_carry_over_between_formats() {
+    // A PLY with `texture_u texture_v` and colours: into OFF (`STCOFF`), from there into PLY and
+    // into OBJ (`vt` per vertex, faces `f a/a b/b c/c`); the coordinates and colours survive.
+    let n = 5;
+    let mut text = format!(
+        "ply\nformat ascii 1.0\nelement vertex {n}\nproperty float x\nproperty float y\n\
+         property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n\
+         property float texture_u\nproperty float texture_v\nelement face 4\n\
+         property list uchar int vertex_indices\nend_header\n"
+    );
+    let uv: Vec<[f64; 2]> = (0..n)
+        .map(|i| [0.125 * i as f64, 1.0 - 0.25 * i as f64])
+        .collect();
+    let pts = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1]];
+    for (i, p) in pts.iter().enumerate() {
+        text += &format!(
+            "{} {} {} {} 7 200 {} {}\n",
+            p[0],
+            p[1],
+            p[2],
+            40 * i,
+            uv[i][0],
+            uv[i][1]
+        );
+    }
+    text += "3 0 1 2\n3 0 2 3\n3 0 1 4\n3 1 2 4\n";
+    let a = read(text.as_bytes(), Format::Ply);
+    let attrs = a.mesh.attributes().unwrap();
+    assert_eq!(attrs.vertex_texcoords(n).as_deref(), Some(&uv[..]));
+    let colours = attrs.vertex_colours(n).unwrap();
+    let ascii = WriteOptions {
+        ply: Encoding::Ascii,
+        ..WriteOptions::default()
+    };
+    let (off, warnings) = write(&a.mesh, Format::Off, &ascii);
+    assert!(off.starts_with(b"STCOFF\n"), "{warnings:?}");
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let o = read(&off, Format::Off);
+    let oa = o.mesh.attributes().unwrap();
+    assert_eq!(oa.vertex_texcoords(n).as_deref(), Some(&uv[..]));
+    assert_eq!(oa.vertex_colours(n).unwrap(), colours);
+    for (format, binary) in [(Format::Ply, WriteOptions::default()), (Format::Obj, ascii)] {
+        let (bytes, warnings) = write(&o.mesh, format, &binary);
+        assert!(warnings.is_empty(), "{format:?}: {warnings:?}");
+        let b = read(&bytes, format);
+        if format == Format::Ply {
+            let got = b.mesh.attributes().unwrap().vertex_texcoords(n).unwrap();
+            for (g, w) in got.iter().zip(&uv) {
+                assert!((g[0] - w[0]).abs() < 1e-7 && (g[1] - w[1]).abs() < 1e-7);
+            }
+        } else {
+            let s = std::str::from_utf8(&bytes).unwrap();
+            let vt: Vec<[f64; 2]> = s
+                .lines()
+                .filter_map(|l| l.strip_prefix("vt "))
+                .map(|l| {
+                    let v: Vec<f64> = l.split(' ').map(|t| t.parse().unwrap()).collect();
+                    [v[0], v[1]]
+                })
+                .collect();
+            assert_eq!(vt, uv);
+            assert!(s.contains("\nf 1/1 2/2 3/3\n"), "{s}");
+            assert_eq!(b.mesh.faces(), a.mesh.faces());
+        }
+        let got = b.mesh.attributes().unwrap().vertex_colours(n).unwrap();
+        for (g, w) in got.iter().zip(&colours) {
+            for k in 0..3 {
+                assert!((g[k] - w[k]).abs() < 1e-6, "{format:?}: {g:?} {w:?}");
+            }
+        }
+    }
+    // OBJ's `vt` belong to face corners: into PLY they are named as dropped.
+    let (obj_text, _) = textured_obj(&shapes::cube(1));
+    let t = read(obj_text.as_bytes(), Format::Obj);
+    assert!(t.mesh.attributes().unwrap().vertex_texcoords(8).is_none());
+    let (_, warnings) = write(&t.mesh, Format::Ply, &ascii);
+    assert!(
+        warnings[1].contains("texture coordinates (vt)"),
+        "{warnings:?}"
+    );
+}

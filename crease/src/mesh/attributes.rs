@@ -6,8 +6,9 @@
 //! all back with the mesh's current positions, and recomputes stored vertex normals from the new
 //! geometry. Writing into another format keeps the per-vertex data that OBJ, OFF and PLY all
 //! hold: vertex colours, and vertex normals (recomputed from the new geometry, one per vertex:
-//! OBJ `vn` with `f a//a …`, OFF `NOFF`, PLY `float nx ny nz`). [`Attributes::conversion_warnings`]
-//! names the rest, which is dropped.
+//! OBJ `vn` with `f a//a …`, OFF `NOFF`, PLY `float nx ny nz`) and per-vertex texture
+//! coordinates (OBJ `vt` with `f a/a …`, OFF `ST…OFF`, PLY `float texture_u texture_v`).
+//! [`Attributes::conversion_warnings`] names the rest, which is dropped.
 
 pub use super::io::obj::ObjAttributes;
 pub use super::io::off::OffAttributes;
@@ -65,6 +66,7 @@ impl Attributes {
         Carried {
             colours: self.vertex_colours(num_vertices).is_some(),
             normals: self.has_vertex_normals(),
+            texcoords: self.vertex_texcoords(num_vertices).is_some(),
         }
     }
 
@@ -75,6 +77,18 @@ impl Attributes {
             Attributes::Off(a) => a.vertex_colours(num_vertices),
             Attributes::Ply(a) => a.vertex_colours(),
             Attributes::Stl(_) => None,
+        }
+    }
+
+    /// Per-vertex texture coordinates `(u, v)`, if the file had one pair per vertex: PLY
+    /// `texture_u texture_v` (or `u v`, `s t`, `texture_s texture_t`), OFF with the `ST`
+    /// keyword. OBJ's `vt` belong to face corners (seams give a position several) and are not
+    /// read as per-vertex.
+    pub fn vertex_texcoords(&self, num_vertices: usize) -> Option<Vec<[f64; 2]>> {
+        match self {
+            Attributes::Obj(_) | Attributes::Stl(_) => None,
+            Attributes::Off(a) => a.vertex_texcoords(num_vertices),
+            Attributes::Ply(a) => a.vertex_texcoords(),
         }
     }
 
@@ -128,12 +142,7 @@ impl Attributes {
                 self.format().extension().to_ascii_uppercase(),
                 format.extension().to_ascii_uppercase(),
                 dropped.join(", "),
-                match (carried.colours, carried.normals) {
-                    (true, true) => "; vertex colours and normals kept",
-                    (true, false) => "; vertex colours kept",
-                    (false, true) => "; vertex normals kept",
-                    (false, false) => "",
-                }
+                carried.kept_phrase()
             ));
         }
         w
@@ -148,6 +157,8 @@ pub struct Carried {
     pub colours: bool,
     /// Vertex normals (written recomputed from the new geometry).
     pub normals: bool,
+    /// Per-vertex texture coordinates ([`Attributes::vertex_texcoords`]).
+    pub texcoords: bool,
 }
 
 impl Carried {
@@ -155,5 +166,24 @@ impl Carried {
     pub const NOTHING: Carried = Carried {
         colours: false,
         normals: false,
+        texcoords: false,
     };
+
+    /// "; vertex colours, normals and texture coordinates kept", or "" when nothing is.
+    fn kept_phrase(self) -> String {
+        let kept: Vec<&str> = [
+            (self.colours, "colours"),
+            (self.normals, "normals"),
+            (self.texcoords, "texture coordinates"),
+        ]
+        .into_iter()
+        .filter_map(|(k, name)| k.then_some(name))
+        .collect();
+        match kept.len() {
+            0 => String::new(),
+            1 => format!("; vertex {} kept", kept[0]),
+            2 => format!("; vertex {} and {} kept", kept[0], kept[1]),
+            _ => format!("; vertex {}, {} and {} kept", kept[0], kept[1], kept[2]),
+        }
+    }
 }

@@ -529,9 +529,14 @@ pub fn write_mesh_to(
         .filter(|_| carried.colours)
         .and_then(|a| a.vertex_colours(mesh.num_vertices()));
     let normals = carried.normals.then(|| unit_vertex_normals(mesh));
+    let texcoords = mesh
+        .attributes()
+        .filter(|_| carried.texcoords)
+        .and_then(|a| a.vertex_texcoords(mesh.num_vertices()));
     let other = Converted {
         colours: colours.as_deref(),
         normals: normals.as_deref(),
+        texcoords: texcoords.as_deref(),
     };
     match format {
         Format::Obj => obj::write(w, mesh, other)?,
@@ -542,12 +547,13 @@ pub fn write_mesh_to(
     Ok(warnings)
 }
 
-/// Per-vertex data taken over from a file of another format ([`Carried`]): RGBA colours (0–1)
-/// and unit normals, one per vertex.
+/// Per-vertex data taken over from a file of another format ([`Carried`]): RGBA colours (0–1),
+/// unit normals and texture coordinates, one per vertex.
 #[derive(Clone, Copy, Default)]
 pub(crate) struct Converted<'a> {
     pub colours: Option<&'a [[f32; 4]]>,
     pub normals: Option<&'a [DVec3]>,
+    pub texcoords: Option<&'a [[f64; 2]]>,
 }
 
 /// Area-weighted unit vertex normals of the coherent faces, computed on the mesh scaled to a unit

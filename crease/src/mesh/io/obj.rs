@@ -372,8 +372,8 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
 
 /// Writes `mesh` as OBJ: with its OBJ attributes, the input's lines with new coordinates and
 /// recomputed normals; otherwise `v` lines and triangles, with what `other` takes over from
-/// another format: vertex colours as `v x y z r g b`, normals as one `vn` per vertex and faces
-/// `f a//a b//b c//c`.
+/// another format: vertex colours as `v x y z r g b`, texture coordinates and normals as one
+/// `vt` and one `vn` per vertex, the faces then `f a/a …`, `f a//a …` or `f a/a/a …`.
 pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io::Result<()> {
     let faces = mesh.faces_as_read();
     let mut out = Writer {
@@ -387,6 +387,16 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io
     };
     let Some(a) = obj else {
         out.vertices(mesh, 0, mesh.num_vertices(), None, other.colours)?;
+        if let Some(uv) = other.texcoords {
+            for t in uv {
+                out.line.extend_from_slice(b"vt ");
+                out.line.extend_from_slice(out.buf.format(t[0]).as_bytes());
+                out.line.push(b' ');
+                out.line.extend_from_slice(out.buf.format(t[1]).as_bytes());
+                out.line.push(b'\n');
+                out.flush_if_full()?;
+            }
+        }
         if let Some(normals) = other.normals {
             for nv in normals {
                 out.line.extend_from_slice(b"vn ");
@@ -395,7 +405,11 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io
                 out.flush_if_full()?;
             }
         }
-        out.faces(&faces, 0, faces.len(), other.normals.is_some())?;
+        let corners = Corners {
+            texcoords: other.texcoords.is_some(),
+            normals: other.normals.is_some(),
+        };
+        out.faces(&faces, 0, faces.len(), corners)?;
         return out.flush_all();
     };
     let normals = recomputed_normals(mesh, a);
@@ -424,7 +438,7 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io
             }
             ObjItem::Faces(c) => {
                 let hi = (f + c as usize).min(faces.len());
-                out.faces(&faces, f, hi, false)?;
+                out.faces(&faces, f, hi, Corners::PLAIN)?;
                 f = hi;
             }
         }
@@ -432,7 +446,7 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io
     // Nothing is left over for data read from a file; guard against a mismatch all the same.
     out.vertices(mesh, v, mesh.num_vertices(), Some(a), None)?;
     if f < faces.len() {
-        out.faces(&faces, f, faces.len(), false)?;
+        out.faces(&faces, f, faces.len(), Corners::PLAIN)?;
     }
     out.flush_all()
 }
@@ -458,6 +472,20 @@ fn recomputed_normals(mesh: &Mesh, a: &ObjAttributes) -> Vec<DVec3> {
             }
         })
         .collect()
+}
+
+/// Which per-vertex indices the face corners of a converted mesh carry.
+#[derive(Clone, Copy)]
+struct Corners {
+    texcoords: bool,
+    normals: bool,
+}
+
+impl Corners {
+    const PLAIN: Corners = Corners {
+        texcoords: false,
+        normals: false,
+    };
 }
 
 struct Writer<'a> {
@@ -510,23 +538,30 @@ impl Writer<'_> {
         Ok(())
     }
 
-    /// Triangles `lo..hi` as `f a b c`, or `f a//a b//b c//c` with `normals` (one `vn` per
-    /// vertex).
+    /// Triangles `lo..hi` as `f a b c`, with the corner indices of `corners` (`a/a`, `a//a`,
+    /// `a/a/a`: one `vt` and one `vn` per vertex).
     fn faces(
         &mut self,
         faces: &[[u32; 3]],
         lo: usize,
         hi: usize,
-        normals: bool,
+        corners: Corners,
     ) -> std::io::Result<()> {
         for f in &faces[lo..hi] {
             self.line.push(b'f');
             for &v in f {
+                let i = u64::from(v) + 1;
                 self.line.push(b' ');
-                push_uint(&mut self.line, u64::from(v) + 1);
-                if normals {
-                    self.line.extend_from_slice(b"//");
-                    push_uint(&mut self.line, u64::from(v) + 1);
+                push_uint(&mut self.line, i);
+                if corners.texcoords || corners.normals {
+                    self.line.push(b'/');
+                    if corners.texcoords {
+                        push_uint(&mut self.line, i);
+                    }
+                }
+                if corners.normals {
+                    self.line.push(b'/');
+                    push_uint(&mut self.line, i);
                 }
             }
             self.line.push(b'\n');

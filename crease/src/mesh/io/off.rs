@@ -90,8 +90,27 @@ impl OffAttributes {
             return None;
         }
         let skip = if self.has_normals() { 3 } else { 0 };
+        let st = if k.starts_with(b"ST") { 2 } else { 0 };
         (0..num_vertices)
-            .map(|v| colour(tokens(self.vertex_tail(v)).skip(skip)))
+            .map(|v| {
+                let toks: Vec<&[u8]> = tokens(self.vertex_tail(v)).skip(skip).collect();
+                colour(toks[..toks.len().saturating_sub(st)].iter().copied())
+            })
+            .collect()
+    }
+
+    /// Texture coordinates, if the keyword starts with `ST`: the last two values of every
+    /// vertex line.
+    pub fn vertex_texcoords(&self, num_vertices: usize) -> Option<Vec<[f64; 2]>> {
+        if !self.keyword.starts_with(b"ST") || self.vertex_tail_ends.is_empty() {
+            return None;
+        }
+        (0..num_vertices)
+            .map(|v| {
+                let toks: Vec<&[u8]> = tokens(self.vertex_tail(v)).collect();
+                let [.., s, t] = toks[..] else { return None };
+                Some([parse_f64(s)?, parse_f64(t)?])
+            })
             .collect()
     }
 
@@ -113,7 +132,7 @@ impl OffAttributes {
             if colours && !carried.colours {
                 d.push("vertex colours".to_string());
             }
-            if k.starts_with(b"ST") {
+            if k.starts_with(b"ST") && !carried.texcoords {
                 d.push("texture coordinates (ST)".to_string());
             }
             if !colours && !normals && !k.starts_with(b"ST") {
@@ -318,7 +337,7 @@ pub(super) fn read<R: Read>(
 
 /// Writes `mesh` as OFF: with its OFF attributes, the input's keyword, polygons and extra values
 /// (normals recomputed); otherwise triangles, with what `other` takes over from another format:
-/// `x y z [nx ny nz] [r g b a]` under the keyword `OFF`, `NOFF`, `COFF` or `CNOFF`.
+/// `x y z [nx ny nz] [r g b a] [s t]` under the keyword `[ST][C][N]OFF`.
 pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io::Result<()> {
     let colours = other.colours;
     let mut buf = ryu::Buffer::new();
@@ -331,12 +350,20 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io
     let normals = a
         .filter(|a| a.has_normals())
         .map(|_| super::unit_vertex_normals(mesh));
-    let keyword: &[u8] = match (a, colours, other.normals) {
-        (Some(a), _, _) => &a.keyword,
-        (None, Some(_), Some(_)) => b"CNOFF",
-        (None, Some(_), None) => b"COFF",
-        (None, None, Some(_)) => b"NOFF",
-        (None, None, None) => b"OFF",
+    // `[ST][C][N]OFF`, the prefixes in the order the format gives them
+    let converted_keyword = [
+        (other.texcoords.is_some(), &b"ST"[..]),
+        (colours.is_some(), b"C"),
+        (other.normals.is_some(), b"N"),
+        (true, b"OFF"),
+    ]
+    .iter()
+    .filter(|(on, _)| *on)
+    .flat_map(|(_, k)| k.iter().copied())
+    .collect::<Vec<u8>>();
+    let keyword: &[u8] = match a {
+        Some(a) => &a.keyword,
+        None => &converted_keyword,
     };
     let polygons = a.map_or(0, |a| a.polygon_sizes.len());
     let nfaces = if polygons > 0 { polygons } else { faces.len() };
@@ -376,6 +403,12 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io
                 for x in c {
                     line.push(b' ');
                     push_uint(&mut line, (x.clamp(0.0, 1.0) * 255.0).round() as u64);
+                }
+            }
+            if let Some(st) = other.texcoords.and_then(|t| t.get(v)) {
+                for x in st {
+                    line.push(b' ');
+                    line.extend_from_slice(buf.format(*x).as_bytes());
                 }
             }
         }

@@ -204,6 +204,21 @@ impl PlyAttributes {
         )
     }
 
+    /// The names of the vertex properties that hold texture coordinates, if a pair of kept
+    /// scalars does: `texture_u texture_v`, `u v`, `s t` or `texture_s texture_t`.
+    fn texcoord_names(&self) -> Option<[&'static str; 2]> {
+        TEXCOORD_NAMES
+            .into_iter()
+            .find(|[u, v]| self.scalar("vertex", u).is_some() && self.scalar("vertex", v).is_some())
+    }
+
+    /// Per-vertex texture coordinates from the properties of [`PlyAttributes::texcoord_names`].
+    pub fn vertex_texcoords(&self) -> Option<Vec<[f64; 2]>> {
+        let [u, v] = self.texcoord_names()?;
+        let (u, v) = (self.scalar("vertex", u)?, self.scalar("vertex", v)?);
+        Some(u.into_iter().zip(v).map(|(a, b)| [a, b]).collect())
+    }
+
     /// What this data holds, as phrases for messages.
     pub fn describe(&self) -> Vec<String> {
         self.describe_except(Carried::NOTHING)
@@ -213,6 +228,10 @@ impl PlyAttributes {
     /// format takes over (the colour properties, `nx ny nz`).
     pub(crate) fn describe_except(&self, carried: Carried) -> Vec<String> {
         let colours = carried.colours && self.vertex_colours().is_some();
+        let uv = self
+            .texcoord_names()
+            .filter(|_| carried.texcoords)
+            .unwrap_or_default();
         let mut d = Vec::new();
         for el in &self.elements {
             let name = String::from_utf8_lossy(&el.name);
@@ -238,6 +257,7 @@ impl PlyAttributes {
                         ]
                         .contains(&p.name.as_slice()))
                 })
+                .filter(|(p, _)| !(is_vertex && uv.iter().any(|n| n.as_bytes() == p.name)))
                 .map(|(p, _)| String::from_utf8_lossy(&p.name).into_owned())
                 .collect();
             match el.name.as_slice() {
@@ -260,6 +280,14 @@ impl PlyAttributes {
         d
     }
 }
+
+/// Vertex property pairs read as texture coordinates, in order of preference.
+const TEXCOORD_NAMES: [[&str; 2]; 4] = [
+    ["texture_u", "texture_v"],
+    ["u", "v"],
+    ["s", "t"],
+    ["texture_s", "texture_t"],
+];
 
 /// A PLY scalar type.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -1101,7 +1129,8 @@ fn format_line(encoding: Encoding) -> &'static str {
 
 /// Writes `mesh` as PLY in `encoding`: with its PLY attributes, the input's header and values
 /// (see the module docs); otherwise `double x y z`, with what `other` takes over from another
-/// format (`float nx ny nz`, `uchar red green blue alpha`), and `list uchar uint vertex_indices`.
+/// format (`float nx ny nz`, `uchar red green blue alpha`, `float texture_u texture_v`), and
+/// `list uchar uint vertex_indices`.
 pub(super) fn write(
     w: &mut dyn Write,
     mesh: &Mesh,
@@ -1122,10 +1151,15 @@ pub(super) fn write(
     } else {
         ""
     };
+    let uv_props = if other.texcoords.is_some() {
+        "property float texture_u\nproperty float texture_v\n"
+    } else {
+        ""
+    };
     write!(
         w,
         "ply\nformat {} 1.0\ncomment written by crease\nelement vertex {}\n\
-         property double x\nproperty double y\nproperty double z\n{normal_props}{colour_props}\
+         property double x\nproperty double y\nproperty double z\n{normal_props}{colour_props}{uv_props}\
          element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
         format_line(encoding),
         mesh.num_vertices(),
@@ -1146,6 +1180,11 @@ pub(super) fn write(
             for x in c {
                 let q = (f64::from(*x).clamp(0.0, 1.0) * 255.0).round();
                 put(&mut buf, &mut fbuf, Scalar::U8, q, encoding);
+            }
+        }
+        if let Some(uv) = other.texcoords.and_then(|t| t.get(v)) {
+            for x in uv {
+                put(&mut buf, &mut fbuf, Scalar::F32, *x, encoding);
             }
         }
         end_record(&mut buf, encoding);
