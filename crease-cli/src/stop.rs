@@ -108,6 +108,7 @@ pub fn curve_reason(reason: crease::curve::StopReason, max_steps: Option<usize>)
             Some(m) => format!("step limit ({m}) reached"),
             None => "step limit reached".into(),
         },
+        S::Cancelled => "cancelled".into(),
     }
 }
 

@@ -153,6 +153,53 @@ struct Interruption {
     error: Option<PyErr>,
 }
 
+impl Interruption {
+    /// Checks for signals, then calls the Python `progress` (if any) with `args`: whether the
+    /// run goes on. `None` (no return value) goes on; any false value (`False`, `0`, numpy's
+    /// `False_`) stops; a `KeyboardInterrupt` (from the signal check or from `progress`) stops
+    /// and is recorded; another exception stops and is kept to be raised.
+    fn call<'py, A: pyo3::call::PyCallArgs<'py>>(
+        &mut self,
+        py: Python<'py>,
+        progress: &Option<Py<PyAny>>,
+        args: A,
+    ) -> bool {
+        if let Err(e) = py.check_signals() {
+            self.stopped_by(py, e);
+            return false;
+        }
+        let Some(f) = progress else { return true };
+        match f.call1(py, args) {
+            Ok(r) => {
+                let r = r.bind(py);
+                if r.is_none() {
+                    true
+                } else {
+                    match r.is_truthy() {
+                        Ok(go) => go,
+                        Err(e) => {
+                            self.error = Some(e);
+                            false
+                        }
+                    }
+                }
+            }
+            Err(e) => {
+                self.stopped_by(py, e);
+                false
+            }
+        }
+    }
+
+    fn stopped_by(&mut self, py: Python<'_>, e: PyErr) {
+        if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+            self.keyboard = true;
+        } else {
+            self.error = Some(e);
+        }
+    }
+}
+
 /// A method option's value from Python: a `bool` (or `numpy.bool_`) is a flag, a `str` a word,
 /// anything with `__float__` or `__index__` (`int`, `float`, numpy scalars) a number; the
 /// registry then checks it against the option's kind.
@@ -211,43 +258,7 @@ fn denoise<'py>(
         let stop = &mut stop;
         let progress = &progress;
         let mut callback = move |step: usize, energy: Option<f64>| -> bool {
-            Python::attach(|py| {
-                if let Err(e) = py.check_signals() {
-                    if e.is_instance_of::<PyKeyboardInterrupt>(py) {
-                        stop.keyboard = true;
-                    } else {
-                        stop.error = Some(e);
-                    }
-                    return false;
-                }
-                let Some(f) = progress else { return true };
-                match f.call1(py, (step, energy)) {
-                    // `None` (no return value) goes on; any false value (`False`, `0`,
-                    // numpy's `False_`) stops
-                    Ok(r) => {
-                        let r = r.bind(py);
-                        if r.is_none() {
-                            true
-                        } else {
-                            match r.is_truthy() {
-                                Ok(go) => go,
-                                Err(e) => {
-                                    stop.error = Some(e);
-                                    false
-                                }
-                            }
-                        }
-                    }
-                    Err(e) => {
-                        if e.is_instance_of::<PyKeyboardInterrupt>(py) {
-                            stop.keyboard = true;
-                        } else {
-                            stop.error = Some(e);
-                        }
-                        false
-                    }
-                }
-            })
+            Python::attach(|py| stop.call(py, progress, (step, energy)))
         };
         detached(py, || methods::run(&mesh, method, &request, &mut callback))?
     };
@@ -415,15 +426,17 @@ fn write(
         .map_err(io_error)
 }
 
-/// Denoises planar polygons; see `crease.curve`. Returns `(polygons, report_json, warning)`.
+/// Denoises planar polygons; see `crease.curve`. Returns `(polygons, report_json, warning,
+/// interrupted)`; `progress(step)` is called before every step, as for `denoise`.
 #[pyfunction]
-#[pyo3(signature = (polygons, model, options_json))]
+#[pyo3(signature = (polygons, model, options_json, progress=None))]
 fn curve<'py>(
     py: Python<'py>,
     polygons: Vec<PyReadonlyArray2<'py, f64>>,
     model: &str,
     options_json: &str,
-) -> PyResult<(Vec<F64Array<'py>>, String, Option<String>)> {
+    progress: Option<Py<PyAny>>,
+) -> PyResult<(Vec<F64Array<'py>>, String, Option<String>, bool)> {
     let mut polys = Vec::with_capacity(polygons.len());
     for (i, p) in polygons.iter().enumerate() {
         check_shape(&format!("polygon {i}"), p.shape(), 2)?;
@@ -436,8 +449,20 @@ fn curve<'py>(
     }
     let options: methods::CurveOptions =
         serde_json::from_str(options_json).map_err(|e| value_error(format!("options: {e}")))?;
-    let (shape, report, warning) =
-        detached(py, || methods::run_curve(polys, model, &options))?.map_err(value_error)?;
+    let mut stop = Interruption::default();
+    let outcome = {
+        let stop = &mut stop;
+        let progress = &progress;
+        let mut callback =
+            move |step: usize| -> bool { Python::attach(|py| stop.call(py, progress, (step,))) };
+        detached(py, || {
+            methods::run_curve(polys, model, &options, &mut callback)
+        })?
+    };
+    if let Some(e) = stop.error {
+        return Err(e);
+    }
+    let (shape, report, warning) = outcome.map_err(value_error)?;
     let out = shape
         .polygons
         .iter()
@@ -448,7 +473,7 @@ fn curve<'py>(
                 .into_pyarray(py)
         })
         .collect();
-    Ok((out, report, warning))
+    Ok((out, report, warning, stop.keyboard))
 }
 
 /// The native module `crease._crease`.

@@ -8,8 +8,8 @@
 //! layer's docstring and `crease.methods()`.
 
 use crease::curve::{
-    level_set_from_shape, polygon_flow, subdivide_checked, LevelSetOptions, PolygonFlowOptions,
-    Shape,
+    level_set_from_shape_with_progress, polygon_flow_with_progress, subdivide_checked,
+    LevelSetOptions, PolygonFlowOptions, Shape,
 };
 use crease::eval::denoiser::{self, MethodProgress, OptionKind, Request};
 use crease::flow::Energy;
@@ -165,6 +165,7 @@ pub fn run_curve(
     polygons: Vec<Vec<DVec2>>,
     model: &str,
     opts: &CurveOptions,
+    progress: &mut dyn FnMut(usize) -> bool,
 ) -> Result<(Shape, String, Option<String>), String> {
     let input = Shape::new(polygons).map_err(|e| format!("invalid shape: {e}"))?;
     // an option of the other model is an error, as on the command line
@@ -188,7 +189,8 @@ pub fn run_curve(
             shape
                 .check_simple()
                 .map_err(|e| format!("invalid shape: {e}"))?;
-            let (result, report) = polygon_flow(&shape, &o).map_err(|e| e.to_string())?;
+            let (result, report) =
+                polygon_flow_with_progress(&shape, &o, progress).map_err(|e| e.to_string())?;
             let warning = result.check_simple().err().map(|e| {
                 format!(
                     "the result is not a simple shape ({e}); a shorter time or a larger lambda avoids this"
@@ -200,8 +202,8 @@ pub fn run_curve(
             let mut o = LevelSetOptions::default();
             opts.apply(&mut o.epsilon, &mut o.lambda, &mut o.time, &mut o.max_steps);
             let dx = opts.cell.unwrap_or(0.5 * input.mean_edge_length());
-            let (result, report) =
-                level_set_from_shape(&input, dx, 4, &o).map_err(|e| e.to_string())?;
+            let (result, report) = level_set_from_shape_with_progress(&input, dx, 4, &o, progress)
+                .map_err(|e| e.to_string())?;
             Ok((result.contour, json(&report), None))
         }
         other => Err(format!(

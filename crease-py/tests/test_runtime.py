@@ -243,6 +243,36 @@ def test_any_false_value_from_progress_cancels_and_none_goes_on(noisy_box):
     assert report["stop_reason"] != "cancelled"
 
 
+def test_curve_progress_cancels_and_ctrl_c_returns_or_raises():
+    noisy = _square(noise=0.3, seed=1)
+    for model in ("polygon", "levelset"):
+        seen = []
+        polys, report = crease.curve(
+            noisy, model, progress=lambda step: seen.append(step) or step < 3
+        )
+        assert seen == [0, 1, 2, 3], (model, seen)
+        assert report["stop_reason"] == "cancelled" and report["steps"] == 3, model
+        assert len(polys) >= 1 and np.all(np.isfinite(polys[0]))
+        # a callback without a return value goes on
+        _, report = crease.curve(noisy, model, max_steps=5, progress=lambda step: None)
+        assert report["stop_reason"] == "max_steps", (model, report["stop_reason"])
+
+        def ctrl_c(step):
+            if step == 2:
+                raise KeyboardInterrupt
+
+        _, report = crease.curve(noisy, model, progress=ctrl_c)
+        assert report["stop_reason"] == "cancelled" and report["steps"] == 2, model
+        with pytest.raises(KeyboardInterrupt):
+            crease.curve(noisy, model, progress=ctrl_c, interrupt="raise")
+        with pytest.raises(ZeroDivisionError):
+            crease.curve(noisy, model, progress=lambda step: 1 / 0)
+    with pytest.raises(TypeError, match="callable"):
+        crease.curve(noisy, progress=3)
+    with pytest.raises(ValueError, match="interrupt"):
+        crease.curve(noisy, interrupt="never")
+
+
 def test_curve_options_are_checked_before_the_run():
     sq = _square()
     # a spacing or cell far below the shape's size asked for more memory than there is and

@@ -548,3 +548,49 @@ fn spacings_and_cells_far_below_the_shape_are_errors_not_allocations() {
         .to_string();
     assert!(e.contains("cell"), "{e}");
 }
+
+#[test]
+fn a_progress_callback_cancels_both_curve_flows_at_the_state_it_was_shown() {
+    use crease::curve::{
+        level_set_from_shape, level_set_from_shape_with_progress, polygon_flow,
+        polygon_flow_with_progress, LevelSetOptions, PolygonFlowOptions, StopReason,
+    };
+    let noisy = crease::curve::shapes::noisy_l_shape(0.1, 0.3, 1);
+    // the polygon flow stopped before step 3 is the flow run for 3 steps, bit for bit
+    let opts = PolygonFlowOptions::default();
+    let mut seen = Vec::new();
+    let (cut, report) = polygon_flow_with_progress(&noisy, &opts, &mut |s| {
+        seen.push(s);
+        s < 3
+    })
+    .unwrap();
+    assert_eq!(seen, [0, 1, 2, 3]);
+    assert_eq!(
+        (report.stop_reason, report.steps),
+        (StopReason::Cancelled, 3)
+    );
+    let three = PolygonFlowOptions {
+        max_steps: 3,
+        ..opts.clone()
+    };
+    let (full, r3) = polygon_flow(&noisy, &three).unwrap();
+    assert_eq!(r3.stop_reason, StopReason::MaxSteps);
+    assert_eq!(cut.polygons, full.polygons);
+    assert_ne!(cut.polygons, noisy.polygons);
+    // the level set likewise
+    let dx = 0.5 * noisy.mean_edge_length();
+    let lopts = LevelSetOptions::default();
+    let (cut, report) =
+        level_set_from_shape_with_progress(&noisy, dx, 4, &lopts, &mut |s| s < 4).unwrap();
+    assert_eq!(
+        (report.stop_reason, report.steps),
+        (StopReason::Cancelled, 4)
+    );
+    let four = LevelSetOptions {
+        max_steps: 4,
+        ..lopts.clone()
+    };
+    let (full, r4) = level_set_from_shape(&noisy, dx, 4, &four).unwrap();
+    assert_eq!(r4.stop_reason, StopReason::MaxSteps);
+    assert_eq!(cut.phi.values, full.phi.values);
+}

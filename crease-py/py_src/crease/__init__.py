@@ -430,6 +430,8 @@ def curve(
     max_steps: Optional[int] = None,
     spacing: Optional[float] = None,
     cell: Optional[float] = None,
+    progress: Optional[Callable[[int], Any]] = None,
+    interrupt: str = "return",
 ) -> Tuple[List[np.ndarray], Dict[str, Any]]:
     """Denoise planar closed curves (``crease curve``): returns ``(polygons, report)``.
 
@@ -445,7 +447,16 @@ def curve(
     max_steps: step limit.
     spacing: polygon model: first split edges longer than this (input units).
     cell: level set: grid cell size in input units (default half the mean edge length).
+    progress: ``progress(step)`` is called before every step (from step 0, the input), with the
+      GIL held; returning a false value (``None`` goes on) stops the flow and returns that
+      state, the report's ``stop_reason`` ``"cancelled"``; an exception it raises propagates.
+    interrupt: on ``KeyboardInterrupt`` (Ctrl-C), ``"return"`` (default) returns the current
+      state with ``stop_reason`` ``"cancelled"``; ``"raise"`` re-raises it.
     """
+    if interrupt not in ("return", "raise"):
+        raise ValueError(f"invalid interrupt '{interrupt}' (expected 'return' or 'raise')")
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be callable, got {type(progress).__name__}")
     if isinstance(points, np.ndarray) and points.ndim == 2:
         polys = [points]
     elif isinstance(points, (list, tuple)) and points and np.ndim(points[0]) == 1:
@@ -490,7 +501,11 @@ def curve(
         "spacing": number("spacing", spacing),
         "cell": number("cell", cell),
     }
-    out, report_json, warning = _crease.curve(arrays, model, _json.dumps(options))
+    out, report_json, warning, interrupted = _crease.curve(
+        arrays, model, _json.dumps(options), progress
+    )
+    if interrupted and interrupt == "raise":
+        raise KeyboardInterrupt
     if warning:
         _warnings.warn(warning, CreaseWarning, stacklevel=2)
     return out, _json.loads(report_json)

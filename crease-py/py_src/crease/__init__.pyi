@@ -171,5 +171,7 @@ def curve(
     max_steps: Optional[int] = None,
     spacing: Optional[float] = None,
     cell: Optional[float] = None,
+    progress: Optional[Callable[[int], Any]] = None,
+    interrupt: Literal["return", "raise"] = "return",
 ) -> Tuple[List[FloatArray], Dict[str, Any]]:
     """Denoise planar closed curves (``crease curve``); returns ``(polygons, report)``."""

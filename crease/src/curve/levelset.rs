@@ -448,6 +448,21 @@ pub fn level_set_flow(
     omega: &Mask,
     opts: &LevelSetOptions,
 ) -> Result<(LevelSetResult, CurveReport), CurveError> {
+    level_set_flow_with_progress(phi0, omega, opts, &mut |_| true)
+}
+
+/// [`level_set_flow`] with `progress(step)` called before every step from step 0 (the input) on;
+/// returning `false` stops the flow there, with [`StopReason::Cancelled`] and that state as the
+/// result.
+///
+/// # Errors
+/// As [`level_set_flow`].
+pub fn level_set_flow_with_progress(
+    phi0: &Grid,
+    omega: &Mask,
+    opts: &LevelSetOptions,
+    progress: &mut dyn FnMut(usize) -> bool,
+) -> Result<(LevelSetResult, CurveReport), CurveError> {
     let t_start = Instant::now();
     let bad = |m: &str| Err(CurveError::InvalidOption(m.to_string()));
     if phi0.nx < 3 || phi0.ny < 3 || phi0.values.len() != phi0.nx * phi0.ny {
@@ -571,6 +586,9 @@ pub fn level_set_flow(
             }
             last_check = Some(t);
         }
+        if stop.is_none() && !progress(step) {
+            stop = Some(StopReason::Cancelled);
+        }
         if step % opts.record_every.max(1) == 0 || stop.is_some() {
             history.push(StepRecord {
                 step,
@@ -668,6 +686,20 @@ pub fn level_set_from_shape(
     margin: usize,
     opts: &LevelSetOptions,
 ) -> Result<(LevelSetResult, CurveReport), CurveError> {
+    level_set_from_shape_with_progress(shape, dx, margin, opts, &mut |_| true)
+}
+
+/// [`level_set_from_shape`] with the progress callback of [`level_set_flow_with_progress`].
+///
+/// # Errors
+/// As [`level_set_from_shape`].
+pub fn level_set_from_shape_with_progress(
+    shape: &Shape,
+    dx: f64,
+    margin: usize,
+    opts: &LevelSetOptions,
+    progress: &mut dyn FnMut(usize) -> bool,
+) -> Result<(LevelSetResult, CurveReport), CurveError> {
     if !(dx > 0.0 && dx.is_finite()) {
         return Err(CurveError::InvalidOption("dx must be > 0".to_string()));
     }
@@ -686,7 +718,7 @@ pub fn level_set_from_shape(
     }
     let mask = Mask::covering(shape, dx, margin);
     let phi = signed_distance_to_shape(shape, mask.nx, mask.ny, mask.origin, dx);
-    let (r, mut rep) = level_set_flow(&phi, &mask, opts)?;
+    let (r, mut rep) = level_set_flow_with_progress(&phi, &mask, opts, progress)?;
     rep.vertices_in = shape.vertex_count();
     Ok((r, rep))
 }

@@ -40,16 +40,19 @@ pub use fidelity::{fidelity_sign, symmetric_difference_area};
 pub use gradient::{energy_gradient, energy_gradient_eq13, length_gradient};
 pub use grid::{Grid, Mask};
 pub use levelset::{
-    level_set_flow, level_set_from_mask, level_set_from_shape, smoothed_delta, smoothed_heaviside,
-    LevelSetOptions, LevelSetResult, DEFAULT_LEVEL_SET_TIME, DISCREPANCY_CHECK_EVERY,
-    DISCREPANCY_MAX_TIME, PLATEAU_FRACTION, PLATEAU_MIN_TIME,
+    level_set_flow, level_set_flow_with_progress, level_set_from_mask, level_set_from_shape,
+    level_set_from_shape_with_progress, smoothed_delta, smoothed_heaviside, LevelSetOptions,
+    LevelSetResult, DEFAULT_LEVEL_SET_TIME, DISCREPANCY_CHECK_EVERY, DISCREPANCY_MAX_TIME,
+    PLATEAU_FRACTION, PLATEAU_MIN_TIME,
 };
 pub use marching::marching_squares;
 pub use noise::{
     estimate_contour_noise, estimate_mask_noise, rms_displacement, rms_over_contour, NoiseEstimate,
     MIN_NOISE_SAMPLES, NOISE_CALIBRATION, NOISE_WINDOW,
 };
-pub use polygon_flow::{polygon_flow, PolygonFlowOptions, Regulariser, DEFAULT_TIME};
+pub use polygon_flow::{
+    polygon_flow, polygon_flow_with_progress, PolygonFlowOptions, Regulariser, DEFAULT_TIME,
+};
 pub use redistribute::{redistribute_tangentially, subdivide, subdivide_checked};
 pub use reinit::{reinitialise, signed_distance_to_shape};
 pub use report::{CurveReport, StepRecord, StopReason};

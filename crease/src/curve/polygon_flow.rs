@@ -150,6 +150,20 @@ pub fn polygon_flow(
     shape: &Shape,
     opts: &PolygonFlowOptions,
 ) -> Result<(Shape, CurveReport), CurveError> {
+    polygon_flow_with_progress(shape, opts, &mut |_| true)
+}
+
+/// [`polygon_flow`] with `progress(step)` called before every step from step 0 (the input) on;
+/// returning `false` stops the flow there, with [`StopReason::Cancelled`] and that state as the
+/// result.
+///
+/// # Errors
+/// As [`polygon_flow`].
+pub fn polygon_flow_with_progress(
+    shape: &Shape,
+    opts: &PolygonFlowOptions,
+    progress: &mut dyn FnMut(usize) -> bool,
+) -> Result<(Shape, CurveReport), CurveError> {
     let t_start = Instant::now();
     opts.validate()?;
     let h = shape.mean_edge_length();
@@ -265,6 +279,9 @@ pub fn polygon_flow(
         }
         if stop.is_none() && step >= opts.max_steps {
             stop = Some(StopReason::MaxSteps);
+        }
+        if stop.is_none() && !progress(step) {
+            stop = Some(StopReason::Cancelled);
         }
         let ev = evaluate(&cur, energy, check || (stop.is_some() && lam > 0.0));
         if check && end_time.is_none() && stop.is_none() {

@@ -15,6 +15,9 @@ pub enum StopReason {
     /// The discrepancy rule: the RMS displacement from the input reached its target
     /// (`discrepancy × σ̂`, level set only).
     Discrepancy,
+    /// The progress callback asked to stop ([`super::polygon_flow_with_progress`],
+    /// [`super::level_set_flow_with_progress`]); the result is the state it was shown.
+    Cancelled,
 }
 
 /// One recorded step.
