@@ -620,7 +620,35 @@ fn per_vertex_texture_coordinates_carry_over_between_formats() {
             }
         }
     }
-    // OBJ's `vt` belong to face corners: into PLY they are named as dropped.
+    // An OBJ whose `vt` are per vertex (every corner of a vertex names the same values, here
+    // through relative and absolute indices and a duplicated `vt` line) carries them too.
+    let seamless = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvt 0.5 0.25\nvt 0.75 0\nvt 0 1\nvt 1 1\n\
+                    vt 0.5 0.25\nf 1/1 3/3 2/2\nf 1/5 2/2 4/4\nf -4/-5 4/-2 3/3\nf 2/2 3/3 4/4\n";
+    let s = read(seamless.as_bytes(), Format::Obj);
+    let want = [[0.5, 0.25], [0.75, 0.0], [0.0, 1.0], [1.0, 1.0]];
+    assert_eq!(
+        s.mesh.attributes().unwrap().vertex_texcoords(4).as_deref(),
+        Some(&want[..])
+    );
+    let (bytes, warnings) = write(&s.mesh, Format::Ply, &ascii);
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let got = read(&bytes, Format::Ply)
+        .mesh
+        .attributes()
+        .unwrap()
+        .vertex_texcoords(4);
+    assert_eq!(got.as_deref(), Some(&want[..]));
+    // a seam (vertex 1 named with two different values), or a corner without one, is not
+    let seam = seamless.replace("f 1/5 2/2 4/4", "f 1/4 2/2 4/4");
+    let bare = seamless.replace("f 2/2 3/3 4/4", "f 2 3 4");
+    for text in [seam, bare] {
+        let m = read(text.as_bytes(), Format::Obj);
+        assert!(
+            m.mesh.attributes().unwrap().vertex_texcoords(4).is_none(),
+            "{text}"
+        );
+    }
+    // OBJ's `vt` belong to face corners: with seams, into PLY they are named as dropped.
     let (obj_text, _) = textured_obj(&shapes::cube(1));
     let t = read(obj_text.as_bytes(), Format::Obj);
     assert!(t.mesh.attributes().unwrap().vertex_texcoords(8).is_none());

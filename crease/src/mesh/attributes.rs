@@ -82,11 +82,11 @@ impl Attributes {
 
     /// Per-vertex texture coordinates `(u, v)`, if the file had one pair per vertex: PLY
     /// `texture_u texture_v` (or `u v`, `s t`, `texture_s texture_t`), OFF with the `ST`
-    /// keyword. OBJ's `vt` belong to face corners (seams give a position several) and are not
-    /// read as per-vertex.
+    /// keyword, OBJ when its `vt` are per vertex (no seams: [`ObjAttributes::vertex_texcoords`]).
     pub fn vertex_texcoords(&self, num_vertices: usize) -> Option<Vec<[f64; 2]>> {
         match self {
-            Attributes::Obj(_) | Attributes::Stl(_) => None,
+            Attributes::Obj(a) => a.vertex_texcoords().map(<[_]>::to_vec),
+            Attributes::Stl(_) => None,
             Attributes::Off(a) => a.vertex_texcoords(num_vertices),
             Attributes::Ply(a) => a.vertex_texcoords(),
         }

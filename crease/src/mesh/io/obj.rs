@@ -16,6 +16,9 @@
 //! corners use `n` (smooth, flat and split normals all follow the surface); a normal no face uses
 //! keeps its value. A file of nothing but `v` lines and plain triangles carries no attributes.
 //!
+//! Into another format, the texture coordinates carry over when they are per vertex
+//! ([`ObjAttributes::vertex_texcoords`]: every corner of a vertex names the same `vt` values).
+//!
 //! The written file refers to the same material library (`mtllib`) as the input; the library and
 //! its textures are not copied.
 
@@ -54,6 +57,9 @@ pub struct ObjAttributes {
     /// `(normal, first triangle, triangle count)` for every face corner with a normal index.
     pub(crate) normal_uses: Vec<(u32, u32, u32)>,
     pub(crate) texcoords: usize,
+    /// One `(u, v)` per vertex, when every face corner of every vertex names a texture
+    /// coordinate and a vertex's corners all name the same values (no seam).
+    pub(crate) vertex_uv: Option<Vec<[f64; 2]>>,
     pub(crate) materials: usize,
     pub(crate) groups: usize,
     pub(crate) other_lines: usize,
@@ -64,6 +70,13 @@ impl ObjAttributes {
     /// Number of texture coordinates (`vt` lines).
     pub fn texture_coordinates(&self) -> usize {
         self.texcoords
+    }
+
+    /// Texture coordinates per vertex, if the file's are: every vertex's face corners name
+    /// `vt` lines of the same values (a file without seams, as per-vertex UV exporters write
+    /// it). `None` with seams, or when a vertex has a corner without a texture index or no face.
+    pub fn vertex_texcoords(&self) -> Option<&[[f64; 2]]> {
+        self.vertex_uv.as_deref()
     }
 
     /// Number of normals (`vn` lines).
@@ -117,7 +130,7 @@ impl ObjAttributes {
     /// [`ObjAttributes::describe`] without what `carried` says another format takes over.
     pub(crate) fn describe_except(&self, num_vertices: usize, carried: Carried) -> Vec<String> {
         let mut d = Vec::new();
-        if self.texcoords > 0 {
+        if self.texcoords > 0 && !carried.texcoords {
             d.push(format!(
                 "{} texture coordinates (vt) and the faces' texture indices",
                 self.texcoords
@@ -226,6 +239,7 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
             normals: Vec::new(),
             normal_uses: Vec::new(),
             texcoords: 0,
+            vertex_uv: None,
             materials: 0,
             groups: 0,
             other_lines: 0,
@@ -234,6 +248,11 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
         has_tails: false,
     };
     let mut corner_normals: Vec<i64> = Vec::new();
+    // the `vt` values read so far, and per vertex the `vt` its corners name (UV_UNSET, or
+    // UV_SEAM once two corners name different values or a corner names none)
+    let mut vt_values: Vec<[f64; 2]> = Vec::new();
+    let mut vertex_vt: Vec<u32> = Vec::new();
+    let mut corner_vt: Vec<u32> = Vec::new();
     // Largest positive index beyond the vertices read so far, with its line: OBJ allows no
     // forward references, but we accept them if the vertex exists by the end of the file.
     let mut forward: Option<(u64, i64)> = None;
@@ -276,15 +295,26 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
             b"f" => {
                 poly.clear();
                 corner_normals.clear();
+                corner_vt.clear();
                 let mut slashed = false;
                 let n = positions.len() as i64;
                 for tok in t {
                     let slash = memchr::memchr(b'/', tok);
                     let idx_tok = &tok[..slash.unwrap_or(tok.len())];
+                    let mut vt = UV_SEAM;
                     if let Some(s) = slash {
                         slashed = true;
                         let rest = &tok[s + 1..];
-                        if let Some(s2) = memchr::memchr(b'/', rest) {
+                        let s2 = memchr::memchr(b'/', rest);
+                        let ttok = &rest[..s2.unwrap_or(rest.len())];
+                        let nt = vt_values.len() as i64;
+                        if let Some(ti) = parse_i64(ttok) {
+                            let k = if ti > 0 { ti - 1 } else { nt + ti };
+                            if (0..nt).contains(&k) {
+                                vt = k as u32;
+                            }
+                        }
+                        if let Some(s2) = s2 {
                             let ntok = &rest[s2 + 1..];
                             if !ntok.is_empty() {
                                 let ni = parse_i64(ntok)
@@ -317,6 +347,22 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
                         ctx.out_of_range(at, idx, "beyond 32-bit vertex indices".to_string())
                     })?;
                     poly.push(v);
+                    corner_vt.push(vt);
+                }
+                if !vt_values.is_empty() {
+                    for (&v, &t) in poly.iter().zip(&corner_vt) {
+                        let v = v as usize;
+                        if vertex_vt.len() <= v {
+                            vertex_vt.resize(v + 1, UV_UNSET);
+                        }
+                        let cur = vertex_vt[v];
+                        vertex_vt[v] = match (cur, t) {
+                            (UV_UNSET, t) => t,
+                            (UV_SEAM, _) | (_, UV_SEAM) => UV_SEAM,
+                            (c, t) if vt_values[c as usize] == vt_values[t as usize] => c,
+                            _ => UV_SEAM,
+                        };
+                    }
                 }
                 if poly.len() < 3 {
                     return Err(ctx.too_small(at, poly.len()));
@@ -342,7 +388,14 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
             }
             other => {
                 match other {
-                    b"vt" => keep.a.texcoords += 1,
+                    b"vt" => {
+                        keep.a.texcoords += 1;
+                        let mut uv = [f64::NAN; 2];
+                        for (slot, tok) in uv.iter_mut().zip(tokens(line).skip(1)) {
+                            *slot = parse_f64(tok).unwrap_or(f64::NAN);
+                        }
+                        vt_values.push(uv);
+                    }
                     b"mtllib" | b"usemtl" => keep.a.materials += 1,
                     b"g" | b"o" | b"s" => keep.a.groups += 1,
                     _ => keep.a.other_lines += 1,
@@ -360,6 +413,7 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
             ));
         }
     }
+    keep.a.vertex_uv = per_vertex_uv(&vt_values, &vertex_vt, positions.len());
     Ok(Parsed {
         positions,
         faces,
@@ -368,6 +422,26 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
         welded_vertices: 0,
         attributes: keep.finish().map(Attributes::Obj),
     })
+}
+
+/// A vertex none of whose corners was read yet.
+const UV_UNSET: u32 = u32::MAX;
+/// A vertex whose corners name different texture coordinates, or a corner that names none.
+const UV_SEAM: u32 = u32::MAX - 1;
+
+/// The texture coordinates per vertex from the `vt` each vertex's corners name
+/// ([`ObjAttributes::vertex_texcoords`]); `None` unless every vertex has one, finite.
+fn per_vertex_uv(vt: &[[f64; 2]], vertex_vt: &[u32], n: usize) -> Option<Vec<[f64; 2]>> {
+    if vt.is_empty() || vertex_vt.len() != n {
+        return None;
+    }
+    vertex_vt
+        .iter()
+        .map(|&t| {
+            let uv = *vt.get(t as usize)?;
+            uv.iter().all(|x| x.is_finite()).then_some(uv)
+        })
+        .collect()
 }
 
 /// Writes `mesh` as OBJ: with its OBJ attributes, the input's lines with new coordinates and
