@@ -412,18 +412,49 @@ fn read<'py>(
     ))
 }
 
-/// Writes a mesh file (format by extension), atomically.
+/// Writes a mesh file (format by extension), atomically. With `like`, the file read earlier
+/// whose faces these are: its other data (colours, normals, texture coordinates, properties …)
+/// and its encoding are written with the new vertices. Returns the writer's warnings.
 #[pyfunction]
+#[pyo3(signature = (path, vertices, faces, like=None))]
 fn write(
     py: Python<'_>,
     path: PathBuf,
     vertices: &Bound<'_, PyAny>,
     faces: &Bound<'_, PyAny>,
-) -> PyResult<()> {
+    like: Option<PathBuf>,
+) -> PyResult<Vec<String>> {
+    use crease::mesh::io::{read_mesh, write_mesh, write_mesh_with, WriteOptions};
     let mesh = mesh_from(vertices, faces)?;
-    detached(py, || crease::mesh::io::write_mesh(&path, &mesh))?
-        .map(|_| ())
-        .map_err(io_error)
+    let Some(like) = like else {
+        return detached(py, || write_mesh(&path, &mesh))?.map_err(io_error);
+    };
+    let loaded = detached(py, || read_mesh(&like))?.map_err(io_error)?;
+    if loaded.mesh.faces() != mesh.faces() {
+        return Err(value_error(format!(
+            "like: the faces are not those of {} ({} faces there, {} given, or in another \
+             order): its data belong to its faces",
+            like.display(),
+            loaded.mesh.num_faces(),
+            mesh.num_faces()
+        )));
+    }
+    if loaded.mesh.num_vertices() != mesh.num_vertices() {
+        return Err(value_error(format!(
+            "like: {} has {} vertices, {} given",
+            like.display(),
+            loaded.mesh.num_vertices(),
+            mesh.num_vertices()
+        )));
+    }
+    let mut out = loaded.mesh;
+    out.set_positions(mesh.positions().to_vec());
+    let options = WriteOptions::like(&loaded.report);
+    let warnings = detached(py, || write_mesh_with(&path, &out, &options))?.map_err(io_error)?;
+    Ok(warnings
+        .into_iter()
+        .map(|w| format!("{}: {w}", path.display()))
+        .collect())
 }
 
 /// Denoises planar polygons; see `crease.curve`. Returns `(polygons, report_json, warning,

@@ -307,3 +307,48 @@ def test_noise_seed_and_with_vertices_are_checked(noisy_box):
     assert np.array_equal(a, b)
     with pytest.raises(ValueError, match="vertices"):
         crease.with_vertices((v, f), v[:-1])
+
+
+def test_write_like_keeps_the_data_of_the_file_read(tmp_path):
+    # a coloured ascii PLY with texture coordinates and a comment, read, moved, written back
+    # with like=: everything but the positions comes from the file, in its encoding
+    src = tmp_path / "in.ply"
+    src.write_text(
+        "ply\nformat ascii 1.0\ncomment from a scanner\nelement vertex 4\n"
+        "property float x\nproperty float y\nproperty float z\n"
+        "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+        "property float s\nproperty float t\nproperty float quality\n"
+        "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
+        "0 0 0 255 0 0 0.1 0.2 1\n1 0 0 0 255 0 0.9 0.2 2\n0 1 0 0 0 255 0.1 0.8 3\n"
+        "0 0 1 9 9 9 0.5 0.5 4\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
+    )
+    v, f = crease.read(src)
+    moved = v * 2.0 + 0.5
+    out = tmp_path / "out.ply"
+    crease.write(out, moved, f, like=src)
+    text = out.read_text()
+    assert text.startswith("ply\nformat ascii 1.0\ncomment from a scanner\n"), text
+    assert "property float quality" in text and "property float s" in text
+    body = text.split("end_header\n")[1].splitlines()
+    assert [float(x) for x in body[1].split()] == [2.5, 0.5, 0.5, 0, 255, 0, 0.9, 0.2, 2], body[1]
+    v2, f2 = crease.read(out)
+    assert np.array_equal(v2, moved.astype(np.float32).astype(np.float64)) and np.array_equal(f2, f)
+    # into another format: the colours and texture coordinates carry over, the rest is named
+    obj = tmp_path / "out.obj"
+    with pytest.warns(crease.CreaseWarning, match="quality"):
+        crease.write(obj, moved, f, like=src)
+    lines = obj.read_text().splitlines()
+    assert sum(l.startswith("vt ") for l in lines) == 4 and "f 1/1 3/3 2/2" in lines
+    # without like, only positions and faces
+    plain = tmp_path / "plain.ply"
+    crease.write(plain, moved, f)
+    assert "red" not in plain.read_bytes().split(b"end_header")[0].decode()
+    # faces or a vertex count that are not the file's are refused, and nothing is written
+    bad = tmp_path / "bad.ply"
+    with pytest.raises(ValueError, match="faces"):
+        crease.write(bad, moved, f[::-1], like=src)
+    with pytest.raises(ValueError, match="vertices"):
+        crease.write(bad, np.vstack([moved, [[5.0, 5.0, 5.0]]]), f, like=src)
+    assert not bad.exists()
+    with pytest.raises(FileNotFoundError):
+        crease.write(bad, moved, f, like=tmp_path / "missing.ply")

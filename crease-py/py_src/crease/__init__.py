@@ -411,13 +411,21 @@ def read(path: Any) -> Tuple[np.ndarray, np.ndarray]:
     return v, f
 
 
-def write(path: Any, vertices: Any, faces: Any = None) -> None:
+def write(path: Any, vertices: Any, faces: Any = None, *, like: Any = None) -> None:
     """Write a mesh file (format by extension), atomically: nothing half-written on failure.
 
-    Floats are written so that they read back bit-identical. Raises ``OSError``.
+    Floats are written so that they read back bit-identical. ``like``: the file the mesh was
+    read from (its faces, as :func:`read` returned them): everything else it holds (vertex
+    colours, normals recomputed from the new vertices, texture coordinates, other properties and
+    elements, materials, groups) and its encoding are written with the new vertices, as
+    ``crease denoise`` does; what the output's format cannot hold is named in a
+    :class:`CreaseWarning`. Raises ``OSError``, and ``ValueError`` when the faces or the vertex
+    count are not ``like``'s.
     """
     v, f = _mesh(vertices, faces)
-    _crease.write(_path(path), v, f)
+    src = None if like is None else _path(like)
+    for w in _crease.write(_path(path), v, f, src):
+        _warnings.warn(w, CreaseWarning, stacklevel=2)
 
 
 def curve(

@@ -158,8 +158,14 @@ def compare(result: MeshLike, reference: MeshLike) -> Dict[str, Any]:
 def read(path: Any) -> Tuple[FloatArray, npt.NDArray[np.int64]]:
     """Read a mesh file (OBJ, OFF, PLY or STL): ``(vertices, faces)``."""
 
-def write(path: Any, vertices: npt.ArrayLike | MeshLike, faces: Optional[npt.ArrayLike] = None) -> None:
-    """Write a mesh file (format by extension), atomically."""
+def write(
+    path: Any,
+    vertices: npt.ArrayLike | MeshLike,
+    faces: Optional[npt.ArrayLike] = None,
+    *,
+    like: Any = None,
+) -> None:
+    """Write a mesh file (format by extension), atomically; ``like`` keeps a file's data."""
 
 def curve(
     points: npt.ArrayLike | Sequence[npt.ArrayLike],

@@ -38,7 +38,12 @@ def compare(
     reference_faces: npt.NDArray[Any],
 ) -> str: ...
 def read(path: str) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int64], List[str]]: ...
-def write(path: str, vertices: npt.NDArray[np.float64], faces: npt.NDArray[Any]) -> None: ...
+def write(
+    path: str,
+    vertices: npt.NDArray[np.float64],
+    faces: npt.NDArray[Any],
+    like: Optional[str] = None,
+) -> List[str]: ...
 def curve(
     polygons: List[npt.NDArray[np.float64]],
     model: str,
