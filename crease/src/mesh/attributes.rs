@@ -117,6 +117,19 @@ impl Attributes {
         format: Format,
         encoding: Encoding,
     ) -> Vec<String> {
+        let carried = self.carried_to(num_vertices, format);
+        self.conversion_warnings_carrying(num_vertices, format, encoding, carried)
+    }
+
+    /// [`Attributes::conversion_warnings`] for a write that carries `carried` over (what
+    /// [`Attributes::carried_to`] gives), for a caller that has found the data already.
+    pub(crate) fn conversion_warnings_carrying(
+        &self,
+        num_vertices: usize,
+        format: Format,
+        encoding: Encoding,
+        carried: Carried,
+    ) -> Vec<String> {
         let mut w = Vec::new();
         let same = self.format() == format;
         if same {
@@ -131,7 +144,6 @@ impl Attributes {
             }
             return w;
         }
-        let carried = self.carried_to(num_vertices, format);
         if carried.normals {
             w.push("vertex normals were recomputed from the new geometry".to_string());
         }

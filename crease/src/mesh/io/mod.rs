@@ -489,13 +489,26 @@ pub fn write_mesh_with(
 /// sentences say which are recomputed (vertex normals) and which are not converted into the
 /// format and are dropped. Empty for a mesh without attributes.
 pub fn write_warnings(mesh: &Mesh, format: Format, options: &WriteOptions) -> Vec<String> {
+    let carried = mesh.attributes().map_or(Carried::NOTHING, |a| {
+        a.carried_to(mesh.num_vertices(), format)
+    });
+    warnings_carrying(mesh, format, options, carried)
+}
+
+/// [`write_warnings`] for a write that carries `carried` over from the mesh's attributes.
+fn warnings_carrying(
+    mesh: &Mesh,
+    format: Format,
+    options: &WriteOptions,
+    carried: Carried,
+) -> Vec<String> {
     let encoding = match format {
         Format::Ply => options.ply,
         Format::Stl => options.stl,
         Format::Obj | Format::Off => Encoding::Ascii,
     };
     let mut warnings = mesh.attributes().map_or_else(Vec::new, |a| {
-        a.conversion_warnings(mesh.num_vertices(), format, encoding)
+        a.conversion_warnings_carrying(mesh.num_vertices(), format, encoding, carried)
     });
     if let (Format::Ply, Some(crate::mesh::Attributes::Ply(a))) = (format, mesh.attributes()) {
         if let Some(t) = ply::widened_coordinates(mesh, a) {
@@ -519,20 +532,27 @@ pub fn write_mesh_to(
     format: Format,
     options: &WriteOptions,
 ) -> std::io::Result<Vec<String>> {
-    let warnings = write_warnings(mesh, format, options);
-    // Vertex colours and normals from another format, for the formats that hold them.
-    let carried = mesh.attributes().map_or(Carried::NOTHING, |a| {
-        a.carried_to(mesh.num_vertices(), format)
-    });
-    let colours = mesh
+    // Vertex colours, normals and texture coordinates from another format, for the formats
+    // that hold them ([`Attributes::carried_to`], each found once: the OBJ and OFF colours and
+    // the OFF texture coordinates are parsed from the kept text).
+    let n = mesh.num_vertices();
+    let from = mesh
         .attributes()
-        .filter(|_| carried.colours)
-        .and_then(|a| a.vertex_colours(mesh.num_vertices()));
+        .filter(|a| a.format() != format && format != Format::Stl);
+    let colours = from.and_then(|a| a.vertex_colours(n));
+    let texcoords = from.and_then(|a| a.vertex_texcoords(n));
+    let carried = Carried {
+        colours: colours.is_some(),
+        normals: from.is_some_and(|a| a.has_vertex_normals()),
+        texcoords: texcoords.is_some(),
+    };
+    debug_assert_eq!(
+        carried,
+        mesh.attributes()
+            .map_or(Carried::NOTHING, |a| a.carried_to(n, format))
+    );
+    let warnings = warnings_carrying(mesh, format, options, carried);
     let normals = carried.normals.then(|| unit_vertex_normals(mesh));
-    let texcoords = mesh
-        .attributes()
-        .filter(|_| carried.texcoords)
-        .and_then(|a| a.vertex_texcoords(mesh.num_vertices()));
     let other = Converted {
         colours: colours.as_deref(),
         normals: normals.as_deref(),
