@@ -30,7 +30,7 @@ pub mod star_hull;
 mod vertex;
 
 pub use report::{curvature_report, CurvatureReport};
-pub use star_hull::{angle_between, hull_angle, star_hull, HullScratch};
+pub use star_hull::{angle_between, hull_angle, hull_deficit, star_hull, HullScratch};
 pub use vertex::{
     vertex_curvature, vertex_curvatures, CurvatureTotals, VertexCurvature, VertexCurvatures,
 };

@@ -391,6 +391,82 @@ pub fn hull_angle(v: DVec3, ring: &[DVec3], hull: &[u32], pointed: bool) -> f64 
     sum.min(std::f64::consts::TAU)
 }
 
+/// `κ⁺ = 2π − Φ` at `v`, given the output of [`star_hull`]: 0 when `pointed` is false, never
+/// negative. The value of `2π − hull_angle(v, ring, hull, pointed)` with one `atan2` instead of
+/// one per arc.
+///
+/// Each arc `(a, b)` of the hull is the complex number `z_ab = (d_a · d_b) + i |d_a × d_b|`
+/// (`d = u − v`), whose argument is the arc's angle `θ_ab ∈ [0, π]`; the product of the
+/// arcs' numbers has argument `Φ = Σ θ_ab` modulo 2π. The product is formed arc by arc: its
+/// partial arguments increase from 0 by at most π at a time, so the first time the imaginary
+/// part turns negative the partial sum has passed π, and it reaches 2π (the clamp of
+/// [`hull_angle`]) when the product is back in the upper right quadrant. Then
+///
+/// ```text
+/// κ⁺ = 2π − arg z   (partial sum never past π)      κ⁺ = −arg z   (past π; arg z ∈ (−π, 0])
+/// ```
+///
+/// The second form holds for near-flat convex stars, the common case: `κ⁺` there is the small
+/// angle itself, not the difference of two numbers near 2π, so it carries the rounding of the
+/// arcs' numbers (a few ε each) and not that of 2π. The product is rescaled by a power of two
+/// (exact) whenever it leaves `[2^−500, 2^500]`, so that long hulls of long or short edges
+/// neither overflow nor underflow; scaling every coordinate by a power of two (within the range
+/// where `|d_a × d_b|` does not underflow, as for [`hull_angle`]) leaves the result unchanged
+/// bit for bit.
+pub fn hull_deficit(v: DVec3, ring: &[DVec3], hull: &[u32], pointed: bool) -> f64 {
+    use std::f64::consts::TAU;
+    if !pointed {
+        return 0.0;
+    }
+    let h = hull.len();
+    match h {
+        0 | 1 => return TAU,
+        2 => {
+            return TAU
+                - 2.0 * angle_between(ring[hull[0] as usize] - v, ring[hull[1] as usize] - v)
+        }
+        _ => {}
+    }
+    let (mut re, mut im) = (1.0f64, 0.0f64);
+    let mut past_pi = false;
+    let mut a = ring[hull[h - 1] as usize] - v;
+    for &j in hull {
+        let b = ring[j as usize] - v;
+        let c = a.dot(b);
+        let s = a.cross(b).length();
+        (re, im) = (re * c - im * s, re * s + im * c);
+        if !past_pi {
+            past_pi = im < 0.0 || (im == 0.0 && re < 0.0);
+        } else if im >= 0.0 && re > 0.0 {
+            return 0.0; // Φ reached 2π within rounding
+        }
+        let m = re.abs().max(im.abs());
+        if !(RESCALE_LO..=RESCALE_HI).contains(&m) {
+            if m == 0.0 {
+                return 0.0; // both parts of an arc underflowed: degenerate, taken as flat
+            }
+            if !m.is_finite() {
+                return f64::NAN;
+            }
+            let e = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+            let f = f64::from_bits(((1023 - e) as u64) << 52);
+            re *= f;
+            im *= f;
+        }
+        a = b;
+    }
+    let arg = im.atan2(re);
+    if past_pi {
+        -(if arg > 0.0 { arg - TAU } else { arg })
+    } else {
+        TAU - arg
+    }
+}
+
+/// `2^−500` and `2^500`: the range [`hull_deficit`] keeps its product in.
+const RESCALE_LO: f64 = 3.054936363499605e-151;
+const RESCALE_HI: f64 = 3.273390607896142e150;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -478,5 +554,99 @@ mod tests {
             })
             .collect();
         assert_eq!(phi(DVec3::ZERO, &ring), TAU);
+    }
+
+    /// A star of `k` neighbours around the origin at heights `z·(random in [−1, 1])` (below
+    /// the centre, a cone, when `cone`), radii in [0.5, 1.5] and angles jittered: near-flat
+    /// for small `z`.
+    fn random_star(rng: &mut crate::rng::StableRng, k: usize, z: f64, cone: bool) -> Vec<DVec3> {
+        (0..k)
+            .map(|j| {
+                let a = TAU * (j as f64 + 0.8 * (rng.uniform() - 0.5)) / k as f64;
+                let r = 0.5 + rng.uniform();
+                let h = if cone {
+                    -z * (0.5 + rng.uniform())
+                } else {
+                    z * (2.0 * rng.uniform() - 1.0)
+                };
+                DVec3::new(r * a.cos(), r * a.sin(), h)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_hull_deficit_is_two_pi_minus_the_sum_of_the_arcs() {
+        // cross-check against the per-arc sum of `hull_angle`, over cones from steep to flat
+        // within the last bits, saddles, and wide fans
+        let mut rng = crate::rng::StableRng::new(7);
+        let mut pointed_seen = 0;
+        for trial in 0..4000 {
+            let k = 3 + trial % 14;
+            let z = [0.8, 0.1, 1e-3, 1e-6, 1e-9, 1e-14][trial % 6];
+            let ring = random_star(&mut rng, k, z, trial % 3 != 0);
+            let mut hull = Vec::new();
+            let p = star_hull(DVec3::ZERO, &ring, &mut hull, &mut HullScratch::default());
+            let by_arcs = TAU - hull_angle(DVec3::ZERO, &ring, &hull, p);
+            let got = hull_deficit(DVec3::ZERO, &ring, &hull, p);
+            assert!((0.0..=TAU).contains(&got), "{got}");
+            assert!(
+                (got - by_arcs).abs() <= 4.0 * (k + 2) as f64 * f64::EPSILON * TAU,
+                "trial {trial}: {got} vs {by_arcs}"
+            );
+            pointed_seen += p as usize;
+        }
+        assert!(pointed_seen > 2000, "{pointed_seen}");
+    }
+
+    #[test]
+    fn the_hull_deficit_of_a_regular_cone_is_its_closed_form() {
+        // Tip at the origin over a regular k-gon of radius 1 at depth z: each arc is
+        // θ = 2 asin(sin(α/2)/√(1 + z²)), α = 2π/k, and κ⁺ = k(α − θ) =
+        // 2k asin(sin(α/2) z² / (√(1 + z²) (√(cos²(α/2) + z²) + cos(α/2)))), a form with no
+        // cancellation. The product's error is that of its arcs' numbers, a few ε per arc.
+        for k in [3usize, 6, 12, 40] {
+            for z in [1.0, 0.1, 1e-3, 1e-5] {
+                let ring = regular_ring(k, -z);
+                let mut hull = Vec::new();
+                assert!(star_hull(
+                    DVec3::ZERO,
+                    &ring,
+                    &mut hull,
+                    &mut HullScratch::default()
+                ));
+                let got = hull_deficit(DVec3::ZERO, &ring, &hull, true);
+                let (s0, c0) = (PI / k as f64).sin_cos();
+                let exact = 2.0
+                    * k as f64
+                    * (s0 * z * z / ((1.0 + z * z).sqrt() * ((c0 * c0 + z * z).sqrt() + c0)))
+                        .asin();
+                let tol = 1e-13 * exact + 8.0 * k as f64 * f64::EPSILON;
+                assert!((got - exact).abs() <= tol, "k={k} z={z}: {got} vs {exact}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_hull_deficit_scales_exactly_and_survives_long_hulls_of_huge_and_tiny_edges() {
+        let mut rng = crate::rng::StableRng::new(3);
+        for trial in 0..300 {
+            let ring = random_star(&mut rng, 3 + trial % 40, 0.3, true);
+            let mut hull = Vec::new();
+            let p = star_hull(DVec3::ZERO, &ring, &mut hull, &mut HullScratch::default());
+            let base = hull_deficit(DVec3::ZERO, &ring, &hull, p);
+            // 2^±150 (the flow works in a unit box) puts each arc's number near 2^±300: the
+            // product needs its rescaling after two arcs
+            for e in [-150, -40, 1, 40, 150] {
+                let f = 2f64.powi(e);
+                let scaled: Vec<DVec3> = ring.iter().map(|&u| u * f).collect();
+                let got = hull_deficit(DVec3::ZERO, &scaled, &hull, p);
+                assert_eq!(got.to_bits(), base.to_bits(), "trial {trial}, 2^{e}");
+            }
+        }
+        // degenerate hulls: one ray (Φ = 0) and a flat wedge (Φ twice its angle)
+        let ring = [DVec3::X, DVec3::Y];
+        assert_eq!(hull_deficit(DVec3::ZERO, &ring, &[0], true), TAU);
+        assert_eq!(hull_deficit(DVec3::ZERO, &ring, &[0, 1], true), PI);
+        assert_eq!(hull_deficit(DVec3::ZERO, &ring, &[], false), 0.0);
     }
 }

@@ -313,35 +313,99 @@ fn exp_neg(x: f64) -> f64 {
 }
 
 /// The bilateral kernel of one normal iteration: neighbourhoods (CSR), their fixed weights
-/// `A_j W_c(‖c_i − c_j‖)` and `1 / 2σ_s²`.
+/// `A_j W_c(‖c_i − c_j‖)`, each entry's [`twins`] and `1 / 2σ_s²`.
 struct Kernel<'a> {
     offsets: &'a [usize],
     neigh: &'a [u32],
     spatial: &'a [f64],
+    twin: &'a [u8],
     inv_2s2: f64,
 }
 
+/// An entry of [`twins`] with no twin to read.
+const NO_TWIN: u8 = u8::MAX;
+
+/// For each kernel entry `(i, j)`: the position of `i` in the row of `j` when `j` comes before
+/// `i` in the same block of [`KERNEL_BLOCK`] faces, [`NO_TWIN`] otherwise. The range weight
+/// `W_s(‖n_i − n_j‖)` is symmetric bit for bit (`n_i − n_j` is `−(n_j − n_i)` exactly), and
+/// the neighbourhoods are symmetric, so within a block, whose rows one thread filters in order,
+/// entry `(i, j)` reads the weight its twin `(j, i)` computed instead of a second exponential:
+/// half the exponentials, the same normals. Rows are at most `3 · MAX_FAN` long, so a position
+/// fits a byte.
+fn twins(offsets: &[usize], neigh: &[u32]) -> Vec<u8> {
+    let nf = offsets.len() - 1;
+    let mut twin = vec![NO_TWIN; neigh.len()];
+    let mut blocks: Vec<(usize, &mut [u8])> = Vec::new();
+    let mut rest: &mut [u8] = &mut twin;
+    for b in 0..nf.div_ceil(KERNEL_BLOCK) {
+        let (f0, f1) = (b * KERNEL_BLOCK, ((b + 1) * KERNEL_BLOCK).min(nf));
+        let (head, tail) = rest.split_at_mut(offsets[f1] - offsets[f0]);
+        blocks.push((f0, head));
+        rest = tail;
+    }
+    blocks.into_par_iter().for_each(|(f0, t)| {
+        let base = offsets[f0];
+        let f1 = (f0 + KERNEL_BLOCK).min(nf);
+        for i in f0..f1 {
+            for k in offsets[i]..offsets[i + 1] {
+                let j = neigh[k] as usize;
+                if j >= f0 && j < i {
+                    let row = &neigh[offsets[j]..offsets[j + 1]];
+                    if let Some(p) = row.iter().position(|&x| x as usize == i) {
+                        if p < NO_TWIN as usize {
+                            t[k - base] = p as u8;
+                        }
+                    }
+                }
+            }
+        }
+    });
+    twin
+}
+
 impl Kernel<'_> {
-    /// One normal iteration (Jacobi, see the module docs).
+    /// One normal iteration (Jacobi, see the module docs), by blocks of [`KERNEL_BLOCK`] faces,
+    /// each block's rows in order so that an entry can read its twin's range weight.
     fn filter(&self, normals: &[DVec3]) -> Vec<DVec3> {
-        (0..normals.len())
-            .into_par_iter()
-            .map(|i| {
-                let ni = normals[i];
-                let mut acc = DVec3::ZERO;
-                for k in self.offsets[i]..self.offsets[i + 1] {
-                    let nj = normals[self.neigh[k] as usize];
-                    let ws = exp_neg(-(ni - nj).length_squared() * self.inv_2s2);
-                    acc += nj * (self.spatial[k] * ws);
+        let mut out = vec![DVec3::ZERO; normals.len()];
+        out.par_chunks_mut(KERNEL_BLOCK).enumerate().for_each_init(
+            Vec::new,
+            |ws: &mut Vec<f64>, (b, chunk)| {
+                let f0 = b * KERNEL_BLOCK;
+                let base = self.offsets[f0];
+                let end = self.offsets[f0 + chunk.len()];
+                ws.clear();
+                ws.resize(end - base, 0.0);
+                for (r, o) in chunk.iter_mut().enumerate() {
+                    let i = f0 + r;
+                    let ni = normals[i];
+                    let mut acc = DVec3::ZERO;
+                    let (lo, hi) = (self.offsets[i], self.offsets[i + 1]);
+                    let row = self.neigh[lo..hi]
+                        .iter()
+                        .zip(&self.twin[lo..hi])
+                        .zip(&self.spatial[lo..hi]);
+                    for (k, ((&j, &t), &sp)) in (lo - base..).zip(row) {
+                        let j = j as usize;
+                        let nj = normals[j];
+                        let w = if t == NO_TWIN {
+                            exp_neg(-(ni - nj).length_squared() * self.inv_2s2)
+                        } else {
+                            ws[self.offsets[j] - base + t as usize]
+                        };
+                        ws[k] = w;
+                        acc += nj * (sp * w);
+                    }
+                    let l = acc.length();
+                    *o = if l > 0.0 && l.is_finite() {
+                        acc / l
+                    } else {
+                        ni
+                    };
                 }
-                let l = acc.length();
-                if l > 0.0 && l.is_finite() {
-                    acc / l
-                } else {
-                    ni
-                }
-            })
-            .collect()
+            },
+        );
+        out
     }
 }
 
@@ -801,10 +865,12 @@ fn filter(
     let inv_2s2 = 1.0 / (2.0 * opts.sigma_s * opts.sigma_s);
     let mut x = p0.to_vec();
     let mut cancelled = false;
+    let p_twin = twins(&p_offsets, &p_neigh);
     let mut kernel = Kernel {
         offsets: &p_offsets,
         neigh: &p_neigh,
         spatial: &p_spatial,
+        twin: &p_twin,
         inv_2s2,
     };
     let permute =
@@ -1016,6 +1082,56 @@ struct Filtered {
 mod tests {
     use super::*;
     use crate::shapes;
+
+    /// One normal iteration on `mesh`'s own normals, with the twins found or with none.
+    fn one_iteration(mesh: &Mesh, with_twins: bool) -> (Vec<DVec3>, usize) {
+        let faces = mesh.faces();
+        let areas: Vec<f64> = (0..faces.len())
+            .map(|f| mesh.face_area_vector(f).length())
+            .collect();
+        let centroids: Vec<DVec3> = faces
+            .iter()
+            .map(|f| centroid(mesh.positions(), f))
+            .collect();
+        let (order, inv) = morton_order(&centroids);
+        let (offsets, neigh, spatial) = morton_kernel(mesh, &order, &inv, &areas, &centroids, 2.0);
+        let twin = if with_twins {
+            twins(&offsets, &neigh)
+        } else {
+            vec![NO_TWIN; neigh.len()]
+        };
+        let shared = twin.iter().filter(|&&t| t != NO_TWIN).count();
+        let kernel = Kernel {
+            offsets: &offsets,
+            neigh: &neigh,
+            spatial: &spatial,
+            twin: &twin,
+            inv_2s2: 1.0 / (2.0 * 0.35 * 0.35),
+        };
+        let normals: Vec<DVec3> = order
+            .iter()
+            .map(|&o| mesh.face_area_vector(o as usize).normalize_or_zero())
+            .collect();
+        (kernel.filter(&normals), shared * 1000 / neigh.len())
+    }
+
+    #[test]
+    fn range_weights_read_from_twins_give_the_normals_of_one_exponential_per_entry() {
+        // a noisy cube over several blocks, and a fan whose rows reach 3 · MAX_FAN entries
+        let cube = shapes::add_normal_noise(&shapes::cube(40), 0.3, 5);
+        let fan = shapes::add_normal_noise(&shapes::cone_patch(MAX_FAN, 0.3), 0.2, 1);
+        for mesh in [cube, fan] {
+            let (direct, none) = one_iteration(&mesh, false);
+            let (shared, per_mille) = one_iteration(&mesh, true);
+            assert_eq!(none, 0);
+            // about half the entries read their twin's weight (all but those across blocks)
+            assert!(per_mille > 400, "{per_mille}‰ shared");
+            assert!(direct
+                .iter()
+                .zip(&shared)
+                .all(|(a, b)| a.to_array().map(f64::to_bits) == b.to_array().map(f64::to_bits)));
+        }
+    }
 
     #[test]
     fn the_centre_of_a_large_fan_does_not_join_the_neighbourhoods() {

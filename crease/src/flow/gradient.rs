@@ -37,7 +37,7 @@
 //! vertices; each vertex then gathers its slots in a fixed order. Results are bit-identical for
 //! any number of threads.
 
-use crate::curvature::{angle_between, hull_angle, star_hull, HullScratch};
+use crate::curvature::{angle_between, hull_deficit, star_hull, HullScratch};
 use crate::mesh::{Mesh, Topology, VertexKind};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -57,13 +57,20 @@ pub enum Energy {
 /// degenerate (an edge of zero length, or `sin θ` below 1e-12), where it is not defined.
 #[inline]
 pub fn angle_gradient(v: DVec3, a: DVec3, b: DVec3) -> (f64, DVec3, DVec3, DVec3) {
+    let theta = angle_between(a - v, b - v);
+    let (gv, ga, gb) = angle_gradient_only(v, a, b);
+    (theta, gv, ga, gb)
+}
+
+/// [`angle_gradient`] without the angle itself (no `atan2`).
+#[inline]
+pub fn angle_gradient_only(v: DVec3, a: DVec3, b: DVec3) -> (DVec3, DVec3, DVec3) {
     let ea = a - v;
     let eb = b - v;
     let la = ea.length();
     let lb = eb.length();
-    let theta = angle_between(ea, eb);
     if la == 0.0 || lb == 0.0 {
-        return (theta, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+        return (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
     }
     let ua = ea / la;
     let ub = eb / lb;
@@ -72,11 +79,11 @@ pub fn angle_gradient(v: DVec3, a: DVec3, b: DVec3) -> (f64, DVec3, DVec3, DVec3
     let pb = ua - ub * c;
     let s = ua.cross(ub).length();
     if s < 1e-12 {
-        return (theta, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+        return (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
     }
     let ga = -pa / (la * s);
     let gb = -pb / (lb * s);
-    (theta, -(ga + gb), ga, gb)
+    (-(ga + gb), ga, gb)
 }
 
 /// Precomputed connectivity and buffers for repeated energy/gradient evaluations. Built on the
@@ -203,27 +210,22 @@ pub(crate) fn star_term<P: Positions + ?Sized>(
                 // saddle or flat star: Φ = 2π, no term and no gradient
                 return 0.0;
             }
+            let kplus = hull_deficit(c, &buf.ring, &buf.hull, pointed);
             let Some(s) = slots else {
-                return 2.0 * (TAU - hull_angle(c, &buf.ring, &buf.hull, pointed));
+                return 2.0 * kplus;
             };
-            // The arcs' angles are those [`hull_angle`] sums, in its order (`angle_gradient`
-            // returns `angle_between(a − c, b − c)`, the same call): Φ is the same bits without
-            // a second `atan2` per arc.
             let h = buf.hull.len();
             let arcs = if h == 2 { 1 } else { h };
             let w = if h == 2 { -4.0 } else { -2.0 };
-            let mut sum = 0.0f64;
             for j in 0..arcs {
                 let a = buf.hull[j] as usize;
                 let b = buf.hull[(j + 1) % h] as usize;
-                let (theta, gv, ga, gb) = angle_gradient(c, buf.ring[a], buf.ring[b]);
-                sum += theta;
+                let (gv, ga, gb) = angle_gradient_only(c, buf.ring[a], buf.ring[b]);
                 s[0] += gv * w;
                 s[1 + a] += ga * w;
                 s[1 + b] += gb * w;
             }
-            let phi = if h == 2 { 2.0 * sum } else { sum.min(TAU) };
-            2.0 * (TAU - phi)
+            2.0 * kplus
         }
         (Energy::Tagc, _) => {
             // Boundary / non-manifold vertex: contributes −Θ_v and −∇Θ_v (see module docs).
