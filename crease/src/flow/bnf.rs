@@ -373,9 +373,12 @@ impl Kernel<'_> {
             |ws: &mut Vec<f64>, (b, chunk)| {
                 let f0 = b * KERNEL_BLOCK;
                 let base = self.offsets[f0];
-                let end = self.offsets[f0 + chunk.len()];
-                ws.clear();
-                ws.resize(end - base, 0.0);
+                // every weight a row reads was written earlier in this block: stale values
+                // from the previous block are never read, so the buffer is not cleared
+                let len = self.offsets[f0 + chunk.len()] - base;
+                if ws.len() < len {
+                    ws.resize(len, 0.0);
+                }
                 for (r, o) in chunk.iter_mut().enumerate() {
                     let i = f0 + r;
                     let ni = normals[i];
