@@ -574,6 +574,13 @@ mod tests {
             .collect()
     }
 
+    /// The hull of the star of the origin with neighbours `ring`, and whether it is pointed.
+    fn hull_of(ring: &[DVec3]) -> (Vec<u32>, bool) {
+        let mut hull = Vec::new();
+        let p = star_hull(DVec3::ZERO, ring, &mut hull, &mut HullScratch::default());
+        (hull, p)
+    }
+
     #[test]
     fn the_hull_deficit_is_two_pi_minus_the_sum_of_the_arcs() {
         // cross-check against the per-arc sum of `hull_angle`, over cones from steep to flat
@@ -584,8 +591,7 @@ mod tests {
             let k = 3 + trial % 14;
             let z = [0.8, 0.1, 1e-3, 1e-6, 1e-9, 1e-14][trial % 6];
             let ring = random_star(&mut rng, k, z, trial % 3 != 0);
-            let mut hull = Vec::new();
-            let p = star_hull(DVec3::ZERO, &ring, &mut hull, &mut HullScratch::default());
+            let (hull, p) = hull_of(&ring);
             let by_arcs = TAU - hull_angle(DVec3::ZERO, &ring, &hull, p);
             let got = hull_deficit(DVec3::ZERO, &ring, &hull, p);
             assert!((0.0..=TAU).contains(&got), "{got}");
@@ -607,13 +613,8 @@ mod tests {
         for k in [3usize, 6, 12, 40] {
             for z in [1.0, 0.1, 1e-3, 1e-5] {
                 let ring = regular_ring(k, -z);
-                let mut hull = Vec::new();
-                assert!(star_hull(
-                    DVec3::ZERO,
-                    &ring,
-                    &mut hull,
-                    &mut HullScratch::default()
-                ));
+                let (hull, pointed) = hull_of(&ring);
+                assert!(pointed);
                 let got = hull_deficit(DVec3::ZERO, &ring, &hull, true);
                 let (s0, c0) = (PI / k as f64).sin_cos();
                 let exact = 2.0
@@ -631,8 +632,7 @@ mod tests {
         let mut rng = crate::rng::StableRng::new(3);
         for trial in 0..300 {
             let ring = random_star(&mut rng, 3 + trial % 40, 0.3, true);
-            let mut hull = Vec::new();
-            let p = star_hull(DVec3::ZERO, &ring, &mut hull, &mut HullScratch::default());
+            let (hull, p) = hull_of(&ring);
             let base = hull_deficit(DVec3::ZERO, &ring, &hull, p);
             // 2^±150 (the flow works in a unit box) puts each arc's number near 2^±300: the
             // product needs its rescaling after two arcs
