@@ -26,7 +26,9 @@
 //!
 //! Each star's term `2(2π − Φ_i) = 2κ⁺_i` is 0 for a saddle or flat star (no hull angle to
 //! compute) and small elsewhere, and `π (m − 2|I|)` is exact (on a closed mesh it is `−2πχ`),
-//! so the sum has far less cancellation than `Σ (2π + Θ_i − 2Φ_i)` and half the `atan2` calls.
+//! so the sum has far less cancellation than `Σ (2π + Θ_i − 2Φ_i)`. Each `κ⁺_i` takes one
+//! `atan2` ([`crate::curvature::hull_deficit`]: the argument of the product of its hull arcs'
+//! complex numbers), not one per arc, and the gradient needs no angle.
 //! A non-interior vertex's term is `−Θ_j`, so the energy of the stars around a moved vertex
 //! still gives the whole change of E20 (`flow/local_descent.rs`). The hull faces of each star are decided
 //! exactly ([`crate::curvature::star_hull()`]); the energy is not differentiable where a star
