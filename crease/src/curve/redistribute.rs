@@ -65,7 +65,7 @@ fn pieces(a: DVec2, b: DVec2, max_edge: f64) -> usize {
 /// Most vertices [`subdivide_checked`] makes.
 pub const MAX_SUBDIVIDED_VERTICES: usize = 1 << 24;
 
-/// [`subdivide`], refusing a `max_edge` that would make more than [`MAX_SUBDIVIDED_VERTICES`]
+/// [`subdivide`], refusing a `max_edge` that would make more than `MAX_SUBDIVIDED_VERTICES` (2²⁴)
 /// vertices (a spacing far below the shape's size asked for more memory than there is and
 /// aborted the process) or that is not a positive finite length.
 ///

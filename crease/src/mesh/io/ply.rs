@@ -212,7 +212,8 @@ impl PlyAttributes {
             .find(|[u, v]| self.scalar("vertex", u).is_some() && self.scalar("vertex", v).is_some())
     }
 
-    /// Per-vertex texture coordinates from the properties of [`PlyAttributes::texcoord_names`].
+    /// Per-vertex texture coordinates from the kept scalar properties `texture_u texture_v`, `u v`,
+    /// `s t` or `texture_s texture_t` (the first of these pairs the file holds).
     pub fn vertex_texcoords(&self) -> Option<Vec<[f64; 2]>> {
         let [u, v] = self.texcoord_names()?;
         let (u, v) = (self.scalar("vertex", u)?, self.scalar("vertex", v)?);
