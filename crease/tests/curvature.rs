@@ -403,6 +403,97 @@ fn star_hull_matches_brute_force_on_degenerate_lattice_stars() {
     assert!(kinds[0] > 300 && kinds[1] > 300, "{kinds:?}");
 }
 
+/// Stars of 9–24 rays, whose hulls are large enough that `star_hull` finds the edges a new ray
+/// sees by walking from the ray inserted last, and certifies rays inside the cone by a bisection
+/// over a fan of its rays: cones over rings in angular order (every ray extreme, or some inside:
+/// radii vary), the same rings shuffled, near-flat ones, saddles, and lattice stars (rays exactly
+/// in the planes of hull faces). Checked against the brute-force hull, each also reversed and
+/// rotated.
+#[test]
+fn star_hull_matches_brute_force_on_stars_of_many_rays() {
+    let mut rng = StableRng::new(41);
+    let (mut big_hulls, mut kinds) = (0usize, [0usize; 2]);
+    let mut hull = Vec::new();
+    let mut scratch = HullScratch::default();
+    for i in 0..360 {
+        let k = 9 + (rng.below(16) as usize);
+        let v = DVec3::new(
+            rng.range(-2.0, 2.0),
+            rng.range(-2.0, 2.0),
+            rng.range(-2.0, 2.0),
+        );
+        let frame = random_frame(&mut rng);
+        let rel = [0.5, 0.05, 1e-6, 1e-10][i % 4];
+        let mut ring = match (i / 4) % 5 {
+            // a cone over a near-circular ring: most rays extreme
+            0 => {
+                let mut ang: Vec<f64> = (0..k).map(|_| rng.range(0.0, TAU)).collect();
+                ang.sort_by(f64::total_cmp);
+                ang.iter()
+                    .map(|&a| {
+                        let r = rng.range(0.97, 1.03);
+                        let h = -rel * rng.range(0.97, 1.03);
+                        v + frame[0] * (r * a.cos()) + frame[1] * (r * a.sin()) + frame[2] * h
+                    })
+                    .collect()
+            }
+            // a cone: every ray on one side of the plane, some inside the cone of the others
+            1 => {
+                let heights: Vec<f64> = (0..k).map(|_| -rel * rng.range(0.5, 1.5)).collect();
+                planar_star(&mut rng, v, frame, 1.0, &heights)
+            }
+            // a saddle or a fold
+            2 => {
+                let heights: Vec<f64> = (0..k).map(|_| rel * rng.range(-1.0, 1.0)).collect();
+                planar_star(&mut rng, v, frame, 1.0, &heights)
+            }
+            // a cone with one ray through the plane
+            3 => {
+                let heights: Vec<f64> = (0..k)
+                    .map(|j| {
+                        if j == k / 2 {
+                            0.3 * rel
+                        } else {
+                            -rel * rng.range(0.5, 1.5)
+                        }
+                    })
+                    .collect();
+                planar_star(&mut rng, v, frame, 1.0, &heights)
+            }
+            // lattice points in a half-space
+            _ => {
+                let mut ring: Vec<DVec3> = Vec::new();
+                while ring.len() < k {
+                    let p = DVec3::new(
+                        rng.below(7) as f64 - 3.0,
+                        rng.below(7) as f64 - 3.0,
+                        rng.below(3) as f64,
+                    );
+                    if p != DVec3::ZERO && !ring.contains(&p) {
+                        ring.push(p);
+                    }
+                }
+                let mut ang: Vec<(f64, DVec3)> =
+                    ring.iter().map(|p| (p.y.atan2(p.x), v + *p)).collect();
+                ang.sort_by(|a, b| a.0.total_cmp(&b.0));
+                ang.into_iter().map(|(_, p)| p).collect()
+            }
+        };
+        if (i / 20) % 2 == 1 {
+            // the same kinds of star in a random order
+            for j in (1..ring.len()).rev() {
+                ring.swap(j, rng.below(j as u64 + 1) as usize);
+            }
+        }
+        let vert = check_star(v, &ring, &format!("star of {k} rays {i}"));
+        kinds[vert as usize] += 1;
+        star_hull(v, &ring, &mut hull, &mut scratch);
+        big_hulls += (hull.len() > 8) as usize;
+    }
+    assert!(kinds[0] > 50 && kinds[1] > 100, "{kinds:?}");
+    assert!(big_hulls > 50, "{big_hulls} hulls of more than 8 rays");
+}
+
 /// Literal inputs that an earlier version of `star_hull` got wrong (it took every star whose rays
 /// are coplanar, and some degenerate 3D stars, for interior vertices).
 #[test]

@@ -32,9 +32,14 @@
 //! insertion is a planar incremental hull run on exact signs: the edges that see `c` strictly form
 //! one cyclic run, replaced by `c`. In the planar state the same happens in the plane of the wedge;
 //! a ray opposite to the wedge, or one that would open it to `π` or more, makes the cone contain a
-//! line. Rays of length zero (`u_j = v`) have no direction and are skipped. The cost is
-//! `O(k · m)` predicate calls for `k` neighbours and `m` extreme rays, with no allocation once the
-//! buffers have grown.
+//! line. Rays of length zero (`u_j = v`) have no direction and are skipped. The rays are inserted
+//! in ring order, so a new ray usually sees an edge at the ray inserted last: on hulls of more
+//! than a few rays the visible run is found by walking from there, and a ray inside the cone is
+//! shown to be inside by a bisection over a fan of the hull's rays (`O(log m)` signs); only the
+//! rest is decided by a scan of all `m` edges. A star of `k` neighbours whose ring goes round
+//! it (any manifold vertex, however many triangles fan around it) then costs `O(k log k)`
+//! predicate calls, `O(k · m)` at worst, with no allocation once the buffers have grown. Every
+//! path makes the scan's decisions, so the hull does not depend on which one was taken.
 //!
 //! A vertex whose rays span a planar wedge (the star is exactly flat with `v` on the rim of its
 //! polygon, as on the rim of a doubly covered polygon) is a vertex of a flat hull: both sides of the
@@ -225,68 +230,217 @@ fn cone_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullSc
         }
         let h = hull.len();
         let dc = scratch.d[c];
-        // Edge j runs from hull[j − 1] to hull[j] (cyclically). The visible edges (those that
-        // see `c` strictly) form one cyclic run `first ..= last`, found from where visibility
-        // changes between consecutive edges.
-        let mut any_visible = false;
-        let mut any_inner = false;
-        let (mut first, mut last) = (usize::MAX, usize::MAX);
-        let mut prev = hull[h - 1] as usize;
-        let mut d_prev = scratch.d[prev];
-        let mut vis_prev = false;
-        let mut vis_first = false;
-        for (j, &cur) in hull.iter().enumerate() {
-            let cur = cur as usize;
-            let d_cur = scratch.d[cur];
-            let s = left_of(d_prev, d_cur, dc, || {
-                orient3d(c3(ring[prev]), c3(ring[cur]), c3(ring[c]), c3(v))
-            });
-            let vis = s < 0.0;
-            any_visible |= vis;
-            any_inner |= s > 0.0;
-            if j == 0 {
-                vis_first = vis;
-            } else if vis && !vis_prev {
-                first = j;
-            } else if !vis && vis_prev {
-                last = j - 1;
+        let d = &scratch.d;
+        let s = |j: usize| edge_sign(v, ring, d, hull, c, dc, j);
+        // The visible edges form one cyclic run `first ..= last`. The ring usually goes round
+        // the cone, so `c` usually sees an edge at the ray inserted last (hull[h − 1]): the run
+        // is then found by walking from there, and it is the run a scan of every edge finds.
+        let probe = if h > WALK_FROM {
+            [s(h - 1), s(0)]
+        } else {
+            [0.0; 2]
+        };
+        let walked = if h > WALK_FROM && (probe[0] < 0.0 || probe[1] < 0.0) {
+            // the run from edge h − 1 backwards and from edge 0 forwards, each edge's sign
+            // computed once; `back` and `fwd` are the signs of the edges that end it
+            let (mut first, mut back) = if probe[0] < 0.0 {
+                (h - 1, 0.0)
+            } else {
+                (0, probe[0])
+            };
+            let (mut last, mut fwd) = if probe[1] < 0.0 {
+                (0, 0.0)
+            } else {
+                (h - 1, probe[1])
+            };
+            let mut seen = usize::from(probe[0] < 0.0) + usize::from(probe[1] < 0.0);
+            if probe[0] < 0.0 {
+                loop {
+                    if seen == h {
+                        break;
+                    }
+                    let sj = s(first - 1);
+                    if sj >= 0.0 {
+                        back = sj;
+                        break;
+                    }
+                    first -= 1;
+                    seen += 1;
+                }
             }
-            vis_prev = vis;
-            prev = cur;
-            d_prev = d_cur;
-        }
-        if !any_inner {
-            return false; // −d_c lies in the cone: the cone contains a line
-        }
-        if !any_visible {
-            continue; // inside the cone or on its boundary: not extreme
-        }
-        // the turn from the last edge to the first
-        if vis_first && !vis_prev {
-            first = 0;
-        } else if !vis_first && vis_prev {
-            last = h - 1;
-        }
+            if probe[1] < 0.0 && seen < h {
+                loop {
+                    let sj = s(last + 1);
+                    if sj >= 0.0 {
+                        fwd = sj;
+                        break;
+                    }
+                    last += 1;
+                    seen += 1;
+                }
+            }
+            if seen == h {
+                Some(None) // every edge sees `c`
+            } else {
+                // an edge with `c` strictly inside: otherwise the scan decides
+                (back > 0.0 || fwd > 0.0).then_some(Some((first, last)))
+            }
+        } else {
+            None
+        };
+        let (first, last) = match walked {
+            Some(Some(run)) => run,
+            Some(None) => return false, // −d_c lies in the cone: the cone contains a line
+            None if h > WALK_FROM && inside_by_fan(v, ring, d, hull, c, dc, probe[1]) => {
+                continue; // strictly inside the cone: not extreme
+            }
+            None => {
+                let mut any_visible = false;
+                let mut any_inner = false;
+                let (mut first, mut last) = (usize::MAX, usize::MAX);
+                let mut prev = hull[h - 1] as usize;
+                let mut d_prev = d[prev];
+                let mut vis_prev = false;
+                let mut vis_first = false;
+                for (j, &cur) in hull.iter().enumerate() {
+                    let cur = cur as usize;
+                    let d_cur = d[cur];
+                    let sj = left_of(d_prev, d_cur, dc, || {
+                        orient3d(c3(ring[prev]), c3(ring[cur]), c3(ring[c]), c3(v))
+                    });
+                    let vis = sj < 0.0;
+                    any_visible |= vis;
+                    any_inner |= sj > 0.0;
+                    if j == 0 {
+                        vis_first = vis;
+                    } else if vis && !vis_prev {
+                        first = j;
+                    } else if !vis && vis_prev {
+                        last = j - 1;
+                    }
+                    vis_prev = vis;
+                    prev = cur;
+                    d_prev = d_cur;
+                }
+                if !any_inner {
+                    return false; // −d_c lies in the cone: the cone contains a line
+                }
+                if !any_visible {
+                    continue; // inside the cone or on its boundary: not extreme
+                }
+                // the turn from the last edge to the first
+                if vis_first && !vis_prev {
+                    first = 0;
+                } else if !vis_first && vis_prev {
+                    last = h - 1;
+                }
+                (first, last)
+            }
+        };
         debug_assert!(
             first < h && last < h,
             "a proper subset of the edges is visible"
         );
         // The hull vertices strictly inside the run are removed and `c` takes their place:
-        // keep hull[last], hull[last + 1], …, hull[first − 1] (cyclically), then c.
-        scratch.tmp.clear();
-        let end = if first == 0 { h - 1 } else { first - 1 };
-        let mut t = last;
-        loop {
-            scratch.tmp.push(hull[t]);
-            if t == end {
-                break;
+        // keep hull[last], hull[last + 1], …, hull[first − 1] (cyclically), then c. A run that
+        // starts at edge 0 or wraps past it keeps one piece of `hull`, in place.
+        if first == 0 || first > last {
+            if first > last {
+                hull.truncate(first);
             }
-            t = if t + 1 == h { 0 } else { t + 1 };
+            if last > 0 {
+                for i in last..hull.len() {
+                    hull[i - last] = hull[i];
+                }
+                hull.truncate(hull.len() - last);
+            }
+            hull.push(c as u32);
+        } else {
+            scratch.tmp.clear();
+            scratch.tmp.extend_from_slice(&hull[last..]);
+            scratch.tmp.extend_from_slice(&hull[..first]);
+            scratch.tmp.push(c as u32);
+            std::mem::swap(hull, &mut scratch.tmp);
         }
-        scratch.tmp.push(c as u32);
-        std::mem::swap(hull, &mut scratch.tmp);
     }
     true
+}
+
+/// Hulls of more extreme rays than this are searched for the edges a new ray sees by walking
+/// from the ray inserted last ([`cone_hull`]); smaller ones by a scan of every edge, which costs
+/// less there.
+const WALK_FROM: usize = 8;
+
+/// Whether `d_c` lies strictly inside the cone of `hull` by a certificate of `O(log m)` exact
+/// signs for its `m` extreme rays (`false`: not shown, the caller scans every edge). `s0` is
+/// [`edge_sign`] of edge 0. With `h_0` the first extreme ray, the sign of
+/// `(d_{h_0} × d_{h_i})·d_c` goes from positive at `i = 1` to negative at `i = m − 1` for a ray
+/// inside, and a bisection finds `i` where it changes; `d_c` is then shown to lie strictly inside
+/// the simplicial cone of `h_0, h_i, h_{i+1}` (three strict signs, and that cone's orientation),
+/// which the cone of the hull contains. For a ray strictly inside, a scan of every edge finds
+/// none that sees it: the same outcome.
+#[inline(always)]
+fn inside_by_fan(
+    v: DVec3,
+    ring: &[DVec3],
+    d: &[DVec3],
+    hull: &[u32],
+    c: usize,
+    dc: DVec3,
+    s0: f64,
+) -> bool {
+    let m = hull.len();
+    if s0 <= 0.0 {
+        return false;
+    }
+    let h0 = hull[0] as usize;
+    let sign = |i: usize| {
+        let hi = hull[i] as usize;
+        left_of(d[h0], d[hi], dc, || {
+            orient3d(c3(ring[h0]), c3(ring[hi]), c3(ring[c]), c3(v))
+        })
+    };
+    if sign(1) <= 0.0 {
+        return false;
+    }
+    // sign(lo) > 0 and sign(hi) < 0 (at m − 1 it is −s0), or sign(hi) = 0 (no certificate)
+    let (mut lo, mut hi, mut s_hi) = (1, m - 1, -s0);
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        let sm = sign(mid);
+        if sm > 0.0 {
+            lo = mid;
+        } else {
+            (hi, s_hi) = (mid, sm);
+        }
+    }
+    let (a, b) = (hull[lo] as usize, hull[hi] as usize);
+    s_hi < 0.0
+        && left_of(d[a], d[b], dc, || {
+            orient3d(c3(ring[a]), c3(ring[b]), c3(ring[c]), c3(v))
+        }) > 0.0
+        && left_of(d[h0], d[a], d[b], || {
+            orient3d(c3(ring[h0]), c3(ring[a]), c3(ring[b]), c3(v))
+        }) > 0.0
+}
+
+/// For edge `j` of `hull` (from hull[j − 1] to hull[j], cyclically): a value with the sign of
+/// `(d_{hull[j−1]} × d_{hull[j]})·d_c` ([`left`]); the edge sees `c` strictly when it is negative.
+#[inline(always)]
+fn edge_sign(
+    v: DVec3,
+    ring: &[DVec3],
+    d: &[DVec3],
+    hull: &[u32],
+    c: usize,
+    dc: DVec3,
+    j: usize,
+) -> f64 {
+    let prev = hull[if j == 0 { hull.len() - 1 } else { j - 1 }] as usize;
+    let cur = hull[j] as usize;
+    left_of(d[prev], d[cur], dc, || {
+        orient3d(c3(ring[prev]), c3(ring[cur]), c3(ring[c]), c3(v))
+    })
 }
 
 /// States 1 and 2 of [`star_hull`] (a single ray, then a planar wedge), for stars whose first

@@ -19,6 +19,9 @@
 //! keep moving. A success doubles `s_v` (up to [`MAX_TRUST`]), a failure quarters it; a vertex
 //! whose factor fell below 1e-4 rests until one of its neighbours moves, which wakes it with
 //! factor 1/16. Vertices stuck at a kink thus stop costing evaluations.
+//! Vertices in the star of a vertex of more than `SWEEP_MAX_VALENCE` (256) neighbours are not
+//! coloured and move in explicit steps only (`flow/step.rs`): each of their tries would rebuild
+//! that large star.
 //! Within a colour the vertices are processed in parallel, reading only positions that no vertex
 //! of the colour writes: the result does not depend on the thread count.
 

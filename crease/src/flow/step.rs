@@ -24,7 +24,8 @@
 //! (`flow/local_descent.rs`): trust may lengthen a move up to the cap, never beyond it, nor past
 //! the stopping time. Its time is `dt₀ · max f_i` over the vertices that moved: no vertex moves
 //! further than its velocity times the reported time, so the flow time bounds the time of every
-//! vertex.
+//! vertex. Vertices in the star of a vertex of more than [`SWEEP_MAX_VALENCE`] neighbours take
+//! no part in sweeps (see there); explicit steps move them.
 //!
 //! **Choice.** [`Descent::Explicit`]: explicit trials, up to 30 halvings. [`Descent::Sweeps`]: a
 //! sweep. [`Descent::Hybrid`]: the scheme with the larger recent energy decrease per unit of
@@ -442,7 +443,9 @@ impl Stepper {
     ) -> Result<Option<Step>, FlowError> {
         let n = x.len();
         let coloring = self.coloring.get_or_insert_with(|| {
-            let movable: Vec<bool> = p.fixed.iter().map(|f| !f).collect();
+            let movable: Vec<bool> = (0..n)
+                .map(|v| !p.fixed[v] && sweeps_reach(p.topo, v))
+                .collect();
             Coloring::new(p.topo, &movable)
         });
         let time_factor = remaining / dt_sweep;
@@ -511,6 +514,23 @@ impl Stepper {
             swept: stats.moved,
         }))
     }
+}
+
+/// Largest ring a sweep's try re-evaluates: a vertex next to (or at the centre of) a star of
+/// more neighbours moves in explicit steps only. A try re-evaluates every star the vertex is in,
+/// so on a fan of `k` triangles around one vertex (a hole closed by a fan, a cap of a cylinder
+/// in a CAD export) each of the `k` rim vertices' tries would rebuild the hull of the centre's
+/// `k` rays, `O(k² log k)` per sweep; meshes of ordinary triangulations have rings of 3–12.
+pub(super) const SWEEP_MAX_VALENCE: usize = 256;
+
+/// Whether sweeps try to move `v`: its star and its neighbours' have at most
+/// [`SWEEP_MAX_VALENCE`] neighbours each.
+fn sweeps_reach(topo: &Topology, v: usize) -> bool {
+    let ring = topo.ring(v);
+    ring.len() <= SWEEP_MAX_VALENCE
+        && ring
+            .iter()
+            .all(|&u| topo.ring(u as usize).len() <= SWEEP_MAX_VALENCE)
 }
 
 /// `d` shortened to length `lim` if longer.
@@ -624,6 +644,70 @@ mod tests {
         assert!(len(&full) > 0.0);
         let ratio = len(&half) / len(&full);
         assert!((ratio - 0.5).abs() < 0.05, "{ratio}");
+    }
+
+    /// A cylinder of `seg` segments and `rings` rows of quads (two triangles each), radius 1,
+    /// height 2, each end closed by a fan of `seg` triangles around a centre vertex (as CAD
+    /// exports close cylinders). The centres are the last two vertices.
+    fn fan_capped_cylinder(seg: usize, rings: usize) -> crate::Mesh {
+        let mut v = Vec::new();
+        let mut f = Vec::new();
+        for r in 0..=rings {
+            let z = -1.0 + 2.0 * r as f64 / rings as f64;
+            for i in 0..seg {
+                let a = std::f64::consts::TAU * i as f64 / seg as f64;
+                v.push(DVec3::new(a.cos(), a.sin(), z));
+            }
+        }
+        let id = |r: usize, i: usize| (r * seg + i % seg) as u32;
+        for r in 0..rings {
+            for i in 0..seg {
+                f.push([id(r, i), id(r, i + 1), id(r + 1, i + 1)]);
+                f.push([id(r, i), id(r + 1, i + 1), id(r + 1, i)]);
+            }
+        }
+        let (bottom, top) = (v.len() as u32, v.len() as u32 + 1);
+        v.push(DVec3::new(0.0, 0.0, -1.0));
+        v.push(DVec3::new(0.0, 0.0, 1.0));
+        for i in 0..seg {
+            f.push([bottom, id(0, i + 1), id(0, i)]);
+            f.push([top, id(rings, i), id(rings, i + 1)]);
+        }
+        crate::Mesh::new(v, f).unwrap()
+    }
+
+    #[test]
+    fn sweeps_leave_the_stars_of_a_large_fan_to_explicit_steps() {
+        let seg = SWEEP_MAX_VALENCE + 20;
+        let m = shapes::add_normal_noise(&fan_capped_cylinder(seg, 6), 0.2, 3);
+        let t = m.topology();
+        let n = m.num_vertices();
+        let centres = [n - 2, n - 1];
+        let excluded: Vec<bool> = (0..n)
+            .map(|v| {
+                centres.contains(&v) || centres.iter().any(|&c| t.ring(c).contains(&(v as u32)))
+            })
+            .collect();
+        for (v, &out) in excluded.iter().enumerate() {
+            assert_eq!(sweeps_reach(t, v), !out, "vertex {v}");
+        }
+        let fixed = vec![false; n];
+        let p = problem(&m, &fixed, &[], Descent::Sweeps, 0.0);
+        let mut x = m.positions().to_vec();
+        let (mut s, e) = Stepper::new(&p, &x);
+        let Outcome::Accepted(step) = s.step(&p, &mut x, e, 0, f64::INFINITY).unwrap() else {
+            panic!("no step");
+        };
+        assert!(step.swept > 0 && step.energy < e, "{step:?}");
+        let p0 = m.positions();
+        let moved = |v: usize| x[v] != p0[v];
+        assert!((0..n).filter(|&v| excluded[v]).all(|v| !moved(v)));
+        assert_eq!(step.swept, (0..n).filter(|&v| moved(v)).count());
+        assert!(
+            step.swept > (n - 2 * seg - 2) / 2,
+            "{} of {n} moved",
+            step.swept
+        );
     }
 
     #[test]
