@@ -231,7 +231,7 @@ fn cone_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullSc
         let h = hull.len();
         let dc = scratch.d[c];
         let d = &scratch.d;
-        let s = |j: usize| edge_sign(v, ring, d, hull, c, dc, j);
+        let s = |j: usize| edge_sign(v, ring, d, hull, c, j);
         // The visible edges form one cyclic run `first ..= last`. The ring usually goes round
         // the cone, so `c` usually sees an edge at the ray inserted last (hull[h − 1]): the run
         // is then found by walking from there, and it is the run a scan of every edge finds.
@@ -291,7 +291,7 @@ fn cone_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullSc
         let (first, last) = match walked {
             Some(Some(run)) => run,
             Some(None) => return false, // −d_c lies in the cone: the cone contains a line
-            None if h > WALK_FROM && inside_by_fan(v, ring, d, hull, c, dc, probe[1]) => {
+            None if h > WALK_FROM && inside_by_fan(v, ring, d, hull, c, probe[1]) => {
                 continue; // strictly inside the cone: not extreme
             }
             None => {
@@ -380,26 +380,13 @@ const WALK_FROM: usize = 8;
 /// which the cone of the hull contains. For a ray strictly inside, a scan of every edge finds
 /// none that sees it: the same outcome.
 #[inline(always)]
-fn inside_by_fan(
-    v: DVec3,
-    ring: &[DVec3],
-    d: &[DVec3],
-    hull: &[u32],
-    c: usize,
-    dc: DVec3,
-    s0: f64,
-) -> bool {
+fn inside_by_fan(v: DVec3, ring: &[DVec3], d: &[DVec3], hull: &[u32], c: usize, s0: f64) -> bool {
     let m = hull.len();
     if s0 <= 0.0 {
         return false;
     }
     let h0 = hull[0] as usize;
-    let sign = |i: usize| {
-        let hi = hull[i] as usize;
-        left_of(d[h0], d[hi], dc, || {
-            orient3d(c3(ring[h0]), c3(ring[hi]), c3(ring[c]), c3(v))
-        })
-    };
+    let sign = |i: usize| left(ring, d, v, h0, hull[i] as usize, c);
     if sign(1) <= 0.0 {
         return false;
     }
@@ -415,32 +402,15 @@ fn inside_by_fan(
         }
     }
     let (a, b) = (hull[lo] as usize, hull[hi] as usize);
-    s_hi < 0.0
-        && left_of(d[a], d[b], dc, || {
-            orient3d(c3(ring[a]), c3(ring[b]), c3(ring[c]), c3(v))
-        }) > 0.0
-        && left_of(d[h0], d[a], d[b], || {
-            orient3d(c3(ring[h0]), c3(ring[a]), c3(ring[b]), c3(v))
-        }) > 0.0
+    s_hi < 0.0 && left(ring, d, v, a, b, c) > 0.0 && left(ring, d, v, h0, a, b) > 0.0
 }
 
 /// For edge `j` of `hull` (from hull[j − 1] to hull[j], cyclically): a value with the sign of
 /// `(d_{hull[j−1]} × d_{hull[j]})·d_c` ([`left`]); the edge sees `c` strictly when it is negative.
 #[inline(always)]
-fn edge_sign(
-    v: DVec3,
-    ring: &[DVec3],
-    d: &[DVec3],
-    hull: &[u32],
-    c: usize,
-    dc: DVec3,
-    j: usize,
-) -> f64 {
-    let prev = hull[if j == 0 { hull.len() - 1 } else { j - 1 }] as usize;
-    let cur = hull[j] as usize;
-    left_of(d[prev], d[cur], dc, || {
-        orient3d(c3(ring[prev]), c3(ring[cur]), c3(ring[c]), c3(v))
-    })
+fn edge_sign(v: DVec3, ring: &[DVec3], d: &[DVec3], hull: &[u32], c: usize, j: usize) -> f64 {
+    let prev = hull[if j == 0 { hull.len() - 1 } else { j - 1 }];
+    left(ring, d, v, prev as usize, hull[j] as usize, c)
 }
 
 /// States 1 and 2 of [`star_hull`] (a single ray, then a planar wedge), for stars whose first
