@@ -231,70 +231,18 @@ fn cone_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullSc
         let h = hull.len();
         let dc = scratch.d[c];
         let d = &scratch.d;
-        let s = |j: usize| edge_sign(v, ring, d, hull, c, j);
-        // The visible edges form one cyclic run `first ..= last`. The ring usually goes round
-        // the cone, so `c` usually sees an edge at the ray inserted last (hull[h − 1]): the run
-        // is then found by walking from there, and it is the run a scan of every edge finds.
-        let probe = if h > WALK_FROM {
-            [s(h - 1), s(0)]
+        // The visible edges form one cyclic run `first ..= last`; on a large hull it is looked
+        // for from the ray inserted last ([`large_hull_step`]), otherwise by the scan below.
+        let large = if h > WALK_FROM {
+            large_hull_step(v, ring, d, hull, c)
         } else {
-            [0.0; 2]
+            LargeStep::Scan
         };
-        let walked = if h > WALK_FROM && (probe[0] < 0.0 || probe[1] < 0.0) {
-            // the run from edge h − 1 backwards and from edge 0 forwards, each edge's sign
-            // computed once; `back` and `fwd` are the signs of the edges that end it
-            let (mut first, mut back) = if probe[0] < 0.0 {
-                (h - 1, 0.0)
-            } else {
-                (0, probe[0])
-            };
-            let (mut last, mut fwd) = if probe[1] < 0.0 {
-                (0, 0.0)
-            } else {
-                (h - 1, probe[1])
-            };
-            let mut seen = usize::from(probe[0] < 0.0) + usize::from(probe[1] < 0.0);
-            if probe[0] < 0.0 {
-                loop {
-                    if seen == h {
-                        break;
-                    }
-                    let sj = s(first - 1);
-                    if sj >= 0.0 {
-                        back = sj;
-                        break;
-                    }
-                    first -= 1;
-                    seen += 1;
-                }
-            }
-            if probe[1] < 0.0 && seen < h {
-                loop {
-                    let sj = s(last + 1);
-                    if sj >= 0.0 {
-                        fwd = sj;
-                        break;
-                    }
-                    last += 1;
-                    seen += 1;
-                }
-            }
-            if seen == h {
-                Some(None) // every edge sees `c`
-            } else {
-                // an edge with `c` strictly inside: otherwise the scan decides
-                (back > 0.0 || fwd > 0.0).then_some(Some((first, last)))
-            }
-        } else {
-            None
-        };
-        let (first, last) = match walked {
-            Some(Some(run)) => run,
-            Some(None) => return false, // −d_c lies in the cone: the cone contains a line
-            None if h > WALK_FROM && inside_by_fan(v, ring, d, hull, c, probe[1]) => {
-                continue; // strictly inside the cone: not extreme
-            }
-            None => {
+        let (first, last) = match large {
+            LargeStep::Run(first, last) => (first, last),
+            LargeStep::Line => return false, // −d_c lies in the cone: the cone contains a line
+            LargeStep::Inside => continue,   // strictly inside the cone: not extreme
+            LargeStep::Scan => {
                 let mut any_visible = false;
                 let mut any_inner = false;
                 let (mut first, mut last) = (usize::MAX, usize::MAX);
@@ -357,8 +305,21 @@ fn cone_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullSc
             hull.push(c as u32);
         } else {
             scratch.tmp.clear();
-            scratch.tmp.extend_from_slice(&hull[last..]);
-            scratch.tmp.extend_from_slice(&hull[..first]);
+            // hull[last], …, hull[h − 1], hull[0], …, hull[first − 1] (first ≥ 1 here): by
+            // element on small hulls (cheaper there than two copies of slices)
+            if h > WALK_FROM {
+                scratch.tmp.extend_from_slice(&hull[last..]);
+                scratch.tmp.extend_from_slice(&hull[..first]);
+            } else {
+                let mut t = last;
+                loop {
+                    scratch.tmp.push(hull[t]);
+                    t = if t + 1 == h { 0 } else { t + 1 };
+                    if t == first {
+                        break;
+                    }
+                }
+            }
             scratch.tmp.push(c as u32);
             std::mem::swap(hull, &mut scratch.tmp);
         }
@@ -370,6 +331,80 @@ fn cone_hull(v: DVec3, ring: &[DVec3], hull: &mut Vec<u32>, scratch: &mut HullSc
 /// from the ray inserted last ([`cone_hull`]); smaller ones by a scan of every edge, which costs
 /// less there.
 const WALK_FROM: usize = 8;
+
+/// What [`large_hull_step`] found for a new ray `c`.
+enum LargeStep {
+    /// The edges `first ..= last` (cyclically) see `c` strictly, and some edge has `c` strictly
+    /// inside: `c` replaces the hull vertices inside the run.
+    Run(usize, usize),
+    /// Every edge sees `c`: the cone would contain a line.
+    Line,
+    /// `c` is strictly inside the cone.
+    Inside,
+    /// Not decided: the scan of every edge decides.
+    Scan,
+}
+
+/// The step of [`cone_hull`] for a new ray `c` on a hull of more than [`WALK_FROM`] rays, with
+/// the scan's outcome wherever it decides. The ring usually goes round the cone, so `c` usually
+/// sees an edge at the ray inserted last (hull[h − 1]): the visible run is then found by walking
+/// from edges h − 1 and 0, each edge's sign computed once, and it is the run the scan finds (the
+/// edges that see a ray outside a convex cone form one cyclic run). Otherwise a ray inside the
+/// cone is shown to be inside by [`inside_by_fan`].
+#[inline]
+fn large_hull_step(v: DVec3, ring: &[DVec3], d: &[DVec3], hull: &[u32], c: usize) -> LargeStep {
+    let h = hull.len();
+    let s = |j: usize| edge_sign(v, ring, d, hull, c, j);
+    let probe = [s(h - 1), s(0)];
+    if probe[0] >= 0.0 && probe[1] >= 0.0 {
+        return if inside_by_fan(v, ring, d, hull, c, probe[1]) {
+            LargeStep::Inside
+        } else {
+            LargeStep::Scan
+        };
+    }
+    // `back` and `fwd` are the signs of the edges that end the run
+    let (mut first, mut back) = if probe[0] < 0.0 {
+        (h - 1, 0.0)
+    } else {
+        (0, probe[0])
+    };
+    let (mut last, mut fwd) = if probe[1] < 0.0 {
+        (0, 0.0)
+    } else {
+        (h - 1, probe[1])
+    };
+    let mut seen = usize::from(probe[0] < 0.0) + usize::from(probe[1] < 0.0);
+    if probe[0] < 0.0 {
+        while seen < h {
+            let sj = s(first - 1);
+            if sj >= 0.0 {
+                back = sj;
+                break;
+            }
+            first -= 1;
+            seen += 1;
+        }
+    }
+    if probe[1] < 0.0 && seen < h {
+        loop {
+            let sj = s(last + 1);
+            if sj >= 0.0 {
+                fwd = sj;
+                break;
+            }
+            last += 1;
+            seen += 1;
+        }
+    }
+    if seen == h {
+        LargeStep::Line
+    } else if back > 0.0 || fwd > 0.0 {
+        LargeStep::Run(first, last)
+    } else {
+        LargeStep::Scan // no edge with `c` strictly inside seen yet
+    }
+}
 
 /// Whether `d_c` lies strictly inside the cone of `hull` by a certificate of `O(log m)` exact
 /// signs for its `m` extreme rays (`false`: not shown, the caller scans every edge). `s0` is
