@@ -133,7 +133,12 @@ pub enum McfError {
     )]
     RestoreAreaWithFixedVertices(usize),
     /// The sparse Cholesky factorisation failed (the matrix was not numerically definite).
-    #[error("sparse Cholesky factorisation failed at step {step}: {message}")]
+    #[error(
+        "sparse Cholesky factorisation failed at step {step}: {message}; the system is not \
+         numerically positive definite, as when a few faces are far longer than the rest (a \
+         stray point far out) and their cotangent weights dwarf the others (the default \
+         method, tagc, runs on such meshes)"
+    )]
     Factorization {
         /// 0-based step.
         step: usize,
@@ -420,6 +425,27 @@ mod tests {
             mean_curvature_flow(&empty, &McfOptions::default()).unwrap_err(),
             McfError::NoEdges
         );
+    }
+
+    #[test]
+    fn a_stray_point_far_out_is_an_error_that_names_the_cause() {
+        // one vertex of a noisy sphere moved 10⁹ radii out: its faces are slivers whose
+        // cotangent weights make the system indefinite in floating point
+        let m = shapes::add_normal_noise(&shapes::icosphere(3), 0.02, 1);
+        let mut p = m.positions().to_vec();
+        p[0] *= 1e9;
+        let mut far = m.clone();
+        far.set_positions(p);
+        match mean_curvature_flow(&far, &McfOptions::default()) {
+            Err(e @ McfError::Factorization { .. }) => {
+                let text = e.to_string();
+                assert!(text.contains("not numerically positive definite"), "{text}");
+                assert!(text.contains("stray point"), "{text}");
+            }
+            other => panic!("expected a factorisation error, got {other:?}"),
+        }
+        // and the same sphere without it flows
+        assert!(mean_curvature_flow(&m, &McfOptions::default()).is_ok());
     }
 
     #[test]
