@@ -38,8 +38,9 @@
 //! shown to be inside by a bisection over a fan of the hull's rays (`O(log m)` signs); only the
 //! rest is decided by a scan of all `m` edges. A star of `k` neighbours whose ring goes round
 //! it (any manifold vertex, however many triangles fan around it) then costs `O(k log k)`
-//! predicate calls, `O(k · m)` at worst, with no allocation once the buffers have grown. Every
-//! path makes the scan's decisions, so the hull does not depend on which one was taken.
+//! predicate calls, `O(k · m)` at worst, and a copy of the hull's indices where an insertion
+//! rotates the list (`O(m)`, a memory copy), with no allocation once the buffers have grown.
+//! Every path makes the scan's decisions, so the hull does not depend on which one was taken.
 //!
 //! A vertex whose rays span a planar wedge (the star is exactly flat with `v` on the rim of its
 //! polygon, as on the rim of a doubly covered polygon) is a vertex of a flat hull: both sides of the
