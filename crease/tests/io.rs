@@ -228,6 +228,27 @@ fn obj_negative_indices_and_extra_vertex_values() {
 }
 
 #[test]
+fn obj_lines_ending_in_a_backslash_are_continued() {
+    // a face and a vertex split over lines (with blanks, CR LF and an empty continuation), a
+    // comment ending in a backslash (not continued), and texture coordinates kept verbatim
+    let split = "v 0 0 0\nv 1 \\\n 0 0\r\nv 0 1 0 \\ \n\nv 0 0 1\n# note \\\nvt 0 0\n\
+                 f 1 2 \\\n3\nf 1 3 4\nf 1 \\\n 4 \\\n 2\nf 2 4 3\n";
+    let joined = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n# note\nvt 0 0\nf 1 2 3\nf 1 3 4\nf 1 4 2\n\
+                  f 2 4 3\n";
+    let a = read_mesh_from_bytes(split.as_bytes(), Format::Obj, "split.obj").unwrap();
+    let b = read_mesh_from_bytes(joined.as_bytes(), Format::Obj, "joined.obj").unwrap();
+    assert_same(&a.mesh, &b.mesh, "continued lines");
+    assert_eq!(a.mesh.faces(), b.mesh.faces());
+    assert_eq!(a.mesh.num_faces(), 4);
+    // the comment did not swallow the `vt` line after it, and the kept lines are written back
+    let out = String::from_utf8(bytes_of(&a.mesh, Format::Obj, &WriteOptions::default())).unwrap();
+    assert!(out.contains("# note \\\nvt 0 0\n"), "{out}");
+    let again = read_mesh_from_bytes(out.as_bytes(), Format::Obj, "again.obj").unwrap();
+    assert_same(&a.mesh, &again.mesh, "written back");
+    assert_eq!(a.mesh.faces(), again.mesh.faces());
+}
+
+#[test]
 fn polygons_are_fan_triangulated_and_counted() {
     let s = "v 0 0 0\nv 1 0 0\nv 2 1 0\nv 1 2 0\nv 0 1 0\nf 1 2 3 4 5\nf 1 2 3\n";
     let m = read_mesh_from_bytes(s.as_bytes(), Format::Obj, "p.obj").unwrap();

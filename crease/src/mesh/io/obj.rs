@@ -3,13 +3,15 @@
 //! Positions are the `v` lines in file order. A face corner `i`, `i/t`, `i//n` or `i/t/n` uses
 //! only `i`, the position index, for the geometry: texture seams do not split vertices. Indices
 //! are 1-based; a negative index `−k` means the `k`-th latest `v` line before the face (relative
-//! indexing); 0 is invalid. Polygons are fan-triangulated. `#` comments are skipped.
+//! indexing); 0 is invalid. Polygons are fan-triangulated. `#` comments are skipped. A line
+//! that ends with `\` (not a comment) is continued by the next one.
 //!
 //! # What is kept ([`ObjAttributes`])
 //! Every line other than `v`, `vn` and plain triangles is kept verbatim, in file order: `vt`,
 //! `mtllib`, `usemtl`, `g`, `o`, `s`, `l`, `p`, comments …, and every `f` line that has
 //! texture or normal indices (`i/t/n`) or more than three corners. The values after `x y z` on a
-//! `v` line (`w`, or a vertex colour `r g b`) are kept per vertex. So the writer reproduces the
+//! `v` line (`w`, or a vertex colour `r g b`) are kept per vertex (a continued line is kept as
+//! the one line it stands for). So the writer reproduces the
 //! file with new `v` coordinates: the same lines in the same order, texture coordinates and
 //! seams, materials, groups, polygons and colours. `vn` normals are **recomputed** from the new
 //! geometry: normal `n` becomes the normalised sum of the area vectors of the polygons whose
@@ -256,7 +258,29 @@ pub(super) fn read<R: Read>(input: &mut Input<R>, ctx: &Ctx) -> Result<Parsed, I
     // Largest positive index beyond the vertices read so far, with its line: OBJ allows no
     // forward references, but we accept them if the vertex exists by the end of the file.
     let mut forward: Option<(u64, i64)> = None;
-    while let Some((ln, line)) = input.next_line().map_err(|e| ctx.io("cannot read", e))? {
+    let mut joined: Vec<u8> = Vec::new();
+    while let Some((ln, first)) = input.next_line().map_err(|e| ctx.io("cannot read", e))? {
+        let line: &[u8] = match continued(first) {
+            None => first,
+            Some(head) => {
+                // `\` at the end of a line: the next line continues it
+                joined.clear();
+                joined.extend_from_slice(head);
+                while let Some((_, next)) =
+                    input.next_line().map_err(|e| ctx.io("cannot read", e))?
+                {
+                    joined.push(b' ');
+                    match continued(next) {
+                        Some(more) => joined.extend_from_slice(more),
+                        None => {
+                            joined.extend_from_slice(next);
+                            break;
+                        }
+                    }
+                }
+                &joined
+            }
+        };
         let at = Location::Line(ln);
         let mut t = tokens(line);
         let Some(key) = t.next() else {
@@ -442,6 +466,18 @@ fn per_vertex_uv(vt: &[[f64; 2]], vertex_vt: &[u32], n: usize) -> Option<Vec<[f6
             uv.iter().all(|x| x.is_finite()).then_some(uv)
         })
         .collect()
+}
+
+/// The line without its final `\\` (and the blanks around it) when it ends with one and is not a
+/// comment: the OBJ line continuation, the next line continuing this one.
+fn continued(line: &[u8]) -> Option<&[u8]> {
+    let blank = |b: &u8| *b == b' ' || *b == b'\t';
+    let end = line.len() - line.iter().rev().take_while(|b| blank(b)).count();
+    if end == 0 || line[end - 1] != b'\\' {
+        return None;
+    }
+    let first = line.iter().position(|b| !blank(b))?;
+    (line[first] != b'#').then(|| &line[..end - 1])
 }
 
 /// Writes `mesh` as OBJ: with its OBJ attributes, the input's lines with new coordinates and
