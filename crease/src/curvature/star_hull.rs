@@ -574,6 +574,21 @@ pub fn hull_angle(v: DVec3, ring: &[DVec3], hull: &[u32], pointed: bool) -> f64 
 /// where `|d_a × d_b|` does not underflow, as for [`hull_angle`]) leaves the result unchanged
 /// bit for bit.
 pub fn hull_deficit(v: DVec3, ring: &[DVec3], hull: &[u32], pointed: bool) -> f64 {
+    deficit(hull, pointed, |j| ring[j as usize] - v)
+}
+
+impl HullScratch {
+    /// [`hull_deficit`] of the star [`star_hull`] last hulled with this scratch (`hull` and
+    /// `pointed` its output), from the ray differences `u − v` it formed: the same bits, without
+    /// forming them again.
+    pub fn hull_deficit(&self, hull: &[u32], pointed: bool) -> f64 {
+        deficit(hull, pointed, |j| self.d[j as usize])
+    }
+}
+
+/// [`hull_deficit`] with `ray(j)` the difference `u_j − v`.
+#[inline(always)]
+fn deficit(hull: &[u32], pointed: bool, ray: impl Fn(u32) -> DVec3) -> f64 {
     use std::f64::consts::TAU;
     if !pointed {
         return 0.0;
@@ -581,17 +596,14 @@ pub fn hull_deficit(v: DVec3, ring: &[DVec3], hull: &[u32], pointed: bool) -> f6
     let h = hull.len();
     match h {
         0 | 1 => return TAU,
-        2 => {
-            return TAU
-                - 2.0 * angle_between(ring[hull[0] as usize] - v, ring[hull[1] as usize] - v)
-        }
+        2 => return TAU - 2.0 * angle_between(ray(hull[0]), ray(hull[1])),
         _ => {}
     }
     let (mut re, mut im) = (1.0f64, 0.0f64);
     let mut past_pi = false;
-    let mut a = ring[hull[h - 1] as usize] - v;
+    let mut a = ray(hull[h - 1]);
     for &j in hull {
-        let b = ring[j as usize] - v;
+        let b = ray(j);
         let c = a.dot(b);
         let s = a.cross(b).length();
         (re, im) = (re * c - im * s, re * s + im * c);
@@ -762,6 +774,33 @@ mod tests {
             pointed_seen += p as usize;
         }
         assert!(pointed_seen > 2000, "{pointed_seen}");
+    }
+
+    #[test]
+    fn the_scratch_deficit_is_the_deficit_of_the_star_last_hulled() {
+        // off the origin (the ray differences round), small and large hulls, saddles
+        let mut rng = crate::rng::StableRng::new(19);
+        let (mut hull, mut scratch) = (Vec::new(), HullScratch::default());
+        let mut pointed_seen = 0;
+        for trial in 0..2000 {
+            let v = DVec3::new(
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+            );
+            let k = 3 + trial % 30;
+            let z = [0.8, 0.1, 1e-6, 1e-12][trial % 4];
+            let ring: Vec<DVec3> = random_star(&mut rng, k, z, trial % 3 != 0)
+                .into_iter()
+                .map(|p| p * 0.37 + v)
+                .collect();
+            let p = star_hull(v, &ring, &mut hull, &mut scratch);
+            let want = hull_deficit(v, &ring, &hull, p);
+            let got = scratch.hull_deficit(&hull, p);
+            assert_eq!(got.to_bits(), want.to_bits(), "trial {trial}");
+            pointed_seen += p as usize;
+        }
+        assert!(pointed_seen > 1000, "{pointed_seen}");
     }
 
     #[test]

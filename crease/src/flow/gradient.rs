@@ -39,7 +39,7 @@
 //! vertices; each vertex then gathers its slots in a fixed order. Results are bit-identical for
 //! any number of threads.
 
-use crate::curvature::{angle_between, hull_deficit, star_hull, HullScratch};
+use crate::curvature::{angle_between, star_hull, HullScratch};
 use crate::mesh::{Mesh, Topology, VertexKind};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -212,7 +212,7 @@ pub(crate) fn star_term<P: Positions + ?Sized>(
                 // saddle or flat star: Φ = 2π, no term and no gradient
                 return 0.0;
             }
-            let kplus = hull_deficit(c, &buf.ring, &buf.hull, pointed);
+            let kplus = buf.scratch.hull_deficit(&buf.hull, pointed);
             let Some(s) = slots else {
                 return 2.0 * kplus;
             };
