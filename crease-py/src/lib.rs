@@ -392,12 +392,22 @@ fn io_error(e: crease::mesh::io::IoError) -> PyErr {
     }
 }
 
-/// Reads a mesh file (OBJ, OFF, PLY, STL by extension). Returns `(vertices, faces, warnings)`.
+/// Reads a mesh file (OBJ, OFF, PLY, STL by extension). Returns `(vertices, faces, warnings,
+/// attributes)`, the last `None` unless `attributes` is asked for: then a dict of what the
+/// file holds beside positions and faces (see `crease.read`).
 #[pyfunction]
+#[pyo3(signature = (path, attributes=false))]
+#[allow(clippy::type_complexity)]
 fn read<'py>(
     py: Python<'py>,
     path: PathBuf,
-) -> PyResult<(F64Array<'py>, Bound<'py, PyArray2<i64>>, Vec<String>)> {
+    attributes: bool,
+) -> PyResult<(
+    F64Array<'py>,
+    Bound<'py, PyArray2<i64>>,
+    Vec<String>,
+    Option<Bound<'py, PyDict>>,
+)> {
     let loaded = detached(py, || crease::mesh::io::read_mesh(&path))?.map_err(io_error)?;
     let warnings = loaded
         .report
@@ -405,11 +415,64 @@ fn read<'py>(
         .into_iter()
         .map(|w| format!("{}: {w}", path.display()))
         .collect();
+    let attrs = if attributes {
+        Some(attributes_to_py(py, &loaded)?)
+    } else {
+        None
+    };
     Ok((
         positions_to_py(py, &loaded.mesh),
         faces_to_py(py, &loaded.mesh),
         warnings,
+        attrs,
     ))
+}
+
+/// The dict `crease.read(..., attributes=True)` returns: `format`, `colors` (`float32 (n, 4)`
+/// RGBA in 0–1, or `None`), `texcoords` (`float64 (n, 2)`, or `None`), `has_normals`,
+/// `vertex_properties` and `face_properties` (name → `float64` array, one value per vertex /
+/// per triangle) and `held` (what the file holds, as the CLI's messages phrase it).
+fn attributes_to_py<'py>(
+    py: Python<'py>,
+    loaded: &crease::mesh::io::LoadedMesh,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mesh = &loaded.mesh;
+    let (n, m) = (mesh.num_vertices(), mesh.num_faces());
+    let a = mesh.attributes();
+    let d = PyDict::new(py);
+    d.set_item("format", loaded.report.format.extension())?;
+    let colors = a.and_then(|a| a.vertex_colours(n)).map(|c| {
+        let flat: Vec<f32> = c.into_iter().flatten().collect();
+        Array2::from_shape_vec((n, 4), flat)
+            .expect("n × 4 values")
+            .into_pyarray(py)
+    });
+    d.set_item("colors", colors)?;
+    let uv = a.and_then(|a| a.vertex_texcoords(n)).map(|t| {
+        let flat: Vec<f64> = t.into_iter().flatten().collect();
+        Array2::from_shape_vec((n, 2), flat)
+            .expect("n × 2 values")
+            .into_pyarray(py)
+    });
+    d.set_item("texcoords", uv)?;
+    d.set_item("has_normals", a.is_some_and(|a| a.has_vertex_normals()))?;
+    let columns = |cols: Vec<(String, Vec<f64>)>| -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        for (name, values) in cols {
+            out.set_item(name, PyArray1::from_vec(py, values))?;
+        }
+        Ok(out)
+    };
+    d.set_item(
+        "vertex_properties",
+        columns(a.map(|a| a.vertex_scalars(n)).unwrap_or_default())?,
+    )?;
+    d.set_item(
+        "face_properties",
+        columns(a.map(|a| a.face_scalars(m)).unwrap_or_default())?,
+    )?;
+    d.set_item("held", a.map(|a| a.describe(n)).unwrap_or_default())?;
+    Ok(d)
 }
 
 /// Writes a mesh file (format by extension), atomically. With `like`, the file read earlier

@@ -352,3 +352,66 @@ def test_write_like_keeps_the_data_of_the_file_read(tmp_path):
     assert not bad.exists()
     with pytest.raises(FileNotFoundError):
         crease.write(bad, moved, f, like=tmp_path / "missing.ply")
+
+
+def test_read_gives_what_the_file_holds_as_arrays(tmp_path):
+    # a binary PLY with colours, texture coordinates, a scanner quality, normals, a quad and a
+    # per-face label: every column comes back as an array, in file order
+    src = tmp_path / "scan.ply"
+    header = (
+        "ply\nformat binary_little_endian 1.0\nelement vertex 5\n"
+        "property float x\nproperty float y\nproperty float z\n"
+        "property float nx\nproperty float ny\nproperty float nz\n"
+        "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+        "property float texture_u\nproperty float texture_v\nproperty double quality\n"
+        "element face 5\nproperty list uchar int vertex_indices\nproperty ushort label\n"
+        "end_header\n"
+    ).encode()
+    pts = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0.5, 0.5, 1)]
+    vrec = np.dtype([("p", "<f4", 3), ("n", "<f4", 3), ("c", "u1", 3), ("uv", "<f4", 2), ("q", "<f8")])
+    verts = np.zeros(5, dtype=vrec)
+    verts["p"] = pts
+    verts["n"] = (0, 0, 1)
+    verts["c"] = [(255, 0, 0), (0, 255, 0), (0, 0, 255), (51, 102, 153), (0, 0, 0)]
+    verts["uv"] = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.5, 0.5)]
+    verts["q"] = [0.5, 1.5, 2.5, 3.5, 4.5]
+    body = verts.tobytes()
+    for face, label in [
+        ([0, 3, 2, 1], 7), ([0, 1, 4], 8), ([1, 2, 4], 9), ([2, 3, 4], 10), ([3, 0, 4], 11)
+    ]:
+        body += bytes([len(face)]) + np.asarray(face, "<i4").tobytes() + np.uint16(label).tobytes()
+    src.write_bytes(header + body)
+    with pytest.warns(crease.CreaseWarning, match="polygon"):
+        v, f, a = crease.read(src, attributes=True)
+    assert v.shape == (5, 3) and f.shape == (6, 3)
+    assert a["format"] == "ply" and a["has_normals"]
+    assert a["colors"].dtype == np.float32 and a["colors"].shape == (5, 4)
+    assert np.allclose(a["colors"][3], [0.2, 0.4, 0.6, 1.0])
+    assert np.array_equal(a["texcoords"], verts["uv"].astype(np.float64))
+    props = a["vertex_properties"]
+    assert list(props) == ["red", "green", "blue", "texture_u", "texture_v", "quality"]
+    assert np.array_equal(props["quality"], verts["q"]) and props["red"].tolist() == [255, 0, 0, 51, 0]
+    # the quad's label on both of its triangles
+    assert a["face_properties"]["label"].tolist() == [7, 7, 8, 9, 10, 11]
+    assert any("quality" in h for h in a["held"]), a["held"]
+    # read without attributes: the same two arrays
+    with pytest.warns(crease.CreaseWarning, match="polygon"):
+        v2, f2 = crease.read(src)
+    assert np.array_equal(v, v2) and np.array_equal(f, f2)
+    # a plain file: nothing beside positions and faces
+    plain = tmp_path / "plain.off"
+    crease.write(plain, v, f)
+    _, _, b = crease.read(plain, attributes=True)
+    assert b["format"] == "off" and b["colors"] is None and b["texcoords"] is None
+    assert not b["has_normals"] and b["vertex_properties"] == {} and b["face_properties"] == {}
+    assert b["held"] == []
+    # an OBJ with vertex colours and per-vertex vt
+    obj = tmp_path / "c.obj"
+    obj.write_text(
+        "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 0 0 1 0.5 0.5 0.5\n"
+        "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\nf 1/1 3/3 2/2\nf 1/1 2/2 4/4\nf 1/1 4/4 3/3\nf 2/2 3/3 4/4\n"
+    )
+    _, _, c = crease.read(obj, attributes=True)
+    assert c["format"] == "obj" and c["colors"][3].tolist() == [0.5, 0.5, 0.5, 1.0]
+    assert c["texcoords"].tolist() == [[0, 0], [1, 0], [0, 1], [1, 1]]
+    assert c["vertex_properties"] == {}

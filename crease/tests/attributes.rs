@@ -658,3 +658,70 @@ fn per_vertex_texture_coordinates_carry_over_between_formats() {
         "{warnings:?}"
     );
 }
+
+#[test]
+fn named_scalars_are_given_per_vertex_and_per_triangle() {
+    for encoding in [Encoding::Ascii, Encoding::BinaryBigEndian] {
+        let a = read(&rich_ply(encoding), Format::Ply);
+        let attrs = a.mesh.attributes().unwrap();
+        let n = a.mesh.num_vertices();
+        // Every scalar vertex property but x y z nx ny nz, in header order; the list `tags`
+        // (whose lengths differ per vertex) is not a column.
+        let v = attrs.vertex_scalars(n);
+        let names: Vec<&str> = v.iter().map(|(s, _)| s.as_str()).collect();
+        assert_eq!(names, ["red", "green", "blue", "quality"], "{encoding:?}");
+        assert_eq!(v[0].1, [0.0, 10.0, 20.0, 30.0, 40.0]);
+        assert_eq!(v[1].1, [200.0, 199.0, 198.0, 197.0, 196.0]);
+        assert_eq!(v[2].1, [7.0; 5]);
+        assert_eq!(v[3].1, [0.0, 0.25, 0.5, 0.75, 1.0]);
+        // Per triangle: the quad's values on both triangles of its fan.
+        let f = attrs.face_scalars(a.mesh.num_faces());
+        let names: Vec<&str> = f.iter().map(|(s, _)| s.as_str()).collect();
+        assert_eq!(names, ["flags", "q"]);
+        assert_eq!(f[0].1, [1.0, 1.0, 2.0, 3.0]);
+        assert_eq!(f[1].1, [0.5, 0.5, 1.5, -2.0]);
+        // A count that is not the mesh's gives nothing rather than misaligned values.
+        assert!(attrs.vertex_scalars(n + 1).is_empty());
+        assert!(attrs.face_scalars(3).is_empty());
+    }
+    // Triangles only, the scalar after the list.
+    let text = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
+                property float z\nelement face 2\nproperty list uchar int vertex_indices\n\
+                property int part\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 1\n3 0 1 2 5\n3 0 2 3 6\n";
+    let b = read(text.as_bytes(), Format::Ply);
+    let f = b
+        .mesh
+        .attributes()
+        .unwrap()
+        .face_scalars(b.mesh.num_faces());
+    assert_eq!(f, vec![("part".to_string(), vec![5.0, 6.0])]);
+    assert!(b
+        .mesh
+        .attributes()
+        .unwrap()
+        .vertex_scalars(b.mesh.num_vertices())
+        .is_empty());
+    // STL: the 16-bit attribute of every triangle.
+    let tet = shapes::tetrahedron();
+    let mut s = vec![b' '; 80];
+    s.extend_from_slice(&(tet.num_faces() as u32).to_le_bytes());
+    for (i, face) in tet.faces().iter().enumerate() {
+        s.extend_from_slice(&[0u8; 12]);
+        for &v in face {
+            for c in tet.positions()[v as usize].to_array() {
+                s.extend_from_slice(&(c as f32).to_le_bytes());
+            }
+        }
+        s.extend_from_slice(&(100 * i as u16 + 1).to_le_bytes());
+    }
+    let c = read(&s, Format::Stl);
+    let f = c
+        .mesh
+        .attributes()
+        .unwrap()
+        .face_scalars(c.mesh.num_faces());
+    assert_eq!(
+        f,
+        vec![("attribute".to_string(), vec![1.0, 101.0, 201.0, 301.0])]
+    );
+}

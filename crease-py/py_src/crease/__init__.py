@@ -397,17 +397,41 @@ def _path(path: Any) -> str:
     raise TypeError(f"path must be a str, bytes or os.PathLike, got {type(path).__name__}")
 
 
-def read(path: Any) -> Tuple[np.ndarray, np.ndarray]:
+def read(path: Any, *, attributes: bool = False) -> Tuple[Any, ...]:
     """Read a mesh file (OBJ, OFF, PLY or STL, by extension): ``(vertices, faces)``.
 
-    ``vertices`` is ``float64 (n, 3)``, ``faces`` ``int64 (m, 3)``, in file order. What the
-    reader finds and keeps (degenerate faces, boundaries, ...) is issued as
-    :class:`CreaseWarning`. Raises ``OSError`` (``FileNotFoundError`` for a missing file) with
-    a message naming the file and the line or byte offset.
+    ``vertices`` is ``float64 (n, 3)``, ``faces`` ``int64 (m, 3)``, in file order (a polygon
+    is fan-triangulated: ``k - 2`` triangles for ``k`` vertices). What the reader finds and
+    keeps (degenerate faces, boundaries, ...) is issued as :class:`CreaseWarning`. Raises
+    ``OSError`` (``FileNotFoundError`` for a missing file) with a message naming the file and
+    the line or byte offset.
+
+    With ``attributes=True`` it returns ``(vertices, faces, attributes)``, a dict of what the
+    file holds beside positions and faces:
+
+    - ``format``: ``"obj"``, ``"off"``, ``"ply"`` or ``"stl"``;
+    - ``colors``: vertex colours, ``float32 (n, 4)`` RGBA in 0-1 (integer PLY colours divided
+      by their type's maximum, alpha 1 when the file has none), or ``None``;
+    - ``texcoords``: per-vertex texture coordinates ``float64 (n, 2)`` (PLY ``texture_u
+      texture_v``, ``u v``, ``s t``; OFF ``ST``; OBJ ``vt`` without seams), or ``None``;
+    - ``has_normals``: whether the file stores vertex normals (``write(..., like=)``
+      recomputes them from the new vertices);
+    - ``vertex_properties``: name -> ``float64 (n,)``, every scalar property of a PLY vertex
+      element but ``x y z nx ny nz``, values as stored (a ``uchar red`` stays 0-255; scanner
+      ``quality``, ``intensity``, ``confidence`` ...);
+    - ``face_properties``: name -> ``float64 (m,)``, one value per triangle: every scalar
+      property of a PLY face element (a polygon's value on each of its triangles) and a binary
+      STL's 16-bit ``attribute``;
+    - ``held``: what the file holds, as ``crease denoise`` names it in its messages.
+
+    Everything listed, and more (list properties, other elements, materials, groups,
+    comments), is written back by :func:`write` with ``like=path``.
     """
-    v, f, warnings = _crease.read(_path(path))
+    v, f, warnings, attrs = _crease.read(_path(path), attributes)
     for w in warnings:
         _warnings.warn(w, CreaseWarning, stacklevel=2)
+    if attributes:
+        return v, f, attrs
     return v, f
 
 

@@ -155,8 +155,28 @@ def noise(
 def compare(result: MeshLike, reference: MeshLike) -> Dict[str, Any]:
     """Quality metrics of ``result`` against ``reference`` (``crease compare --json``)."""
 
-def read(path: Any) -> Tuple[FloatArray, npt.NDArray[np.int64]]:
+class MeshAttributes(TypedDict):
+    """What ``read(..., attributes=True)`` finds beside positions and faces."""
+
+    format: Literal["obj", "off", "ply", "stl"]
+    colors: Optional[npt.NDArray[np.float32]]
+    texcoords: Optional[FloatArray]
+    has_normals: bool
+    vertex_properties: Dict[str, FloatArray]
+    face_properties: Dict[str, FloatArray]
+    held: List[str]
+
+@overload
+def read(
+    path: Any, *, attributes: Literal[False] = False
+) -> Tuple[FloatArray, npt.NDArray[np.int64]]:
     """Read a mesh file (OBJ, OFF, PLY or STL): ``(vertices, faces)``."""
+
+@overload
+def read(
+    path: Any, *, attributes: Literal[True]
+) -> Tuple[FloatArray, npt.NDArray[np.int64], MeshAttributes]:
+    """Read a mesh file with what it holds beside them: ``(vertices, faces, attributes)``."""
 
 def write(
     path: Any,

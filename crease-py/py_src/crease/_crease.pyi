@@ -37,7 +37,11 @@ def compare(
     reference_vertices: npt.NDArray[np.float64],
     reference_faces: npt.NDArray[Any],
 ) -> str: ...
-def read(path: str) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int64], List[str]]: ...
+def read(
+    path: str, attributes: bool = False
+) -> Tuple[
+    npt.NDArray[np.float64], npt.NDArray[np.int64], List[str], Optional[Dict[str, Any]]
+]: ...
 def write(
     path: str,
     vertices: npt.NDArray[np.float64],

@@ -92,6 +92,42 @@ impl Attributes {
         }
     }
 
+    /// The file's named per-vertex scalars beside positions and normals, one value per vertex,
+    /// as read (a PLY `uchar red` stays 0–255): every scalar property of a PLY file's vertex
+    /// element but `x y z nx ny nz` (colours and texture coordinates among them, also given
+    /// by [`Attributes::vertex_colours`] and [`Attributes::vertex_texcoords`]). OBJ, OFF and
+    /// STL files name none.
+    pub fn vertex_scalars(&self, num_vertices: usize) -> Vec<(String, Vec<f64>)> {
+        match self {
+            Attributes::Ply(a) => a
+                .scalars("vertex")
+                .into_iter()
+                .filter(|(_, v)| v.len() == num_vertices)
+                .collect(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The file's named per-triangle scalars, one value per face of the mesh: every scalar
+    /// property of a PLY file's face element, a polygon's value on each triangle of its fan
+    /// ([`PlyAttributes::face_scalars`]); the 16-bit `attribute` of each binary STL triangle.
+    pub fn face_scalars(&self, num_faces: usize) -> Vec<(String, Vec<f64>)> {
+        let all = match self {
+            Attributes::Ply(a) => a.face_scalars(),
+            Attributes::Stl(a) => vec![(
+                "attribute".to_string(),
+                a.triangle_attributes()
+                    .iter()
+                    .map(|&x| f64::from(x))
+                    .collect(),
+            )],
+            _ => Vec::new(),
+        };
+        all.into_iter()
+            .filter(|(_, v)| v.len() == num_faces)
+            .collect()
+    }
+
     /// Whether the file stored vertex normals (recomputed when the same format is written).
     pub fn has_vertex_normals(&self) -> bool {
         match self {

@@ -158,6 +158,77 @@ impl PlyAttributes {
         Some(out)
     }
 
+    /// Every kept scalar property of `element` with its values, one per record, in header
+    /// order (derived ones, `x y z nx ny nz`, and lists are not among them). Empty if there is
+    /// no such element.
+    pub fn scalars(&self, element: &str) -> Vec<(String, Vec<f64>)> {
+        let Some(el) = self.elements.iter().find(|e| e.name == element.as_bytes()) else {
+            return Vec::new();
+        };
+        let kept: Vec<usize> = (0..el.props.len())
+            .filter(|&i| el.derived[i] == Derived::Kept)
+            .collect();
+        let scalar: Vec<usize> = kept
+            .iter()
+            .copied()
+            .filter(|&i| matches!(el.props[i].kind, Kind::Scalar(_)))
+            .collect();
+        let cap = usize::try_from(el.count).unwrap_or(0);
+        let mut columns: Vec<Vec<f64>> = vec![Vec::with_capacity(cap); scalar.len()];
+        let mut at = 0;
+        'records: for _ in 0..el.count {
+            let mut column = 0;
+            for &i in &kept {
+                let Some(&value) = el.values.get(at) else {
+                    break 'records;
+                };
+                match el.props[i].kind {
+                    Kind::Scalar(_) => {
+                        columns[column].push(value);
+                        column += 1;
+                        at += 1;
+                    }
+                    Kind::List(..) => at += 1 + value as usize,
+                }
+            }
+        }
+        scalar
+            .into_iter()
+            .zip(columns)
+            .filter(|(_, c)| c.len() == cap)
+            .map(|(i, c)| (String::from_utf8_lossy(&el.props[i].name).into_owned(), c))
+            .collect()
+    }
+
+    /// The kept scalar properties of the face element (the one whose lists are the polygons),
+    /// one value per triangle of the mesh: a polygon's value is repeated on each triangle of
+    /// its fan (`k − 2` for a polygon of `k` vertices, in file order).
+    pub fn face_scalars(&self) -> Vec<(String, Vec<f64>)> {
+        let Some(el) = self
+            .elements
+            .iter()
+            .find(|e| e.derived.contains(&Derived::FaceIndices))
+        else {
+            return Vec::new();
+        };
+        let name = String::from_utf8_lossy(&el.name).into_owned();
+        let per_record = self.scalars(&name);
+        if el.polygon_sizes.is_empty() {
+            return per_record;
+        }
+        per_record
+            .into_iter()
+            .map(|(n, values)| {
+                let tris = values
+                    .iter()
+                    .zip(&el.polygon_sizes)
+                    .flat_map(|(&v, &k)| std::iter::repeat_n(v, (k as usize).saturating_sub(2)))
+                    .collect();
+                (n, tris)
+            })
+            .collect()
+    }
+
     fn has_normals(&self) -> bool {
         self.elements
             .iter()
