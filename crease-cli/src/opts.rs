@@ -121,6 +121,7 @@ pub fn one_line(e: &anyhow::Error) -> String {
 pub fn clap_one_line(e: &clap::Error) -> String {
     let text = e.render().to_string();
     let mut parts: Vec<String> = Vec::new();
+    let mut listing = false;
     for line in text.lines() {
         let l = line.trim();
         if l.is_empty() || l.starts_with("Usage:") || l.starts_with("For more information") {
@@ -132,6 +133,21 @@ pub fn clap_one_line(e: &clap::Error) -> String {
         if l.contains("to pass '-") && l.contains("as a value, use") {
             continue;
         }
+        // a line that ends in `:` introduces the indented ones after it (the missing
+        // arguments): they are listed on its line
+        let indented = line.starts_with(char::is_whitespace);
+        match parts.last_mut() {
+            Some(prev) if listing && indented => {
+                if !prev.ends_with(':') {
+                    prev.push(',');
+                }
+                prev.push(' ');
+                prev.push_str(l);
+                continue;
+            }
+            _ => {}
+        }
+        listing = l.ends_with(':');
         parts.push(l.to_string());
     }
     parts.join("; ")
@@ -162,5 +178,34 @@ mod tests {
         assert_eq!(one_line(&e), "x.obj: cannot write: No such file");
         let e = anyhow::anyhow!("inner").context("outer");
         assert_eq!(one_line(&e), "outer: inner");
+    }
+
+    #[test]
+    fn missing_arguments_are_listed_on_the_line_that_introduces_them() {
+        let cmd = || {
+            clap::Command::new("t")
+                .arg(clap::Arg::new("input").required(true))
+                .arg(clap::Arg::new("output").long("output").required(true))
+                .arg(clap::Arg::new("sigma-s").long("sigma-s"))
+        };
+        let e = cmd().try_get_matches_from(["t"]).unwrap_err();
+        assert_eq!(
+            clap_one_line(&e),
+            "the following required arguments were not provided: --output <output>, <input>"
+        );
+        let e = cmd().try_get_matches_from(["t", "x"]).unwrap_err();
+        assert_eq!(
+            clap_one_line(&e),
+            "the following required arguments were not provided: --output <output>"
+        );
+        // a tip is its own part
+        let e = cmd()
+            .try_get_matches_from(["t", "x", "--output", "y", "--sigma", "1"])
+            .unwrap_err();
+        let line = clap_one_line(&e);
+        assert!(
+            line.starts_with("unexpected argument '--sigma' found; tip:"),
+            "{line}"
+        );
     }
 }
