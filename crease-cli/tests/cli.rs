@@ -922,6 +922,67 @@ fn a_double_sided_mesh_is_denoised_and_written_with_every_face() {
 }
 
 #[test]
+fn a_triangle_soup_is_welded_denoised_and_written_with_every_copy() {
+    // every face with its own corners (as some exporters write a mesh): read as it is, every
+    // vertex is a boundary vertex, held fixed, and the output was the input
+    let dir = tempfile::tempdir().unwrap();
+    let noisy = shapes::add_normal_noise(&shapes::cube(8), 0.2, 5);
+    let positions: Vec<_> = noisy
+        .faces()
+        .iter()
+        .flat_map(|f| f.map(|v| noisy.positions()[v as usize]))
+        .collect();
+    let faces = (0..noisy.num_faces() as u32)
+        .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+        .collect();
+    let soup = crease::Mesh::new(positions, faces).unwrap();
+    let (input, out, report) = (
+        dir.path().join("soup.ply"),
+        dir.path().join("out.ply"),
+        dir.path().join("r.json"),
+    );
+    write_mesh(&input, &soup).unwrap();
+    let r = crease(
+        &["denoise", s(&input), "-o", s(&out), "--report", s(&report)],
+        None,
+    );
+    assert!(r.status.success(), "{}", err(&r));
+    let merged = soup.num_vertices() - noisy.num_vertices();
+    let stdout = String::from_utf8_lossy(&r.stdout);
+    assert!(
+        stdout.contains(&format!("{merged} seam vertices welded")),
+        "{stdout}"
+    );
+    assert!(!stdout.contains("nothing to move"), "{stdout}");
+    assert!(err(&r).contains("split along seams"), "{}", err(&r));
+    assert!(
+        !err(&r).contains("holds boundary vertices fixed"),
+        "{}",
+        err(&r)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
+    assert_eq!(json["welded_vertices"], merged);
+    let written = read_mesh(&out).unwrap().mesh;
+    assert_eq!(written.faces(), soup.faces());
+    // the copies of a vertex are written at one position, which the denoiser moved
+    let p = written.positions();
+    let mut moved = 0;
+    for (f, face) in noisy.faces().iter().enumerate() {
+        for (k, &v) in face.iter().enumerate() {
+            let copy = p[3 * f + k];
+            let first = noisy
+                .faces()
+                .iter()
+                .enumerate()
+                .find_map(|(g, h)| h.iter().position(|&u| u == v).map(|j| p[3 * g + j]));
+            assert_eq!(Some(copy), first, "face {f} corner {k}");
+            moved += usize::from(copy != noisy.positions()[v as usize]);
+        }
+    }
+    assert!(moved > soup.num_vertices() / 2, "{moved}");
+}
+
+#[test]
 fn denoise_and_noise_write_in_the_encoding_of_their_input() {
     use crease::mesh::io::{write_mesh_with, Encoding, WriteOptions};
     let dir = tempfile::tempdir().unwrap();

@@ -415,3 +415,23 @@ def test_read_gives_what_the_file_holds_as_arrays(tmp_path):
     assert c["format"] == "obj" and c["colors"][3].tolist() == [0.5, 0.5, 0.5, 1.0]
     assert c["texcoords"].tolist() == [[0, 0], [1, 0], [0, 1], [1, 1]]
     assert c["vertex_properties"] == {}
+
+
+def test_a_triangle_soup_is_welded_for_the_run(noisy_box):
+    # every face with its own three corners, as some exporters write a mesh: the copies of a
+    # vertex are welded for the run and all move to its new position
+    v, f = noisy_box
+    soup_v = v[f.reshape(-1)]
+    soup_f = np.arange(3 * len(f), dtype=np.int64).reshape(-1, 3)
+    out, report = crease.denoise(soup_v, soup_f)
+    assert report["welded_vertices"] == len(soup_v) - len(v)
+    assert out.shape == soup_v.shape
+    moved = np.linalg.norm(out - soup_v, axis=1) > 0
+    assert moved.mean() > 0.5
+    # every copy of a vertex is at one position
+    for k in range(len(v)):
+        copies = out[f.reshape(-1) == k]
+        assert np.all(copies == copies[0]), k
+    # the same result as the mesh itself, corner by corner
+    ref, _ = crease.denoise(v, f)
+    assert np.array_equal(out, ref[f.reshape(-1)])

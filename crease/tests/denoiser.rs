@@ -9,7 +9,7 @@ use crease::eval::denoiser::{
 use crease::eval::metrics::compare;
 use crease::flow::bnf::{bilateral_normal_filter, BnfOptions, BnfReport};
 use crease::flow::FlowReport;
-use crease::mesh::VertexKind;
+use crease::mesh::{weld_seams, VertexKind};
 use crease::{shapes, Mesh};
 
 /// The cube without the triangles of its top face: an open box with a boundary loop.
@@ -457,6 +457,115 @@ fn repeated_faces_are_left_out_of_the_computation_and_kept_in_the_output() {
                 m.name()
             );
         }
+    }
+}
+
+/// `mesh` split along seams: every face of `split` (a face mask) gets its own copies of its
+/// corners, appended after the mesh's vertices; the other faces keep theirs.
+fn split_along(mesh: &Mesh, split: impl Fn(usize) -> bool) -> Mesh {
+    let mut positions = mesh.positions().to_vec();
+    let faces = mesh
+        .faces()
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            if !split(i) {
+                return *f;
+            }
+            f.map(|v| {
+                positions.push(mesh.positions()[v as usize]);
+                positions.len() as u32 - 1
+            })
+        })
+        .collect();
+    Mesh::new(positions, faces).unwrap()
+}
+
+#[test]
+fn a_mesh_split_along_seams_is_welded_for_the_run_and_its_copies_move_together() {
+    // a triangle soup (every face split off) and a mesh split along a band of faces (copies at
+    // the band's rim only): for every method, each copy gets the position its weld gets in a
+    // run on the welded mesh, and the result is as far from the input as the unsplit mesh's
+    // (on tagc, whose result does not depend on the vertex order, it is the same); pins on a
+    // copy hold every copy
+    let noisy = shapes::add_normal_noise(&shapes::cube(8), 0.2, 7);
+    let soup = split_along(&noisy, |_| true);
+    let band = split_along(&noisy, |f| f % 7 < 3);
+    // (the soup's first vertices, the mesh's own, are used by no face)
+    let kinds = &soup.topology().kind;
+    assert!(kinds[..noisy.num_vertices()]
+        .iter()
+        .all(|k| *k == VertexKind::Isolated));
+    assert!(kinds[noisy.num_vertices()..]
+        .iter()
+        .all(|k| *k == VertexKind::Boundary));
+    for m in methods() {
+        let req = quick(*m, vec![]);
+        let single = run(m.name(), &noisy, &req).unwrap();
+        assert_eq!(single.welded_vertices, 0);
+        for mesh in [&soup, &band] {
+            let welded = weld_seams(mesh).unwrap();
+            let t = welded.mesh.topology();
+            assert!(t.boundary_edges.is_empty() && t.non_manifold_edges.is_empty());
+            let on_welded = run(m.name(), &welded.mesh, &req).unwrap();
+            let out = run(m.name(), mesh, &req).unwrap();
+            // every used vertex but one per position is merged
+            let used: Vec<[u64; 3]> = (0..mesh.num_vertices())
+                .filter(|&v| mesh.topology().kind[v] != VertexKind::Isolated)
+                .map(|v| mesh.positions()[v].to_array().map(f64::to_bits))
+                .collect();
+            let distinct: std::collections::HashSet<_> = used.iter().collect();
+            assert_eq!(
+                out.welded_vertices,
+                used.len() - distinct.len(),
+                "{}",
+                m.name()
+            );
+            assert!(out.welded_vertices > 0);
+            assert_eq!(out.mesh.faces(), mesh.faces(), "{}", m.name());
+            for v in 0..mesh.num_vertices() {
+                let want = if mesh.topology().kind[v] == VertexKind::Isolated {
+                    mesh.positions()[v]
+                } else {
+                    on_welded.mesh.positions()[welded.map[v] as usize]
+                };
+                assert_eq!(out.mesh.positions()[v], want, "{} vertex {v}", m.name());
+            }
+            let (moved, moved_single) = (angle(&out.mesh, mesh), angle(&single.mesh, &noisy));
+            assert!(
+                (moved - moved_single).abs() < 0.05 * moved_single,
+                "{}: {moved} against {moved_single}",
+                m.name()
+            );
+            if m.name() == "tagc" {
+                let corners = |x: &Mesh| -> Vec<glam::DVec3> {
+                    x.faces()
+                        .iter()
+                        .flat_map(|f| f.map(|v| x.positions()[v as usize]))
+                        .collect()
+                };
+                assert_eq!(corners(&out.mesh), corners(&single.mesh));
+            }
+        }
+        // a pin on a copy holds every copy of that vertex, and the progress callback sees the
+        // iterates in the soup's vertex order
+        let pinned = soup.num_vertices() - 1;
+        let mut lengths = Vec::new();
+        let out = denoise(m.name(), &soup, &quick(*m, vec![pinned as u32]), &mut |p| {
+            lengths.push(p.positions.len());
+            true
+        });
+        let out = match out {
+            Err(DenoiseError::Unsupported { .. }) => continue, // a method without pins (mcf)
+            other => other.unwrap(),
+        };
+        let at = soup.positions()[pinned];
+        for v in 0..soup.num_vertices() {
+            if soup.positions()[v] == at {
+                assert_eq!(out.mesh.positions()[v], at, "{} vertex {v}", m.name());
+            }
+        }
+        assert!(!lengths.is_empty() && lengths.iter().all(|&l| l == soup.num_vertices()));
     }
 }
 

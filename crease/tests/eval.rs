@@ -494,6 +494,7 @@ impl Method for Identity {
             mesh: noisy.clone(),
             seconds: 0.0,
             report: Box::new(NoReport),
+            welded_vertices: 0,
         })
     }
 }

@@ -334,13 +334,17 @@ struct FlowLengths {
 struct FlowFileReport<'a> {
     stop_reason_text: String,
     lengths: FlowLengths,
+    /// Input vertices welded to a coincident one for the run (seams); absent when none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    welded_vertices: Option<usize>,
     #[serde(flatten)]
     report: &'a crease::flow::FlowReport,
 }
 
-fn flow_file_report(r: &crease::flow::FlowReport) -> FlowFileReport<'_> {
+fn flow_file_report(r: &crease::flow::FlowReport, welded: usize) -> FlowFileReport<'_> {
     let h = r.mean_edge_length;
     FlowFileReport {
+        welded_vertices: (welded > 0).then_some(welded),
         stop_reason_text: stop::flow_reason(r),
         lengths: FlowLengths {
             unit: "h, the mean edge length of the input, in mesh units",
@@ -388,7 +392,7 @@ fn write_outputs(
 }
 
 /// The one-line summary of a curvature flow run.
-fn summary(args: &Args, r: &crease::flow::FlowReport) -> String {
+fn summary(args: &Args, r: &crease::flow::FlowReport, welded: usize) -> String {
     let opened = match r.collapsed {
         Some(c) if c.collapsed_after == 0 => {
             format!("{} collapsed faces opened, ", c.collapsed_before)
@@ -400,8 +404,9 @@ fn summary(args: &Args, r: &crease::flow::FlowReport) -> String {
         ),
         None => String::new(),
     };
+    let welded = welded_summary(welded);
     format!(
-        "{} -> {}: {opened}{}{} steps ({}), E {:.4} -> {:.4}, noise estimate {:.3} h = {} mesh units, {:.2} s",
+        "{} -> {}: {welded}{opened}{}{} steps ({}), E {:.4} -> {:.4}, noise estimate {:.3} h = {} mesh units, {:.2} s",
         args.input.display(),
         args.output.display(),
         start_summary(r),
@@ -553,25 +558,41 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         b.finish_and_clear();
     }
     if let Some(r) = output.report_as::<crease::flow::FlowReport>() {
-        write_outputs(&args, &output.mesh, &write_options, &flow_file_report(r))?;
+        let welded = output.welded_vertices;
+        write_outputs(
+            &args,
+            &output.mesh,
+            &write_options,
+            &flow_file_report(r, welded),
+        )?;
         warn_about_stop(&args, r);
         if !args.quiet {
-            println!("{}", summary(&args, r));
+            println!("{}", summary(&args, r, welded));
         }
         return Ok(());
     }
     write_outputs(&args, &output.mesh, &write_options, &output.report_json())?;
     if !args.quiet {
         println!(
-            "{} -> {}: {} ({}): {}",
+            "{} -> {}: {} ({}): {}{}",
             args.input.display(),
             args.output.display(),
             output.method,
             output.strength,
+            welded_summary(output.welded_vertices),
             output.report.summary()
         );
     }
     Ok(())
+}
+
+/// "1204 seam vertices welded, " when the run welded coincident boundary vertices, else "".
+fn welded_summary(welded: usize) -> String {
+    match welded {
+        0 => String::new(),
+        1 => "1 seam vertex welded, ".into(),
+        n => format!("{n} seam vertices welded, "),
+    }
 }
 
 #[cfg(test)]

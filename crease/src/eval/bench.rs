@@ -20,7 +20,7 @@
 //! method's metrics over the pairs of each noise level, by increasing noise level (the input
 //! first, then the methods in the given order).
 
-use super::denoiser::{run_method, with_faces_of, Method, OptionMap, Output, Request};
+use super::denoiser::{run_method, Method, OptionMap, Output, Request, RunMesh};
 use super::metrics::{compare, Comparison};
 use crate::mesh::io::read_mesh;
 use crate::mesh::Mesh;
@@ -444,11 +444,12 @@ pub fn bench_pair(
         let sweep = if opts.sweep {
             let grid = d.sweep_grid();
             let mut started: Vec<usize> = Vec::new();
-            // on the distinct faces, as `run_method` runs the default
-            let unique = noisy.without_duplicate_faces();
+            // on the mesh `run_method` runs the default on (seams welded, distinct faces)
+            let run = RunMesh::of(noisy);
+            let run_request = run.as_ref().map(|r| r.request(&request).into_owned());
             let outputs = d.run_sweep(
-                unique.as_ref().unwrap_or(noisy),
-                &request,
+                run.as_ref().map_or(noisy, |r| r.mesh()),
+                run_request.as_ref().unwrap_or(&request),
                 &grid,
                 &mut |idx| {
                     if !started.is_empty() {
@@ -460,10 +461,10 @@ pub fn bench_pair(
                 },
                 &mut |_| true,
             );
-            let outputs: Vec<_> = match &unique {
-                Some(_) => outputs
+            let outputs: Vec<_> = match &run {
+                Some(r) => outputs
                     .into_iter()
-                    .map(|o| o.map(|o| with_faces_of(o, noisy)))
+                    .map(|o| o.map(|o| r.restore(o, noisy)))
                     .collect(),
                 None => outputs,
             };

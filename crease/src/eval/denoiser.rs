@@ -186,6 +186,11 @@ pub struct Output {
     pub seconds: f64,
     /// The method's report.
     pub report: Box<dyn MethodReport>,
+    /// Vertices of the input merged into a coincident boundary vertex for the run (the seams
+    /// of a mesh split along edges, [`crate::mesh::weld_seams`]), every copy given its weld's
+    /// position: set by [`run_method`] (and so [`denoise`]); a method's own
+    /// [`Method::run`] gives 0.
+    pub welded_vertices: usize,
 }
 
 impl Output {
@@ -200,6 +205,9 @@ impl Output {
         if let serde_json::Value::Object(m) = &mut v {
             m.insert("method".into(), self.method.into());
             m.insert("strength".into(), self.strength.clone().into());
+            if self.welded_vertices > 0 {
+                m.insert("welded_vertices".into(), self.welded_vertices.into());
+            }
         }
         v
     }
@@ -415,9 +423,9 @@ pub fn denoise(
     run_method(m, mesh, request, progress)
 }
 
-/// Runs `method` on `mesh` (options checked, as by [`denoise`]); a mesh with repeated faces is
-/// run on its distinct faces ([`Mesh::without_duplicate_faces`]) and its positions are then
-/// those of that run, every face kept.
+/// Runs `method` on `mesh` (options checked, as by [`denoise`]), on the mesh [`RunMesh`]
+/// makes of it when it has seams or repeated faces: the result has the input's vertices, in
+/// its order, and every face kept.
 ///
 /// # Errors
 /// The method's [`DenoiseError`].
@@ -427,21 +435,101 @@ pub fn run_method(
     request: &Request,
     progress: &mut ProgressFn,
 ) -> Result<Output, DenoiseError> {
-    let Some(unique) = mesh.without_duplicate_faces() else {
+    let Some(run) = RunMesh::of(mesh) else {
         return method.run(mesh, request, progress);
     };
+    let request = run.request(request);
+    // the callback sees the iterates in the input's vertex order
+    let mut positions: Vec<DVec3> = Vec::new();
+    let mut spread = |p: &MethodProgress| match &run.welded {
+        None => progress(p),
+        Some(w) => {
+            positions.clear();
+            positions.extend(w.map.iter().map(|&v| p.positions[v as usize]));
+            progress(&MethodProgress {
+                positions: &positions,
+                ..*p
+            })
+        }
+    };
     method
-        .run(&unique, request, progress)
-        .map(|out| with_faces_of(out, mesh))
+        .run(run.mesh(), &request, &mut spread)
+        .map(|out| run.restore(out, mesh))
 }
 
-/// `out` with the faces of `mesh` (which has the same vertices), for a run made on its
-/// distinct faces ([`run_method`]).
-pub fn with_faces_of(mut out: Output, mesh: &Mesh) -> Output {
-    let mut full = mesh.clone();
-    full.set_positions(out.mesh.positions().to_vec());
-    out.mesh = full;
-    out
+/// The mesh the methods run on for a mesh with seams or repeated faces ([`run_method`]), and
+/// the way back to the input's vertices.
+///
+/// - A mesh split along seams (coincident copies of a vertex, each on a boundary edge) is
+///   welded ([`crate::mesh::weld_seams`]): a seam would otherwise be an open boundary, held
+///   fixed, and a triangle soup would have nothing to move. Pins are carried to the welded
+///   vertices (a weld is pinned when one of its copies is), and every copy is given its weld's
+///   position.
+/// - A mesh with repeated faces runs on its distinct ones ([`Mesh::without_duplicate_faces`]),
+///   since a repeated face makes its edges non-manifold and its vertices held.
+pub struct RunMesh {
+    mesh: Mesh,
+    welded: Option<crate::mesh::Welded>,
+}
+
+impl RunMesh {
+    /// `None` when `mesh` has neither seams nor repeated faces: the methods run on it as it is.
+    pub fn of(mesh: &Mesh) -> Option<RunMesh> {
+        let welded = crate::mesh::weld_seams(mesh);
+        let base = welded.as_ref().map_or(mesh, |w| &w.mesh);
+        let unique = base.without_duplicate_faces();
+        if welded.is_none() && unique.is_none() {
+            return None;
+        }
+        let mesh = match (unique, &welded) {
+            (Some(u), _) => u,
+            (None, Some(w)) => w.mesh.clone(),
+            (None, None) => unreachable!(),
+        };
+        Some(RunMesh { mesh, welded })
+    }
+
+    /// The mesh to run on.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// Vertices of the input merged into another for the run.
+    pub fn welded_vertices(&self) -> usize {
+        self.welded.as_ref().map_or(0, |w| w.merged)
+    }
+
+    /// `request` with its pins on the run's vertices.
+    pub fn request<'r>(&self, request: &'r Request) -> std::borrow::Cow<'r, Request> {
+        match &self.welded {
+            Some(w) if !request.pins.is_empty() => {
+                let mut r = request.clone();
+                r.pins = request
+                    .pins
+                    .iter()
+                    .map(|&p| w.map.get(p as usize).copied().unwrap_or(p))
+                    .collect();
+                r.pins.sort_unstable();
+                r.pins.dedup();
+                std::borrow::Cow::Owned(r)
+            }
+            _ => std::borrow::Cow::Borrowed(request),
+        }
+    }
+
+    /// `out`, computed on [`RunMesh::mesh`], as a result for `source`: its vertices (each copy
+    /// of a weld at the weld's position) and every face of `source`.
+    pub fn restore(&self, mut out: Output, source: &Mesh) -> Output {
+        let positions = match &self.welded {
+            Some(w) => w.spread(out.mesh.positions()),
+            None => out.mesh.positions().to_vec(),
+        };
+        let mut full = source.clone();
+        full.set_positions(positions);
+        out.mesh = full;
+        out.welded_vertices = self.welded_vertices();
+        out
+    }
 }
 
 /// A checked, typed value.
@@ -894,6 +982,7 @@ impl Method for CurvatureFlowMethod {
             seconds: report.seconds,
             mesh: out,
             report: Box::new(report),
+            welded_vertices: 0,
         })
     }
 
@@ -999,6 +1088,7 @@ impl Method for CurvatureFlowMethod {
                     seconds,
                     mesh: mesh_k,
                     report: Box::new(r),
+                    welded_vertices: 0,
                 })
             })
             .collect()
@@ -1176,6 +1266,7 @@ impl Method for McfMethod {
                     options: opts,
                     cancelled: false,
                 }),
+                welded_vertices: 0,
             });
         }
         let h = mesh.mean_edge_length();
@@ -1247,6 +1338,7 @@ impl Method for McfMethod {
                 options: opts,
                 cancelled,
             }),
+            welded_vertices: 0,
         })
     }
 }
@@ -1392,6 +1484,7 @@ impl Method for BnfMethod {
             seconds: report.seconds,
             mesh: out,
             report: Box::new(report),
+            welded_vertices: 0,
         })
     }
 }

@@ -35,12 +35,14 @@ mod orient;
 pub(crate) mod scale;
 pub(crate) mod spatial_order;
 mod topology;
+mod weld;
 
 pub use attributes::{
     Attributes, Carried, ObjAttributes, OffAttributes, PlyAttributes, PlyProperty, StlAttributes,
 };
 pub use scale::{pow2_exponent, scale_pow2};
 pub use topology::{Topology, VertexKind};
+pub use weld::{seam_vertices, weld_seams, Welded};
 
 use glam::DVec3;
 use std::borrow::Cow;

@@ -166,6 +166,12 @@ pub struct LoadReport {
     /// ([`Mesh::orient_coherently`]); files written keep the input's orientation.
     #[serde(default)]
     pub faces_flipped: usize,
+    /// Vertices on a boundary edge at exactly the position of an earlier such vertex: a mesh
+    /// split along seams (per-corner normals or texture coordinates, or a triangle soup). The
+    /// denoisers weld them for the run and give every copy its weld's position
+    /// ([`crate::mesh::weld_seams`]).
+    #[serde(default)]
+    pub seam_vertices: usize,
 }
 
 fn plural(n: usize, one: &str, many: &str) -> String {
@@ -238,7 +244,20 @@ impl LoadReport {
                 plural(self.unreferenced_vertices, "vertex", "vertices"),
             ));
         }
-        if self.boundary_edges > 0 {
+        if self.boundary_edges > 0 && self.seam_vertices > 0 {
+            w.push(format!(
+                "{}, and {} of their vertices {} exactly on an earlier one (the mesh is split \
+                 along seams): the denoisers weld such copies, move them together and hold \
+                 only the boundary that remains fixed",
+                plural(self.boundary_edges, "boundary edge", "boundary edges"),
+                self.seam_vertices,
+                if self.seam_vertices == 1 {
+                    "lies"
+                } else {
+                    "lie"
+                },
+            ));
+        } else if self.boundary_edges > 0 {
             w.push(format!(
                 "{} (the surface is open); the denoiser holds boundary vertices fixed",
                 plural(self.boundary_edges, "boundary edge", "boundary edges"),
@@ -451,6 +470,11 @@ fn finish(mut parsed: Parsed, format: Format, ctx: &Ctx) -> Result<LoadedMesh, I
         non_manifold_vertices: issues.non_manifold_vertices,
         welded_vertices: parsed.welded_vertices,
         faces_flipped,
+        seam_vertices: if issues.boundary_edges > 0 {
+            crate::mesh::seam_vertices(&mesh)
+        } else {
+            0
+        },
     };
     Ok(LoadedMesh { mesh, report })
 }
@@ -693,6 +717,7 @@ mod tests {
             non_manifold_vertices: 0,
             welded_vertices: 0,
             faces_flipped: 0,
+            seam_vertices: 0,
         };
         assert!(r.warnings().is_empty());
         r.polygons_triangulated = 1;
@@ -712,5 +737,16 @@ mod tests {
             assert!(s.starts_with(n), "{s}");
         }
         assert!(w[0].contains("was split"));
+        assert!(w[5].contains("holds boundary vertices fixed"), "{}", w[5]);
+        // boundary edges with seams: one sentence, which says the seams are welded
+        r.seam_vertices = 9;
+        let w = r.warnings();
+        assert_eq!(w.len(), 8);
+        assert!(
+            w[5].starts_with("5 boundary edges, and 9 of their vertices lie exactly on")
+                && w[5].contains("weld"),
+            "{}",
+            w[5]
+        );
     }
 }
