@@ -616,3 +616,17 @@ fn the_discrepancy_rule_reads_the_noise_of_a_mesh_far_from_unit_size() {
         assert_eq!(out.positions(), unit.positions(), "2^{k}");
     }
 }
+
+#[test]
+fn a_point_cloud_is_an_error_that_says_it_has_no_faces() {
+    let cloud = Mesh::new(shapes::icosphere(1).positions().to_vec(), vec![]).unwrap();
+    for m in methods() {
+        let msg = run(m.name(), &cloud, &quick(*m, vec![]))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains(m.name()) && msg.contains("42 vertices and no faces"),
+            "{msg}"
+        );
+    }
+}

@@ -305,6 +305,101 @@ fn same_seed_same_file_different_seed_different_file() {
     assert_ne!(a, c);
 }
 
+/// `cube` split into its six sides: each side has its own copies of the vertices on its rim,
+/// as an exporter with per-side normals writes a box.
+fn split_into_sides(cube: &Mesh) -> Mesh {
+    let side = |p: DVec3| -> usize {
+        let a = p.abs();
+        let axis = if a.x >= a.y && a.x >= a.z {
+            0
+        } else if a.y >= a.z {
+            1
+        } else {
+            2
+        };
+        2 * axis + usize::from(p[axis] > 0.0)
+    };
+    let mut positions: Vec<DVec3> = Vec::new();
+    let mut index = std::collections::HashMap::new();
+    let faces: Vec<[u32; 3]> = cube
+        .faces()
+        .iter()
+        .map(|f| {
+            let c = f
+                .iter()
+                .map(|&v| cube.positions()[v as usize])
+                .sum::<DVec3>()
+                / 3.0;
+            let s = side(c);
+            f.map(|v| {
+                *index.entry((s, v)).or_insert_with(|| {
+                    positions.push(cube.positions()[v as usize]);
+                    positions.len() as u32 - 1
+                })
+            })
+        })
+        .collect();
+    Mesh::new(positions, faces).unwrap()
+}
+
+#[test]
+fn noise_keeps_the_seams_of_a_split_mesh_closed() {
+    // every copy of a vertex gets the same displacement, that of the welded cube
+    let cube = shapes::cube(6);
+    let split = split_into_sides(&cube);
+    let welded = crease::mesh::weld_seams(&split).unwrap();
+    assert_eq!(welded.mesh.num_vertices(), cube.num_vertices());
+    for opts in [
+        NoiseOptions {
+            sigma: 0.3,
+            ..Default::default()
+        },
+        NoiseOptions {
+            sigma: 0.3,
+            direction: NoiseDirection::Random,
+            correlation: 2,
+            ..Default::default()
+        },
+    ] {
+        let (noisy, report) = add_noise(&split, &opts).unwrap();
+        assert_eq!(report.welded_vertices, welded.merged);
+        assert_eq!(report.displaced, cube.num_vertices());
+        let (on_welded, _) = add_noise(&welded.mesh, &opts).unwrap();
+        assert_eq!(noisy.positions(), welded.spread(on_welded.positions()));
+        let t = welded.mesh.topology();
+        assert!(t.boundary_edges.is_empty());
+        // the copies coincide: the noisy split mesh still welds into a closed cube
+        let again = crease::mesh::weld_seams(&noisy).unwrap();
+        assert_eq!(again.map, welded.map);
+    }
+}
+
+#[test]
+fn curvatures_of_a_split_mesh_are_those_of_the_welded_one() {
+    // measured as it is, every seam of the split cube is a boundary and no vertex is summed
+    let noisy = shapes::add_normal_noise(&shapes::cube(6), 0.2, 3);
+    let split = split_into_sides(&noisy);
+    let welded = crease::mesh::weld_seams(&split).unwrap();
+    let c = crease::curvature::vertex_curvatures(&split);
+    let cw = crease::curvature::vertex_curvatures(&welded.mesh);
+    assert_eq!(c.totals, cw.totals);
+    assert_eq!(cw.totals.interior_vertices, noisy.num_vertices());
+    let cn = crease::curvature::vertex_curvatures(&noisy);
+    assert!((c.totals.e20 - cn.totals.e20).abs() < 1e-9 * cn.totals.e20);
+    assert!(c.totals.e20 >= 4.0 * std::f64::consts::PI);
+    for v in 0..split.num_vertices() {
+        let w = welded.map[v] as usize;
+        assert_eq!(c.k_abs[v].to_bits(), cw.k_abs[w].to_bits(), "vertex {v}");
+        assert!(c.interior[v]);
+    }
+    let r = crease::curvature::curvature_report(&split, &c);
+    assert_eq!(r.vertices, split.num_vertices());
+    assert_eq!(r.welded_vertices, Some(welded.merged));
+    assert!(r.closed && r.boundary_vertices == 0 && r.euler_characteristic == 2);
+    let plain = crease::curvature::curvature_report(&noisy, &cn);
+    assert_eq!(plain.welded_vertices, None);
+}
+
 #[test]
 fn impulsive_noise_moves_the_stated_fraction() {
     let clean = shapes::cube(40);

@@ -100,9 +100,12 @@ fn fixed(v: f64, digits: usize) -> String {
 /// The human summary.
 fn write_summary(out: &mut impl Write, path: &Path, r: &CurvatureReport) -> std::io::Result<()> {
     writeln!(out, "{}", path.display())?;
+    let welded = r.welded_vertices.map_or(String::new(), |w| {
+        format!(" ({w} seam copies welded to the others, as the denoisers do)")
+    });
     writeln!(
         out,
-        "  vertices {}, faces {}, Euler characteristic {}, components {}",
+        "  vertices {}{welded}, faces {}, Euler characteristic {}, components {}",
         r.vertices, r.faces, r.euler_characteristic, r.components
     )?;
     writeln!(

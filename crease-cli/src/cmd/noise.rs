@@ -76,14 +76,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return Ok(());
     }
     crate::load::print_write_warnings(&args.output, warnings);
+    let welded = match report.welded_vertices {
+        0 => String::new(),
+        n => format!(" ({n} seam copies welded to them)"),
+    };
     println!(
-        "{}: sigma {} x mean edge {:.6} = {:.6}, {} of {} vertices displaced (rms {:.6}), seed {}",
+        "{}: sigma {} x mean edge {:.6} = {:.6}, {} of {} vertices displaced{welded} (rms {:.6}), seed {}",
         args.output.display(),
         args.sigma,
         report.mean_edge_length,
         report.sigma_absolute,
         report.displaced,
-        noisy.num_vertices(),
+        noisy.num_vertices() - report.welded_vertices,
         report.rms_displacement,
         report.seed
     );

@@ -42,11 +42,20 @@ pub struct CurvatureReport {
     /// `2π(4 − χ)`, the least E20 of a closed surface with this Euler characteristic (reached
     /// exactly by tight surfaces); meaningful when `closed`.
     pub e20_lower_bound: f64,
+    /// Vertices merged into a coincident boundary vertex (a mesh split along seams,
+    /// [`crate::mesh::weld_seams`]); absent when none were.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub welded_vertices: Option<usize>,
 }
 
 /// Summarises `curvatures` (from [`super::vertex_curvatures`]`(mesh)`) with the mesh's counts.
+///
+/// A mesh split along seams is described welded, as [`super::vertex_curvatures`] measures it:
+/// every count but `vertices` and `faces` is the welded mesh's, and `welded_vertices` says how
+/// many copies were merged.
 pub fn curvature_report(mesh: &Mesh, curvatures: &VertexCurvatures) -> CurvatureReport {
-    let t = mesh.topology();
+    let welded = crate::mesh::weld_seams(mesh);
+    let t = welded.as_ref().map_or(mesh, |w| &w.mesh).topology();
     let chi = t.euler_characteristic;
     CurvatureReport {
         vertices: mesh.num_vertices(),
@@ -64,6 +73,7 @@ pub fn curvature_report(mesh: &Mesh, curvatures: &VertexCurvatures) -> Curvature
         k_plus: curvatures.totals.k_plus,
         k_minus: curvatures.totals.k_minus,
         e20_lower_bound: TAU * (4 - chi) as f64,
+        welded_vertices: welded.map(|w| w.merged),
     }
 }
 

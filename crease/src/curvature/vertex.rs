@@ -216,7 +216,24 @@ pub fn vertex_curvature(
 /// threads). Boundary, non-manifold and isolated vertices get `Θ` and `k_G` but NaN `Φ`, `k⁺`,
 /// `k⁻`, `|κ|`, and are left out of the totals. Computed on the mesh scaled to a unit box by an
 /// exact power of two (see the module docs), so every value is finite for finite input.
+///
+/// A mesh split along seams (coincident boundary vertices, [`crate::mesh::weld_seams`]) is
+/// measured welded, as the denoisers run on it: every copy gets its weld's values, and the
+/// totals count each weld once. Measured as it is, every seam would be a boundary, left out.
 pub fn vertex_curvatures(mesh: &Mesh) -> VertexCurvatures {
+    if let Some(w) = crate::mesh::weld_seams(mesh) {
+        let c = vertex_curvatures(&w.mesh);
+        return VertexCurvatures {
+            interior: w.spread(&c.interior),
+            theta: w.spread(&c.theta),
+            phi: w.spread(&c.phi),
+            k_gauss: w.spread(&c.k_gauss),
+            k_plus: w.spread(&c.k_plus),
+            k_minus: w.spread(&c.k_minus),
+            k_abs: w.spread(&c.k_abs),
+            totals: c.totals,
+        };
+    }
     let k = crate::mesh::pow2_exponent(mesh);
     if k == 0 {
         return curvatures_at(mesh, mesh.positions());

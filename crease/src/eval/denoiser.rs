@@ -435,6 +435,16 @@ pub fn run_method(
     request: &Request,
     progress: &mut ProgressFn,
 ) -> Result<Output, DenoiseError> {
+    if mesh.num_faces() == 0 && mesh.num_vertices() > 0 {
+        return Err(failed(
+            method.name(),
+            format!(
+                "the mesh has {} vertices and no faces (a point cloud?): the denoisers \
+                 smooth triangle meshes, so reconstruct a surface first",
+                mesh.num_vertices()
+            ),
+        ));
+    }
     let Some(run) = RunMesh::of(mesh) else {
         return method.run(mesh, request, progress);
     };

@@ -31,6 +31,9 @@
 //!   `2^j` gets the same noise scaled by `2^j`.
 //! - Vertex order and faces are kept; vertices with a zero normal (isolated, or all incident
 //!   faces degenerate) do not move under normal noise.
+//! - A mesh split along seams (coincident boundary vertices, [`crate::mesh::weld_seams`]) gets
+//!   the noise of its welded mesh, every copy its weld's displacement: drawn per copy, the
+//!   noise would open every seam.
 
 use crate::mesh::Mesh;
 use crate::rng::StableRng;
@@ -93,6 +96,15 @@ pub struct NoiseReport {
     pub rms_displacement: f64,
     /// The seed used.
     pub seed: u64,
+    /// Vertices of the input welded to a coincident boundary vertex for the noise (a mesh split
+    /// along seams, [`crate::mesh::weld_seams`]): each copy gets its weld's displacement, so
+    /// that the seams stay closed. `displaced` counts welded vertices.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub welded_vertices: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// Errors of [`add_noise`].
@@ -134,6 +146,14 @@ pub fn add_noise(mesh: &Mesh, opts: &NoiseOptions) -> Result<(Mesh, NoiseReport)
         if opts.correlation > 0 {
             return Err(NoiseError::CorrelatedImpulsive);
         }
+    }
+    if let Some(w) = crate::mesh::weld_seams(mesh) {
+        // the welded mesh has no seams left: this runs once
+        let (noisy, mut report) = add_noise(&w.mesh, opts)?;
+        let mut out = mesh.clone();
+        out.set_positions(w.spread(noisy.positions()));
+        report.welded_vertices = w.merged;
+        return Ok((out, report));
     }
     let (unit, k) = mesh.pow2_normalised();
     let (mut out, mut report) = noise_unit(&unit, opts);
@@ -198,6 +218,7 @@ fn noise_unit(mesh: &Mesh, opts: &NoiseOptions) -> (Mesh, NoiseReport) {
             mean_edge_length: h,
             sigma_absolute: scale,
             displaced: chosen.len(),
+            welded_vertices: 0,
             rms_displacement: rms,
             seed: opts.seed,
         },

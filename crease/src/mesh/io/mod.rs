@@ -247,8 +247,8 @@ impl LoadReport {
         if self.boundary_edges > 0 && self.seam_vertices > 0 {
             w.push(format!(
                 "{}, and {} of their vertices {} exactly on an earlier one (the mesh is split \
-                 along seams): the denoisers weld such copies, move them together and hold \
-                 only the boundary that remains fixed",
+                 along seams: the denoisers, the noise and the curvatures weld such copies and \
+                 move them together); the denoiser holds the boundary that remains fixed",
                 plural(self.boundary_edges, "boundary edge", "boundary edges"),
                 self.seam_vertices,
                 if self.seam_vertices == 1 {
