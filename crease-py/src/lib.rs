@@ -231,9 +231,12 @@ fn option_value(
 /// Denoises a mesh with a method of the library's registry; see `crease.denoise`. `options`
 /// maps registry option names to values; `pins` are the vertices held fixed. Returns
 /// `(vertices, report_json, interrupted)`, `interrupted` true when a `KeyboardInterrupt`
-/// stopped the run.
+/// stopped the run. `progress(step, energy)` is called after every iteration, or
+/// `progress(step, energy, fraction)` with `with_fraction` (`fraction` the method's measure of
+/// how far it is, `None` when it has none).
 #[pyfunction]
-#[pyo3(signature = (vertices, faces, method, options, pins, progress=None))]
+#[pyo3(signature = (vertices, faces, method, options, pins, progress=None, with_fraction=false))]
+#[allow(clippy::too_many_arguments)]
 fn denoise<'py>(
     py: Python<'py>,
     vertices: &Bound<'py, PyAny>,
@@ -242,6 +245,7 @@ fn denoise<'py>(
     options: &Bound<'py, PyDict>,
     pins: Vec<u32>,
     progress: Option<Py<PyAny>>,
+    with_fraction: bool,
 ) -> PyResult<(F64Array<'py>, String, bool)> {
     let mesh = mesh_from(vertices, faces)?;
     let mut request = denoiser::Request {
@@ -257,8 +261,14 @@ fn denoise<'py>(
     let outcome = {
         let stop = &mut stop;
         let progress = &progress;
-        let mut callback = move |step: usize, energy: Option<f64>| -> bool {
-            Python::attach(|py| stop.call(py, progress, (step, energy)))
+        let mut callback = move |step: usize, energy: Option<f64>, fraction: Option<f64>| -> bool {
+            Python::attach(|py| {
+                if with_fraction {
+                    stop.call(py, progress, (step, energy, fraction))
+                } else {
+                    stop.call(py, progress, (step, energy))
+                }
+            })
         };
         detached(py, || methods::run(&mesh, method, &request, &mut callback))?
     };

@@ -36,9 +36,10 @@ pub struct Denoised {
 }
 
 /// Runs the registry's method `method` on `mesh` with `request` (options by their registry
-/// names, pins); `progress(step, energy)` is called after every iteration (`energy` is `None`
-/// for methods without one) and stops the run, which then returns its current iterate, by
-/// returning `false`.
+/// names, pins); `progress(step, energy, fraction)` is called after every iteration (`energy`
+/// is `None` for methods without one; `fraction` in `[0, 1]` is the method's own measure of how
+/// far it is towards its stopping rule, `None` when it has none, as for a settle rule) and stops
+/// the run, which then returns its current iterate, by returning `false`.
 ///
 /// # Errors
 /// The registry's message: an unknown method (listing the known ones), an option the method
@@ -48,9 +49,9 @@ pub fn run(
     mesh: &Mesh,
     method: &str,
     request: &Request,
-    progress: &mut dyn FnMut(usize, Option<f64>) -> bool,
+    progress: &mut dyn FnMut(usize, Option<f64>, Option<f64>) -> bool,
 ) -> Result<Denoised, String> {
-    let mut cb = |p: &MethodProgress| progress(p.step, p.energy);
+    let mut cb = |p: &MethodProgress| progress(p.step, p.energy, p.fraction);
     let out = denoiser::denoise(method, mesh, request, &mut cb).map_err(|e| e.to_string())?;
     Ok(Denoised {
         report: json(&out.report_json()),

@@ -43,6 +43,30 @@ def test_progress_is_called_every_step_with_a_decreasing_energy(noisy_box):
     assert energies[-1] == report["steps"][-1]["energy"]
 
 
+def test_progress_true_shows_a_line_on_stderr_and_changes_nothing(noisy_box, capsys):
+    v, f = noisy_box
+    plain, report = crease.denoise(v, f, max_steps=12)
+    shown, shown_report = crease.denoise(v, f, max_steps=12, progress=True)
+    assert np.array_equal(plain, shown)
+    assert shown_report["steps_taken"] == report["steps_taken"]
+    err = capsys.readouterr().err
+    # one line, redrawn in place; the last drawing says how the run ended
+    assert err.startswith("\rcrease tagc") and err.endswith("\n"), repr(err)
+    last = err.rstrip("\n").split("\r")[-1]
+    steps = report["steps_taken"]
+    assert last.startswith(f"crease tagc: done after step {steps}, E "), repr(last)
+    # a run towards a target measures how far it is: a bar
+    crease.denoise(v, f, max_steps=12, discrepancy=1.0, init="none", progress=True)
+    err = capsys.readouterr().err
+    assert "% step 0" in err and "] " in err, repr(err)
+    for method in ("bnf", "mcf"):
+        crease.denoise(v, f, method, progress=True)
+        err = capsys.readouterr().err
+        assert err.startswith(f"\rcrease {method}") and "done after step" in err, repr(err)
+    with pytest.raises(TypeError, match="progress must be True or callable"):
+        crease.denoise(v, f, progress="yes")
+
+
 def test_progress_returning_false_cancels_and_returns_the_iterate(noisy_box):
     v, f = noisy_box
     out, report = crease.denoise(v, f, progress=lambda s, e: s < 3)

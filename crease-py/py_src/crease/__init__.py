@@ -27,7 +27,9 @@ from __future__ import annotations
 import json as _json
 import keyword as _keyword
 import os as _os
+import sys as _sys
 import textwrap as _textwrap
+import time as _time
 import warnings as _warnings
 from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
@@ -191,7 +193,7 @@ def denoise(
     method: str = "tagc",
     *,
     pins: Optional[Sequence[int]] = None,
-    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
+    progress: Any = None,
     interrupt: str = "return",
     **options: Any,
 ) -> Tuple[np.ndarray, Dict[str, Any]]:
@@ -221,7 +223,10 @@ def denoise(
         positions, bit for bit); a method that cannot hold them (mcf) raises ``ValueError``
         rather than ignore them. Boundary and non-manifold vertices are held fixed too unless
         the method's ``move_boundary`` is true.
-      progress: ``progress(step, energy)`` is called after every iteration, with the GIL held
+      progress: ``True`` shows the progress on ``sys.stderr``, one line redrawn in place: step,
+        energy and elapsed time, with a bar and the time left at the rate so far when the
+        method measures how far it is (a noise-level target, a stopping time, iterations);
+        a callable ``progress(step, energy)`` is called after every iteration, with the GIL held
         (``energy`` is ``None`` for methods without one: mcf, bnf); returning a false value
         (``False``, ``0``, ``numpy.False_``; ``None`` goes on) stops the run and returns the current iterate, its report saying so (``stop_reason`` /
         ``stop`` ``"cancelled"``, mcf ``cancelled: True``); an exception it raises stops the
@@ -251,12 +256,83 @@ def denoise(
             )
         given[name] = value
         given_as[name] = key
-    out, report_json, interrupted = _crease.denoise(
-        v, f, method, given, _pin_list(pins), progress
-    )
+    bar = _Bar(f"crease {method}") if progress is True else None
+    if bar is None and progress is not None and not callable(progress):
+        raise TypeError(
+            f"progress must be True or callable, got {type(progress).__name__}"
+        )
+    try:
+        out, report_json, interrupted = _crease.denoise(
+            v, f, method, given, _pin_list(pins), bar or progress, bar is not None
+        )
+    except BaseException:
+        if bar is not None:
+            bar.close("failed")
+        raise
+    if bar is not None:
+        bar.close("cancelled" if interrupted else "done")
     if interrupted and interrupt == "raise":
         raise KeyboardInterrupt
     return out, _json.loads(report_json)
+
+
+def _duration(seconds: float) -> str:
+    """``"42 s"``, ``"3 min 05 s"``."""
+    s = int(round(seconds))
+    return f"{s} s" if s < 60 else f"{s // 60} min {s % 60:02d} s"
+
+
+class _Bar:
+    """The progress line of ``denoise(..., progress=True)`` on ``sys.stderr``, redrawn in place
+    at most five times a second: a bar with the share done and the time left at the rate so
+    far when the method measures how far it is towards its stopping rule (a noise-level
+    target, a stopping time, a number of iterations), else the step and energy only (a settle
+    rule has no share to show); the last line says how the run ended."""
+
+    WIDTH = 30
+
+    def __init__(self, what: str) -> None:
+        self.what = what
+        self.start = _time.monotonic()
+        self.last = -1.0
+        self.width = 0
+        self.state: Tuple[int, Optional[float]] = (0, None)
+
+    def draw(self, text: str) -> None:
+        _sys.stderr.write("\r" + text.ljust(self.width))
+        self.width = len(text)
+        _sys.stderr.flush()
+
+    def __call__(self, step: int, energy: Optional[float], fraction: Optional[float]) -> bool:
+        self.state = (step, energy)
+        now = _time.monotonic()
+        if now - self.last < 0.2:
+            return True
+        self.last = now
+        elapsed = now - self.start
+        e = "" if energy is None else f", E {energy:.6g}"
+        if fraction is None:
+            at = "started" if step == 0 else f"step {step}"
+            self.draw(f"{self.what}: {at}{e}, {_duration(elapsed)}")
+            return True
+        f = min(max(fraction, 0.0), 1.0)
+        filled = int(round(self.WIDTH * f))
+        bar = "#" * filled + "-" * (self.WIDTH - filled)
+        left = ""
+        if 0.0 < f < 1.0 and elapsed >= 0.5:
+            left = f", about {_duration(elapsed * (1.0 - f) / f)} left"
+        self.draw(
+            f"{self.what} [{bar}] {100.0 * f:3.0f}% step {step}{e}, {_duration(elapsed)}{left}"
+        )
+        return True
+
+    def close(self, how: str) -> None:
+        step, energy = self.state
+        e = "" if energy is None else f", E {energy:.6g}"
+        elapsed = _time.monotonic() - self.start
+        self.draw(f"{self.what}: {how} after step {step}{e}, {_duration(elapsed)}")
+        _sys.stderr.write("\n")
+        _sys.stderr.flush()
 
 
 def _methods_doc() -> str:

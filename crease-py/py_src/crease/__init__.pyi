@@ -50,7 +50,7 @@ def denoise(
     descent: Optional[Literal["hybrid", "explicit", "sweeps"]] = None,
     move_boundary: Optional[bool] = None,
     pins: Optional[Sequence[int]] = None,
-    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
+    progress: Optional[Callable[[int, Optional[float]], Any] | Literal[True]] = None,
     interrupt: Literal["return", "raise"] = "return",
 ) -> Tuple[FloatArray, Dict[str, Any]]:
     """Curvature flow (tagc: E20, naive: E19); strength: discrepancy (× σ̂, default 1), time (t / h⁴) or lambda_ (λ h⁴)."""
@@ -67,7 +67,7 @@ def denoise(
     restore_area: Optional[bool] = None,
     mass: Optional[Literal["voronoi", "barycentric"]] = None,
     pins: Optional[Sequence[int]] = None,
-    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
+    progress: Optional[Callable[[int, Optional[float]], Any] | Literal[True]] = None,
     interrupt: Literal["return", "raise"] = "return",
 ) -> Tuple[FloatArray, Dict[str, Any]]:
     """Mean curvature motion; time t / h² (default 0.5), steps (mcf_steps) implicit steps (4)."""
@@ -83,7 +83,7 @@ def denoise(
     vertex_iterations: Optional[int] = None,
     move_boundary: Optional[bool] = None,
     pins: Optional[Sequence[int]] = None,
-    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
+    progress: Optional[Callable[[int, Optional[float]], Any] | Literal[True]] = None,
     interrupt: Literal["return", "raise"] = "return",
 ) -> Tuple[FloatArray, Dict[str, Any]]:
     """Bilateral normal filtering; sigma_s (0.35), normal_iterations (20), vertex_iterations (10)."""
@@ -95,7 +95,7 @@ def denoise(
     method: str = ...,
     *,
     pins: Optional[Sequence[int]] = None,
-    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
+    progress: Optional[Callable[[int, Optional[float]], Any] | Literal[True]] = None,
     interrupt: Literal["return", "raise"] = "return",
     **options: Any,
 ) -> Tuple[FloatArray, Dict[str, Any]]:

@@ -14,7 +14,8 @@ def denoise(
     method: str,
     options: Dict[str, Any],
     pins: List[int],
-    progress: Optional[Callable[[int, Optional[float]], Any]] = None,
+    progress: Optional[Callable[..., Any]] = None,
+    with_fraction: bool = False,
 ) -> Tuple[npt.NDArray[np.float64], str, bool]: ...
 def methods_json() -> str: ...
 def curvature(
