@@ -1,6 +1,7 @@
 """Long calls: progress, cancellation, KeyboardInterrupt, the GIL; trimesh; gradients; curves."""
 
 import os
+import re
 import signal
 import threading
 import time
@@ -58,7 +59,7 @@ def test_progress_true_shows_a_line_on_stderr_and_changes_nothing(noisy_box, cap
     # a run towards a target measures how far it is: a bar
     crease.denoise(v, f, max_steps=12, discrepancy=1.0, init="none", progress=True)
     err = capsys.readouterr().err
-    assert "% step 0" in err and "] " in err, repr(err)
+    assert re.search(r"\[[#-]{30}\] +\d+% step \d+", err), repr(err)
     for method in ("bnf", "mcf"):
         crease.denoise(v, f, method, progress=True)
         err = capsys.readouterr().err
