@@ -133,6 +133,18 @@ fn positions_to_py<'py>(py: Python<'py>, mesh: &Mesh) -> F64Array<'py> {
         .into_pyarray(py)
 }
 
+/// A `(len, K)` array of rows.
+fn rows_to_py<T: numpy::Element + Copy, const K: usize>(
+    py: Python<'_>,
+    rows: Vec<[T; K]>,
+) -> Bound<'_, PyArray2<T>> {
+    let n = rows.len();
+    let flat: Vec<T> = rows.into_iter().flatten().collect();
+    Array2::from_shape_vec((n, K), flat)
+        .expect("n × K values")
+        .into_pyarray(py)
+}
+
 /// An `(m, 3)` int64 array of faces.
 fn faces_to_py<'py>(py: Python<'py>, mesh: &Mesh) -> Bound<'py, PyArray2<i64>> {
     let f = mesh.faces();
@@ -451,20 +463,10 @@ fn attributes_to_py<'py>(
     let a = mesh.attributes();
     let d = PyDict::new(py);
     d.set_item("format", loaded.report.format.extension())?;
-    let colors = a.and_then(|a| a.vertex_colours(n)).map(|c| {
-        let flat: Vec<f32> = c.into_iter().flatten().collect();
-        Array2::from_shape_vec((n, 4), flat)
-            .expect("n × 4 values")
-            .into_pyarray(py)
-    });
-    d.set_item("colors", colors)?;
-    let uv = a.and_then(|a| a.vertex_texcoords(n)).map(|t| {
-        let flat: Vec<f64> = t.into_iter().flatten().collect();
-        Array2::from_shape_vec((n, 2), flat)
-            .expect("n × 2 values")
-            .into_pyarray(py)
-    });
-    d.set_item("texcoords", uv)?;
+    let colors = a.and_then(|a| a.vertex_colours(n));
+    d.set_item("colors", colors.map(|c| rows_to_py(py, c)))?;
+    let uv = a.and_then(|a| a.vertex_texcoords(n));
+    d.set_item("texcoords", uv.map(|t| rows_to_py(py, t)))?;
     d.set_item("has_normals", a.is_some_and(|a| a.has_vertex_normals()))?;
     let columns = |cols: Vec<(String, Vec<f64>)>| -> PyResult<Bound<'py, PyDict>> {
         let out = PyDict::new(py);

@@ -346,10 +346,11 @@ fn off_round_trip_keeps_colours_and_polygons() {
     assert_eq!(b.mesh.attributes(), a.mesh.attributes());
 }
 
-#[test]
-fn stl_round_trip_keeps_triangle_attributes() {
+/// A binary STL of the tetrahedron: an 80-byte header of `fill`, zero normals and `attribute(i)`
+/// as triangle `i`'s 16-bit attribute.
+fn tetrahedron_stl(fill: u8, attribute: impl Fn(usize) -> u16) -> Vec<u8> {
     let tet = shapes::tetrahedron();
-    let mut b = vec![b'C'; 80];
+    let mut b = vec![fill; 80];
     b.extend_from_slice(&(tet.num_faces() as u32).to_le_bytes());
     for (i, f) in tet.faces().iter().enumerate() {
         b.extend_from_slice(&[0u8; 12]);
@@ -358,8 +359,14 @@ fn stl_round_trip_keeps_triangle_attributes() {
                 b.extend_from_slice(&(c as f32).to_le_bytes());
             }
         }
-        b.extend_from_slice(&(0x8000u16 | (i as u16 * 31)).to_le_bytes());
+        b.extend_from_slice(&attribute(i).to_le_bytes());
     }
+    b
+}
+
+#[test]
+fn stl_round_trip_keeps_triangle_attributes() {
+    let b = tetrahedron_stl(b'C', |i| 0x8000u16 | (i as u16 * 31));
     let a = read(&b, Format::Stl);
     let Some(Attributes::Stl(sa)) = a.mesh.attributes() else {
         panic!("no STL attributes");
@@ -702,18 +709,7 @@ fn named_scalars_are_given_per_vertex_and_per_triangle() {
         .vertex_scalars(b.mesh.num_vertices())
         .is_empty());
     // STL: the 16-bit attribute of every triangle.
-    let tet = shapes::tetrahedron();
-    let mut s = vec![b' '; 80];
-    s.extend_from_slice(&(tet.num_faces() as u32).to_le_bytes());
-    for (i, face) in tet.faces().iter().enumerate() {
-        s.extend_from_slice(&[0u8; 12]);
-        for &v in face {
-            for c in tet.positions()[v as usize].to_array() {
-                s.extend_from_slice(&(c as f32).to_le_bytes());
-            }
-        }
-        s.extend_from_slice(&(100 * i as u16 + 1).to_le_bytes());
-    }
+    let s = tetrahedron_stl(b' ', |i| 100 * i as u16 + 1);
     let c = read(&s, Format::Stl);
     let f = c
         .mesh
