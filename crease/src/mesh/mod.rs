@@ -345,6 +345,11 @@ impl Mesh {
             .get_or_init(|| Arc::new(Topology::build(self.positions.len(), &self.faces)))
     }
 
+    /// The topology if it has been derived already (by [`Mesh::topology`]), without deriving it.
+    pub(crate) fn topology_if_built(&self) -> Option<&Topology> {
+        self.topology.get().map(|t| &**t)
+    }
+
     /// The three corner positions of face `f`.
     pub fn triangle(&self, f: usize) -> [DVec3; 3] {
         let [a, b, c] = self.faces[f];

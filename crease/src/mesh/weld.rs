@@ -20,6 +20,7 @@
 //! is held fixed, as in any mesh.
 
 use super::Mesh;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// A mesh with the coincident boundary vertices of its source merged ([`weld_seams`]).
@@ -55,17 +56,8 @@ fn key(x: f64) -> u64 {
 /// For every vertex of `mesh`, the vertex it is merged into (itself when kept), and the number
 /// merged; `None` when no two boundary vertices coincide.
 fn targets(mesh: &Mesh) -> Option<(Vec<u32>, usize)> {
-    let topo = mesh.topology();
-    if topo.boundary_edges.is_empty() {
-        return None;
-    }
+    let on_boundary = boundary_vertices(mesh)?;
     let n = mesh.num_vertices();
-    let mut on_boundary = vec![false; n];
-    for &e in &topo.boundary_edges {
-        for v in topo.edges[e as usize] {
-            on_boundary[v as usize] = true;
-        }
-    }
     let p = mesh.positions();
     let mut first: HashMap<[u64; 3], u32> = HashMap::new();
     let mut target: Vec<u32> = (0..n as u32).collect();
@@ -85,6 +77,50 @@ fn targets(mesh: &Mesh) -> Option<(Vec<u32>, usize)> {
         }
     }
     (merged > 0).then_some((target, merged))
+}
+
+/// Which vertices are on a boundary edge (an edge of one face); `None` when no edge is. From
+/// the topology when the mesh has built it, else from a sorted list of the edges, which is
+/// dropped again: a closed mesh, the common case, does not keep a topology of the input only
+/// to find that it has no seam (95 MB at 932k vertices).
+fn boundary_vertices(mesh: &Mesh) -> Option<Vec<bool>> {
+    let n = mesh.num_vertices();
+    let mut on_boundary = vec![false; n];
+    let mut any = false;
+    if let Some(topo) = mesh.topology_if_built() {
+        for &e in &topo.boundary_edges {
+            for v in topo.edges[e as usize] {
+                on_boundary[v as usize] = true;
+            }
+            any = true;
+        }
+        return any.then_some(on_boundary);
+    }
+    let mut edges: Vec<u64> = mesh
+        .faces()
+        .par_iter()
+        .flat_map_iter(|f| {
+            (0..3).filter_map(move |k| {
+                let (a, b) = (f[k], f[(k + 1) % 3]);
+                (a != b).then_some((u64::from(a.min(b)) << 32) | u64::from(a.max(b)))
+            })
+        })
+        .collect();
+    edges.par_sort_unstable();
+    let mut i = 0;
+    while i < edges.len() {
+        let mut j = i + 1;
+        while j < edges.len() && edges[j] == edges[i] {
+            j += 1;
+        }
+        if j == i + 1 {
+            on_boundary[(edges[i] >> 32) as usize] = true;
+            on_boundary[(edges[i] & 0xffff_ffff) as usize] = true;
+            any = true;
+        }
+        i = j;
+    }
+    any.then_some(on_boundary)
 }
 
 /// Number of vertices [`weld_seams`] merges into an earlier one (0 when it has none to weld).
@@ -162,6 +198,36 @@ mod tests {
             assert_eq!(w.mesh.positions()[w_v as usize], s.positions()[v]);
         }
         assert_eq!(w.spread(w.mesh.positions()), s.positions());
+    }
+
+    #[test]
+    fn boundary_vertices_from_the_edge_list_are_the_topology_s() {
+        let cube = shapes::cube(4);
+        // open: the cube without some faces, with a fin (an edge of three faces) and a face
+        // that repeats a vertex
+        let mut faces: Vec<[u32; 3]> = cube.faces()[5..].to_vec();
+        faces.push([faces[0][0], faces[0][1], faces[3][2]]);
+        faces.push([faces[1][0], faces[1][0], faces[7][1]]);
+        for m in [
+            Mesh::new(cube.positions().to_vec(), faces).unwrap(),
+            soup(&shapes::icosphere(1)),
+            shapes::icosphere(1),
+        ] {
+            let fresh = Mesh::new(m.positions().to_vec(), m.faces().to_vec()).unwrap();
+            assert!(fresh.topology_if_built().is_none());
+            let from_edges = boundary_vertices(&fresh);
+            assert!(fresh.topology_if_built().is_none(), "no topology was built");
+            let t = m.topology();
+            let mut want = vec![false; m.num_vertices()];
+            for &e in &t.boundary_edges {
+                for v in t.edges[e as usize] {
+                    want[v as usize] = true;
+                }
+            }
+            let want = want.iter().any(|&b| b).then_some(want);
+            assert_eq!(from_edges, want);
+            assert_eq!(boundary_vertices(&m), want);
+        }
     }
 
     #[test]
