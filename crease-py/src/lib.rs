@@ -24,7 +24,9 @@ use crease::eval::denoiser;
 use crease::mesh::{Mesh, VertexKind};
 use glam::{DVec2, DVec3};
 use numpy::ndarray::{Array2, ArrayView2};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{
     PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError,
 };
@@ -144,6 +146,15 @@ fn rows_to_py<T: numpy::Element + Copy, const K: usize>(
         .expect("n × K values")
         .into_pyarray(py)
 }
+
+/// What `crease.write` passes for the data of a mesh without a file: colours, texture
+/// coordinates, per-vertex and per-face columns.
+type Columns<'py> = (
+    Option<PyReadonlyArray2<'py, f64>>,
+    Option<PyReadonlyArray2<'py, f64>>,
+    Vec<(String, PyReadonlyArray1<'py, f64>)>,
+    Vec<(String, PyReadonlyArray1<'py, f64>)>,
+);
 
 /// An `(m, 3)` int64 array of faces.
 fn faces_to_py<'py>(py: Python<'py>, mesh: &Mesh) -> Bound<'py, PyArray2<i64>> {
@@ -490,17 +501,66 @@ fn attributes_to_py<'py>(
 /// Writes a mesh file (format by extension), atomically. With `like`, the file read earlier
 /// whose faces these are: its other data (colours, normals, texture coordinates, properties …)
 /// and its encoding are written with the new vertices. Returns the writer's warnings.
+///
+/// `columns`, for a mesh without `like`: `(colours (n, 4) RGBA in 0–1 or None, texture
+/// coordinates (n, 2) or None, [(name, per-vertex values)], [(name, per-face values)])`, written
+/// as PLY properties ([`crease::mesh::PlyAttributes::from_columns`]).
 #[pyfunction]
-#[pyo3(signature = (path, vertices, faces, like=None))]
+#[pyo3(signature = (path, vertices, faces, like=None, columns=None))]
 fn write(
     py: Python<'_>,
     path: PathBuf,
     vertices: &Bound<'_, PyAny>,
     faces: &Bound<'_, PyAny>,
     like: Option<PathBuf>,
+    columns: Option<Columns<'_>>,
 ) -> PyResult<Vec<String>> {
     use crease::mesh::io::{read_mesh, write_mesh, write_mesh_with, WriteOptions};
-    let mesh = mesh_from(vertices, faces)?;
+    let mut mesh = mesh_from(vertices, faces)?;
+    if let Some((colours, uv, vertex, face)) = columns {
+        let rows = |a: Option<PyReadonlyArray2<'_, f64>>, k: usize, what: &str| {
+            a.map(|a| {
+                let a = a.as_array();
+                if a.ncols() != k {
+                    return Err(value_error(format!(
+                        "{what}: needs {k} columns, got {}",
+                        a.ncols()
+                    )));
+                }
+                Ok(a.rows().into_iter().map(|r| r.to_vec()).collect::<Vec<_>>())
+            })
+            .transpose()
+        };
+        let colours: Option<Vec<[f32; 4]>> = rows(colours, 4, "colors")?.map(|r| {
+            r.iter()
+                .map(|c| [0, 1, 2, 3].map(|k| c[k] as f32))
+                .collect()
+        });
+        let uv: Option<Vec<[f64; 2]>> =
+            rows(uv, 2, "texcoords")?.map(|r| r.iter().map(|t| [t[0], t[1]]).collect());
+        let cols = |c: Vec<(String, PyReadonlyArray1<'_, f64>)>| -> Vec<(String, Vec<f64>)> {
+            c.into_iter()
+                .map(|(n, a)| (n, a.as_array().to_vec()))
+                .collect()
+        };
+        let pa = crease::mesh::PlyAttributes::from_columns(
+            mesh.num_vertices(),
+            mesh.num_faces(),
+            colours.as_deref(),
+            uv.as_deref(),
+            &cols(vertex),
+            &cols(face),
+        )
+        .map_err(value_error)?;
+        mesh = mesh.with_attributes(Some(crease::mesh::Attributes::Ply(pa)));
+        let options = WriteOptions::default();
+        let warnings =
+            detached(py, || write_mesh_with(&path, &mesh, &options))?.map_err(io_error)?;
+        return Ok(warnings
+            .into_iter()
+            .map(|w| format!("{}: {w}", path.display()))
+            .collect());
+    }
     let Some(like) = like else {
         return detached(py, || write_mesh(&path, &mesh))?.map_err(io_error);
     };

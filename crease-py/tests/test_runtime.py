@@ -460,3 +460,48 @@ def test_a_triangle_soup_is_welded_for_the_run(noisy_box):
     # the same result as the mesh itself, corner by corner
     ref, _ = crease.denoise(v, f)
     assert np.array_equal(out, ref[f.reshape(-1)])
+
+
+def test_write_takes_colours_texture_coordinates_and_named_columns(tmp_path, noisy_box):
+    # data computed in numpy written with the mesh, and read back as it went in
+    v, f = noisy_box
+    k = crease.curvature(v, f)
+    rgb = (np.arange(len(v) * 3).reshape(-1, 3) % 256).astype(np.uint8)  # trimesh-style
+    uv = np.stack([np.linspace(0, 1, len(v)), np.full(len(v), 0.25)], axis=1)
+    label = (np.arange(len(f)) % 3).astype(np.int32)
+    quality = np.nan_to_num(k.k_abs)
+    path = tmp_path / "k.ply"
+    crease.write(
+        path, v, f, colors=rgb, texcoords=uv,
+        vertex_properties={"quality": quality}, face_properties={"label": label},
+    )
+    v2, f2, a = crease.read(path, attributes=True)
+    assert np.array_equal(v2, v) and np.array_equal(f2, f)
+    assert np.array_equal(np.round(a["colors"][:, :3] * 255).astype(np.uint8), rgb)
+    assert np.all(a["colors"][:, 3] == 1.0)
+    assert np.array_equal(a["texcoords"], uv)
+    assert np.array_equal(a["vertex_properties"]["quality"], quality)
+    assert np.array_equal(a["face_properties"]["label"], label.astype(np.float64))
+    # OBJ takes the colours and texture coordinates and names what it drops
+    obj = tmp_path / "k.obj"
+    with pytest.warns(crease.CreaseWarning, match="quality"):
+        crease.write(
+            obj, v, f, colors=rgb / 255.0, texcoords=uv, vertex_properties={"quality": quality}
+        )
+    _, _, b = crease.read(obj, attributes=True)
+    assert b["texcoords"] is not None and b["colors"] is not None
+    # what does not fit is refused, and nothing is written
+    bad = tmp_path / "bad.ply"
+    holes = quality.copy()
+    holes[3] = np.nan
+    with pytest.raises(ValueError, match="not finite at vertex 3"):
+        crease.write(bad, v, f, vertex_properties={"k": holes})
+    with pytest.raises(ValueError, match="values for"):
+        crease.write(bad, v, f, vertex_properties={"q": quality[:-1]})
+    with pytest.raises(ValueError, match="`red`"):
+        crease.write(bad, v, f, vertex_properties={"red": quality})
+    with pytest.raises(ValueError, match="shape"):
+        crease.write(bad, v, f, colors=uv)
+    with pytest.raises(ValueError, match="one or the other"):
+        crease.write(bad, v, f, like=path, colors=rgb)
+    assert not bad.exists()

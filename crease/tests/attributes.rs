@@ -721,3 +721,77 @@ fn named_scalars_are_given_per_vertex_and_per_triangle() {
         vec![("attribute".to_string(), vec![1.0, 101.0, 201.0, 301.0])]
     );
 }
+
+#[test]
+fn columns_computed_elsewhere_are_written_and_read_back() {
+    use crease::mesh::PlyAttributes;
+    let mesh = shapes::icosphere(1);
+    let (n, m) = (mesh.num_vertices(), mesh.num_faces());
+    let colours: Vec<[f32; 4]> = (0..n)
+        .map(|i| [i as f32 / n as f32, 0.5, 1.0, 1.0])
+        .collect();
+    let uv: Vec<[f64; 2]> = (0..n).map(|i| [i as f64 / 7.0, 1.0 / 3.0]).collect();
+    let quality: Vec<f64> = (0..n).map(|i| (i as f64).sqrt()).collect();
+    let label: Vec<f64> = (0..m).map(|f| (f % 5) as f64).collect();
+    let vertex = vec![("quality".to_string(), quality.clone())];
+    let face = vec![("label".to_string(), label.clone())];
+    let pa = PlyAttributes::from_columns(n, m, Some(&colours), Some(&uv), &vertex, &face).unwrap();
+    let with = mesh.clone().with_attributes(Some(Attributes::Ply(pa)));
+    for encoding in [Encoding::Ascii, Encoding::BinaryLittleEndian] {
+        let options = WriteOptions {
+            ply: encoding,
+            ..WriteOptions::default()
+        };
+        let (bytes, warnings) = write(&with, Format::Ply, &options);
+        assert!(warnings.is_empty(), "{warnings:?}");
+        let back = read(&bytes, Format::Ply);
+        assert_eq!(back.mesh.positions(), mesh.positions());
+        assert_eq!(back.mesh.faces(), mesh.faces());
+        let a = back.mesh.attributes().unwrap();
+        assert_eq!(a.vertex_texcoords(n).unwrap(), uv);
+        let got = a.vertex_colours(n).unwrap();
+        for (g, c) in got.iter().zip(&colours) {
+            for k in 0..4 {
+                assert!((g[k] - c[k]).abs() <= 0.5 / 255.0 + 1e-7, "{g:?} {c:?}");
+            }
+        }
+        let vs = a.vertex_scalars(n);
+        assert_eq!(
+            vs.last().unwrap(),
+            &("quality".to_string(), quality.clone())
+        );
+        assert_eq!(
+            a.face_scalars(m),
+            vec![("label".to_string(), label.clone())]
+        );
+    }
+    // into OBJ: colours and texture coordinates carry over, the other columns are named
+    let (bytes, warnings) = write(&with, Format::Obj, &WriteOptions::default());
+    let text = String::from_utf8(bytes).unwrap();
+    assert_eq!(text.lines().filter(|l| l.starts_with("vt ")).count(), n);
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("quality") && w.contains("label")),
+        "{warnings:?}"
+    );
+    let back = read(text.as_bytes(), Format::Obj);
+    assert!(back.mesh.attributes().unwrap().vertex_colours(n).is_some());
+    // columns that do not fit are errors naming them
+    let bad = |v: &[(String, Vec<f64>)], f: &[(String, Vec<f64>)]| {
+        PlyAttributes::from_columns(n, m, None, None, v, f).unwrap_err()
+    };
+    let col = |name: &str, len: usize| vec![(name.to_string(), vec![1.0; len])];
+    assert!(bad(&col("q", n - 1), &[]).contains("`q` has 41 values for 42 vertices"));
+    assert!(bad(&col("red", n), &[]).contains("`red`"));
+    assert!(bad(&col("a b", n), &[]).contains("not a PLY name"));
+    assert!(bad(&[], &col("vertex_indices", m)).contains("`vertex_indices`"));
+    let mut nan = col("k", n);
+    nan[0].1[3] = f64::NAN;
+    assert!(bad(&nan, &[]).contains("not finite at vertex 3"));
+    assert!(
+        PlyAttributes::from_columns(n, m, Some(&colours[1..]), None, &[], &[])
+            .unwrap_err()
+            .contains("colours")
+    );
+}

@@ -511,7 +511,17 @@ def read(path: Any, *, attributes: bool = False) -> Tuple[Any, ...]:
     return v, f
 
 
-def write(path: Any, vertices: Any, faces: Any = None, *, like: Any = None) -> None:
+def write(
+    path: Any,
+    vertices: Any,
+    faces: Any = None,
+    *,
+    like: Any = None,
+    colors: Any = None,
+    texcoords: Any = None,
+    vertex_properties: Optional[Dict[str, Any]] = None,
+    face_properties: Optional[Dict[str, Any]] = None,
+) -> None:
     """Write a mesh file (format by extension), atomically: nothing half-written on failure.
 
     Floats are written so that they read back bit-identical. ``like``: the file the mesh was
@@ -521,11 +531,73 @@ def write(path: Any, vertices: Any, faces: Any = None, *, like: Any = None) -> N
     ``crease denoise`` does; what the output's format cannot hold is named in a
     :class:`CreaseWarning`. Raises ``OSError``, and ``ValueError`` when the faces or the vertex
     count are not ``like``'s.
+
+    Without ``like``, data computed elsewhere can be written with the mesh, as :func:`read`
+    with ``attributes=True`` gives it: ``colors`` (``(n, 3)`` or ``(n, 4)``, floats in 0-1 or
+    integers in 0-255, as trimesh holds them; written as ``uchar red green blue alpha``),
+    ``texcoords`` (``(n, 2)``), and ``vertex_properties`` / ``face_properties`` (name -> one
+    finite value per vertex / per face, e.g. ``{"quality": curvature.k_abs}``, written as
+    ``double`` properties). A PLY file holds them all; OBJ and OFF take the colours and texture
+    coordinates, and a :class:`CreaseWarning` names what they drop. Raises ``ValueError`` for
+    a column of the wrong length, a name that is taken or not a PLY name, or a value that is
+    not finite.
     """
     v, f = _mesh(vertices, faces)
     src = None if like is None else _path(like)
-    for w in _crease.write(_path(path), v, f, src):
+    columns = None
+    given = [x is not None for x in (colors, texcoords, vertex_properties, face_properties)]
+    if any(given):
+        if src is not None:
+            raise ValueError(
+                "like= writes the data of the file the mesh was read from; colors, texcoords "
+                "and properties are for a mesh without one: give one or the other"
+            )
+        columns = (
+            _colors(colors),
+            None if texcoords is None else _float_rows(texcoords, 2, "texcoords"),
+            _named_columns(vertex_properties, "vertex_properties"),
+            _named_columns(face_properties, "face_properties"),
+        )
+    for w in _crease.write(_path(path), v, f, src, columns):
         _warnings.warn(w, CreaseWarning, stacklevel=2)
+
+
+def _float_rows(a: Any, k: int, what: str) -> np.ndarray:
+    """``a`` as a C-ordered ``float64 (n, k)`` array."""
+    arr = np.asarray(a)
+    if arr.ndim != 2 or arr.shape[1] != k:
+        raise ValueError(f"{what} must have shape (n, {k}), got {arr.shape}")
+    return np.ascontiguousarray(arr, dtype=np.float64)
+
+
+def _colors(colors: Any) -> Optional[np.ndarray]:
+    """Colours as RGBA floats in 0-1: integers are read as 0-255, a missing alpha is 1."""
+    if colors is None:
+        return None
+    arr = np.asarray(colors)
+    if arr.ndim != 2 or arr.shape[1] not in (3, 4):
+        raise ValueError(f"colors must have shape (n, 3) or (n, 4), got {arr.shape}")
+    out = arr.astype(np.float64)
+    if np.issubdtype(arr.dtype, np.integer):
+        out /= 255.0
+    if out.shape[1] == 3:
+        out = np.hstack([out, np.ones((len(out), 1))])
+    return np.ascontiguousarray(out)
+
+
+def _named_columns(cols: Optional[Dict[str, Any]], what: str) -> List[Tuple[str, np.ndarray]]:
+    """``{name: values}`` as ``[(name, float64 (k,))]``, in the dict's order."""
+    if cols is None:
+        return []
+    out = []
+    for name, values in cols.items():
+        if not isinstance(name, str):
+            raise TypeError(f"{what}: names must be str, got {type(name).__name__}")
+        arr = np.asarray(values)
+        if arr.ndim != 1:
+            raise ValueError(f"{what}[{name!r}] must be one-dimensional, got shape {arr.shape}")
+        out.append((name, np.ascontiguousarray(arr, dtype=np.float64)))
+    return out
 
 
 def curve(

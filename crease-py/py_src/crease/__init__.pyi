@@ -184,8 +184,13 @@ def write(
     faces: Optional[npt.ArrayLike] = None,
     *,
     like: Any = None,
+    colors: Optional[npt.ArrayLike] = None,
+    texcoords: Optional[npt.ArrayLike] = None,
+    vertex_properties: Optional[Dict[str, npt.ArrayLike]] = None,
+    face_properties: Optional[Dict[str, npt.ArrayLike]] = None,
 ) -> None:
-    """Write a mesh file (format by extension), atomically; ``like`` keeps a file's data."""
+    """Write a mesh file (format by extension), atomically; ``like`` keeps a file's data, or
+    colours, texture coordinates and named per-vertex / per-face values are written with it."""
 
 def curve(
     points: npt.ArrayLike | Sequence[npt.ArrayLike],

@@ -48,6 +48,14 @@ def write(
     vertices: npt.NDArray[np.float64],
     faces: npt.NDArray[Any],
     like: Optional[str] = None,
+    columns: Optional[
+        Tuple[
+            Optional[npt.NDArray[np.float64]],
+            Optional[npt.NDArray[np.float64]],
+            List[Tuple[str, npt.NDArray[np.float64]]],
+            List[Tuple[str, npt.NDArray[np.float64]]],
+        ]
+    ] = None,
 ) -> List[str]: ...
 def curve(
     polygons: List[npt.NDArray[np.float64]],

@@ -284,6 +284,14 @@ impl Mesh {
         self.attributes = attributes.map(Arc::new);
     }
 
+    /// This mesh carrying `attributes`, to be written with it (e.g.
+    /// [`PlyAttributes::from_columns`] for columns computed elsewhere); `None` carries nothing.
+    /// The attributes must describe this mesh's vertices and faces (as the columns' lengths do).
+    pub fn with_attributes(mut self, attributes: Option<Attributes>) -> Mesh {
+        self.set_attributes(attributes);
+        self
+    }
+
     /// This mesh's positions and faces with the attributes and face flips of `source`, which
     /// must have the same vertex count and the same faces (for example the mesh a computation
     /// started from): for results built as a new mesh rather than by moving `source`'s vertices.

@@ -229,6 +229,177 @@ impl PlyAttributes {
             .collect()
     }
 
+    /// PLY data for a mesh of `num_vertices` vertices and `num_faces` triangles, made from
+    /// columns of values, so that a mesh computed elsewhere can be written with them (through
+    /// [`crate::Mesh::with_attributes`]). The vertex element is `double x y z`, then `uchar red
+    /// green blue alpha` from `colours` (RGBA in 0–1, clamped, times 255, rounded), `double
+    /// texture_u texture_v` from `texcoords`, then each of `vertex` as a `double` property; the
+    /// face element `list uchar uint vertex_indices`, then each of `face` as a `double`
+    /// property. Written as OBJ or OFF, the colours and texture coordinates carry over and the
+    /// other columns are named as dropped.
+    ///
+    /// # Errors
+    /// A sentence naming the column: a length that is not the vertex or face count, a name that
+    /// is empty, holds white space, repeats, or is one of the names above, or a value that is
+    /// not finite.
+    pub fn from_columns(
+        num_vertices: usize,
+        num_faces: usize,
+        colours: Option<&[[f32; 4]]>,
+        texcoords: Option<&[[f64; 2]]>,
+        vertex: &[(String, Vec<f64>)],
+        face: &[(String, Vec<f64>)],
+    ) -> Result<PlyAttributes, String> {
+        const TAKEN: [&str; 12] = [
+            "x",
+            "y",
+            "z",
+            "nx",
+            "ny",
+            "nz",
+            "red",
+            "green",
+            "blue",
+            "alpha",
+            "texture_u",
+            "texture_v",
+        ];
+        let check = |what: &str, cols: &[(String, Vec<f64>)], len: usize, taken: &[&str]| {
+            let mut seen: Vec<&str> = Vec::new();
+            for (name, values) in cols {
+                if name.is_empty() || name.chars().any(|c| c.is_whitespace() || c.is_control()) {
+                    return Err(format!(
+                        "{what} property name {name:?} is not a PLY name (empty or with white space)"
+                    ));
+                }
+                if taken.contains(&name.as_str()) || seen.contains(&name.as_str()) {
+                    return Err(format!(
+                        "{what} property `{name}` is given twice, or is a name the writer uses"
+                    ));
+                }
+                seen.push(name);
+                if values.len() != len {
+                    let many = if what == "vertex" {
+                        "vertices"
+                    } else {
+                        "faces"
+                    };
+                    return Err(format!(
+                        "{what} property `{name}` has {} values for {len} {many}",
+                        values.len()
+                    ));
+                }
+                if let Some(i) = values.iter().position(|x| !x.is_finite()) {
+                    return Err(format!(
+                        "{what} property `{name}` is not finite at {what} {i} ({})",
+                        values[i]
+                    ));
+                }
+            }
+            Ok(())
+        };
+        check("vertex", vertex, num_vertices, &TAKEN)?;
+        check("face", face, num_faces, &["vertex_indices"])?;
+        if let Some(c) = colours {
+            if c.len() != num_vertices {
+                return Err(format!(
+                    "colours: {} rows for {num_vertices} vertices",
+                    c.len()
+                ));
+            }
+            if let Some(i) = c.iter().position(|c| c.iter().any(|x| !x.is_finite())) {
+                return Err(format!("colours: not finite at vertex {i}"));
+            }
+        }
+        if let Some(t) = texcoords {
+            if t.len() != num_vertices {
+                return Err(format!(
+                    "texture coordinates: {} rows for {num_vertices} vertices",
+                    t.len()
+                ));
+            }
+            if let Some(i) = t.iter().position(|t| t.iter().any(|x| !x.is_finite())) {
+                return Err(format!("texture coordinates: not finite at vertex {i}"));
+            }
+        }
+        let scalar = |name: &str, t: Scalar| Property {
+            name: name.as_bytes().to_vec(),
+            kind: Kind::Scalar(t),
+        };
+        let mut props = vec![
+            scalar("x", Scalar::F64),
+            scalar("y", Scalar::F64),
+            scalar("z", Scalar::F64),
+        ];
+        let mut derived = vec![
+            Derived::Position(0),
+            Derived::Position(1),
+            Derived::Position(2),
+        ];
+        if colours.is_some() {
+            for n in ["red", "green", "blue", "alpha"] {
+                props.push(scalar(n, Scalar::U8));
+                derived.push(Derived::Kept);
+            }
+        }
+        if texcoords.is_some() {
+            for n in ["texture_u", "texture_v"] {
+                props.push(scalar(n, Scalar::F64));
+                derived.push(Derived::Kept);
+            }
+        }
+        for (n, _) in vertex {
+            props.push(scalar(n, Scalar::F64));
+            derived.push(Derived::Kept);
+        }
+        let mut values = Vec::new();
+        for v in 0..num_vertices {
+            if let Some(c) = colours {
+                values.extend(
+                    c[v].iter()
+                        .map(|x| (f64::from(*x).clamp(0.0, 1.0) * 255.0).round()),
+                );
+            }
+            if let Some(t) = texcoords {
+                values.extend_from_slice(&t[v]);
+            }
+            values.extend(vertex.iter().map(|(_, col)| col[v]));
+        }
+        let vertex_el = KeptElement {
+            name: b"vertex".to_vec(),
+            count: num_vertices as u64,
+            props,
+            derived,
+            values,
+            polygon_sizes: Vec::new(),
+        };
+        let mut props = vec![Property {
+            name: b"vertex_indices".to_vec(),
+            kind: Kind::List(Scalar::U8, Scalar::U32),
+        }];
+        let mut derived = vec![Derived::FaceIndices];
+        for (n, _) in face {
+            props.push(scalar(n, Scalar::F64));
+            derived.push(Derived::Kept);
+        }
+        let mut values = Vec::with_capacity(num_faces * face.len());
+        for f in 0..num_faces {
+            values.extend(face.iter().map(|(_, col)| col[f]));
+        }
+        let face_el = KeptElement {
+            name: b"face".to_vec(),
+            count: num_faces as u64,
+            props,
+            derived,
+            values,
+            polygon_sizes: Vec::new(),
+        };
+        Ok(PlyAttributes {
+            comments: Vec::new(),
+            elements: vec![vertex_el, face_el],
+        })
+    }
+
     fn has_normals(&self) -> bool {
         self.elements
             .iter()
