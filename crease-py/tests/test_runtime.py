@@ -492,10 +492,10 @@ def test_write_takes_colours_texture_coordinates_and_named_columns(tmp_path, noi
     assert b["texcoords"] is not None and b["colors"] is not None
     # what does not fit is refused, and nothing is written
     bad = tmp_path / "bad.ply"
-    holes = quality.copy()
-    holes[3] = np.nan
+    holes = uv.copy()
+    holes[3, 1] = np.nan
     with pytest.raises(ValueError, match="not finite at vertex 3"):
-        crease.write(bad, v, f, vertex_properties={"k": holes})
+        crease.write(bad, v, f, texcoords=holes)
     with pytest.raises(ValueError, match="values for"):
         crease.write(bad, v, f, vertex_properties={"q": quality[:-1]})
     with pytest.raises(ValueError, match="`red`"):

@@ -786,9 +786,28 @@ fn columns_computed_elsewhere_are_written_and_read_back() {
     assert!(bad(&col("red", n), &[]).contains("`red`"));
     assert!(bad(&col("a b", n), &[]).contains("not a PLY name"));
     assert!(bad(&[], &col("vertex_indices", m)).contains("`vertex_indices`"));
-    let mut nan = col("k", n);
-    nan[0].1[3] = f64::NAN;
-    assert!(bad(&nan, &[]).contains("not finite at vertex 3"));
+    let mut uv_nan = uv.clone();
+    uv_nan[3][1] = f64::NAN;
+    assert!(
+        PlyAttributes::from_columns(n, m, None, Some(&uv_nan), &[], &[])
+            .unwrap_err()
+            .contains("not finite at vertex 3")
+    );
+    // a property may be undefined somewhere (NaN, ±∞): written and read back as such
+    let mut holes = col("k", n);
+    holes[0].1[3] = f64::NAN;
+    holes[0].1[4] = f64::NEG_INFINITY;
+    let pa = PlyAttributes::from_columns(n, m, None, None, &holes, &[]).unwrap();
+    let with = mesh.clone().with_attributes(Some(Attributes::Ply(pa)));
+    for encoding in [Encoding::Ascii, Encoding::BinaryBigEndian] {
+        let options = WriteOptions {
+            ply: encoding,
+            ..WriteOptions::default()
+        };
+        let back = read(&write(&with, Format::Ply, &options).0, Format::Ply);
+        let k = &back.mesh.attributes().unwrap().vertex_scalars(n)[0].1;
+        assert!(k[3].is_nan() && k[4] == f64::NEG_INFINITY && k[5] == 1.0);
+    }
     assert!(
         PlyAttributes::from_columns(n, m, Some(&colours[1..]), None, &[], &[])
             .unwrap_err()

@@ -536,11 +536,11 @@ def write(
     with ``attributes=True`` gives it: ``colors`` (``(n, 3)`` or ``(n, 4)``, floats in 0-1 or
     integers in 0-255, as trimesh holds them; written as ``uchar red green blue alpha``),
     ``texcoords`` (``(n, 2)``), and ``vertex_properties`` / ``face_properties`` (name -> one
-    finite value per vertex / per face, e.g. ``{"quality": curvature.k_abs}``, written as
+    value per vertex / per face, NaN allowed, e.g. ``{"quality": curvature.k_abs}``, written as
     ``double`` properties). A PLY file holds them all; OBJ and OFF take the colours and texture
     coordinates, and a :class:`CreaseWarning` names what they drop. Raises ``ValueError`` for
-    a column of the wrong length, a name that is taken or not a PLY name, or a value that is
-    not finite.
+    a column of the wrong length, a name that is taken or not a PLY name, or colours or texture
+    coordinates that are not finite.
     """
     v, f = _mesh(vertices, faces)
     src = None if like is None else _path(like)

@@ -238,10 +238,13 @@ impl PlyAttributes {
     /// property. Written as OBJ or OFF, the colours and texture coordinates carry over and the
     /// other columns are named as dropped.
     ///
+    /// A property may hold NaN and infinities (a curvature undefined at the boundary): PLY
+    /// writes and reads them.
+    ///
     /// # Errors
     /// A sentence naming the column: a length that is not the vertex or face count, a name that
-    /// is empty, holds white space, repeats, or is one of the names above, or a value that is
-    /// not finite.
+    /// is empty, holds white space, repeats, or is one of the names above, or colours or texture
+    /// coordinates that are not finite.
     pub fn from_columns(
         num_vertices: usize,
         num_faces: usize,
@@ -287,12 +290,6 @@ impl PlyAttributes {
                     return Err(format!(
                         "{what} property `{name}` has {} values for {len} {many}",
                         values.len()
-                    ));
-                }
-                if let Some(i) = values.iter().position(|x| !x.is_finite()) {
-                    return Err(format!(
-                        "{what} property `{name}` is not finite at {what} {i} ({})",
-                        values[i]
                     ));
                 }
             }
