@@ -322,17 +322,23 @@ fn curvature<'py>(
     let (c, report, kinds) = detached(py, || {
         let c = crease::curvature::vertex_curvatures(&mesh);
         let report = crease::curvature::curvature_report(&mesh, &c);
-        let kinds: Vec<u8> = mesh
-            .topology()
-            .kind
-            .iter()
-            .map(|k| match k {
-                VertexKind::Interior => 0,
-                VertexKind::Boundary => 1,
-                VertexKind::NonManifold => 2,
-                VertexKind::Isolated => 3,
-            })
-            .collect();
+        let kinds_of = |m: &Mesh| -> Vec<u8> {
+            m.topology()
+                .kind
+                .iter()
+                .map(|k| match k {
+                    VertexKind::Interior => 0,
+                    VertexKind::Boundary => 1,
+                    VertexKind::NonManifold => 2,
+                    VertexKind::Isolated => 3,
+                })
+                .collect()
+        };
+        // the kinds of the surface measured: the welded one for a mesh split along seams
+        let kinds = match crease::mesh::weld_seams(&mesh) {
+            Some(w) => w.spread(&kinds_of(&w.mesh)),
+            None => kinds_of(&mesh),
+        };
         (c, report, kinds)
     })?;
     let n = c.theta.len();
@@ -486,10 +492,15 @@ fn attributes_to_py<'py>(
         }
         Ok(out)
     };
-    d.set_item(
-        "vertex_properties",
-        columns(a.map(|a| a.vertex_scalars(n)).unwrap_or_default())?,
-    )?;
+    // the columns given as `colors` and `texcoords` are not given again
+    let given = a.map(|a| a.colour_and_texcoord_names()).unwrap_or_default();
+    let vertex: Vec<(String, Vec<f64>)> = a
+        .map(|a| a.vertex_scalars(n))
+        .unwrap_or_default()
+        .into_iter()
+        .filter(|(name, _)| !given.contains(name))
+        .collect();
+    d.set_item("vertex_properties", columns(vertex)?)?;
     d.set_item(
         "face_properties",
         columns(a.map(|a| a.face_scalars(m)).unwrap_or_default())?,
@@ -531,9 +542,10 @@ fn write(
             })
             .transpose()
         };
+        // clamped to 0–1 before the cast, so that a large finite value is not made infinite
         let colours: Option<Vec<[f32; 4]>> = rows(colours, 4, "colors")?.map(|r| {
             r.iter()
-                .map(|c| [0, 1, 2, 3].map(|k| c[k] as f32))
+                .map(|c| [0, 1, 2, 3].map(|k| c[k].clamp(0.0, 1.0) as f32))
                 .collect()
         });
         let uv: Option<Vec<[f64; 2]>> =

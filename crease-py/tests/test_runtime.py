@@ -66,6 +66,8 @@ def test_progress_true_shows_a_line_on_stderr_and_changes_nothing(noisy_box, cap
         assert err.startswith(f"\rcrease {method}") and "done after step" in err, repr(err)
     with pytest.raises(TypeError, match="progress must be True or callable"):
         crease.denoise(v, f, progress="yes")
+    quiet, _ = crease.denoise(v, f, max_steps=12, progress=False)
+    assert np.array_equal(quiet, plain) and capsys.readouterr().err == ""
 
 
 def test_progress_returning_false_cancels_and_returns_the_iterate(noisy_box):
@@ -413,12 +415,26 @@ def test_read_gives_what_the_file_holds_as_arrays(tmp_path):
     assert a["colors"].dtype == np.float32 and a["colors"].shape == (5, 4)
     assert np.allclose(a["colors"][3], [0.2, 0.4, 0.6, 1.0])
     assert np.array_equal(a["texcoords"], verts["uv"].astype(np.float64))
+    # the other vertex properties (those read as colours and texture coordinates are not
+    # given twice)
     props = a["vertex_properties"]
-    assert list(props) == ["red", "green", "blue", "texture_u", "texture_v", "quality"]
-    assert np.array_equal(props["quality"], verts["q"]) and props["red"].tolist() == [255, 0, 0, 51, 0]
+    assert list(props) == ["quality"]
+    assert np.array_equal(props["quality"], verts["q"])
     # the quad's label on both of its triangles
     assert a["face_properties"]["label"].tolist() == [7, 7, 8, 9, 10, 11]
     assert any("quality" in h for h in a["held"]), a["held"]
+    # the arrays as read go back out as they are
+    again = tmp_path / "again.ply"
+    crease.write(
+        again, v, f, colors=a["colors"], texcoords=a["texcoords"],
+        vertex_properties=a["vertex_properties"], face_properties=a["face_properties"],
+    )
+    _, _, b = crease.read(again, attributes=True)
+    for key in ("colors", "texcoords"):
+        assert np.array_equal(b[key], a[key]), key
+    assert list(b["vertex_properties"]) == ["quality"]
+    assert np.array_equal(b["vertex_properties"]["quality"], verts["q"])
+    assert np.array_equal(b["face_properties"]["label"], a["face_properties"]["label"])
     # read without attributes: the same two arrays
     with pytest.warns(crease.CreaseWarning, match="polygon"):
         v2, f2 = crease.read(src)
@@ -460,6 +476,10 @@ def test_a_triangle_soup_is_welded_for_the_run(noisy_box):
     # the same result as the mesh itself, corner by corner
     ref, _ = crease.denoise(v, f)
     assert np.array_equal(out, ref[f.reshape(-1)])
+    # the curvatures are the welded surface's, kinds included
+    k, ks = crease.curvature(v, f), crease.curvature(soup_v, soup_f)
+    assert np.isclose(ks.e20, k.e20, rtol=1e-12) and np.all(ks.kind == "interior")
+    assert np.allclose(ks.k_abs, k.k_abs[f.reshape(-1)], rtol=1e-12, atol=1e-15)
 
 
 def test_write_takes_colours_texture_coordinates_and_named_columns(tmp_path, noisy_box):

@@ -565,6 +565,25 @@ fn a_mesh_split_along_seams_is_welded_for_the_run_and_its_copies_move_together()
                 assert_eq!(out.mesh.positions()[v], at, "{} vertex {v}", m.name());
             }
         }
+        // the report names the pins as given, and a pin past the input's vertices is an
+        // error that gives the input's count
+        let json = out.report_json().to_string();
+        assert!(
+            json.contains(&format!("\"pins\":[{pinned}]")),
+            "{}: {json}",
+            m.name()
+        );
+        let far = soup.num_vertices() as u32 + 5;
+        let msg = run(m.name(), &soup, &quick(*m, vec![far]))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains(&format!(
+                "pinned vertex {far} does not exist (the mesh has {} vertices)",
+                soup.num_vertices()
+            )),
+            "{msg}"
+        );
         assert!(!lengths.is_empty() && lengths.iter().all(|&l| l == soup.num_vertices()));
     }
 }

@@ -256,6 +256,8 @@ def denoise(
             )
         given[name] = value
         given_as[name] = key
+    if progress is not None and not callable(progress) and not progress:
+        progress = None  # False, 0: no progress
     bar = _Bar(f"crease {method}") if progress is True else None
     if bar is None and progress is not None and not callable(progress):
         raise TypeError(
@@ -420,7 +422,10 @@ def energy_and_gradient(
     ``energy`` is ``"tagc"`` (E20, total absolute curvature, the paper's regulariser) or
     ``"naive"`` (E19). The gradient is a ``float64 (n, 3)`` array in the mesh's units (E is in
     radians and scale invariant, so the gradient scales like 1/length); it is zero at
-    non-interior vertices. Use it to add the regulariser to your own objective.
+    non-interior vertices. Use it to add the regulariser to your own objective. It is the
+    energy of the mesh as given, a function of every vertex: a mesh split along seams is not
+    welded here (its seams are boundaries, left out of E), unlike in ``denoise``, ``noise``
+    and ``curvature``.
     """
     v, f = _mesh(vertices, faces)
     return _crease.energy_and_gradient(v, f, energy)
@@ -493,15 +498,17 @@ def read(path: Any, *, attributes: bool = False) -> Tuple[Any, ...]:
     - ``has_normals``: whether the file stores vertex normals (``write(..., like=)``
       recomputes them from the new vertices);
     - ``vertex_properties``: name -> ``float64 (n,)``, every scalar property of a PLY vertex
-      element but ``x y z nx ny nz``, values as stored (a ``uchar red`` stays 0-255; scanner
-      ``quality``, ``intensity``, ``confidence`` ...);
+      element but ``x y z nx ny nz`` and those read as ``colors`` and ``texcoords``, values as
+      stored (scanner ``quality``, ``intensity``, ``confidence`` ...);
     - ``face_properties``: name -> ``float64 (m,)``, one value per triangle: every scalar
       property of a PLY face element (a polygon's value on each of its triangles) and a binary
       STL's 16-bit ``attribute``;
     - ``held``: what the file holds, as ``crease denoise`` names it in its messages.
 
     Everything listed, and more (list properties, other elements, materials, groups,
-    comments), is written back by :func:`write` with ``like=path``.
+    comments), is written back by :func:`write` with ``like=path``; the arrays alone, changed
+    or not, by ``write(path, V, F, colors=..., texcoords=..., vertex_properties=...,
+    face_properties=...)``.
     """
     v, f, warnings, attrs = _crease.read(_path(path), attributes)
     for w in warnings:

@@ -170,6 +170,12 @@ pub trait MethodReport: std::fmt::Debug + Send + Sync + 'static {
     fn cancelled(&self) -> bool;
     /// For downcasting to the concrete report ([`Output::report_as`]).
     fn as_any(&self) -> &dyn Any;
+    /// Sets the pins the report names to `pins`: [`run_method`] gives a run on a welded mesh
+    /// its pins on the welded vertices, and puts the caller's back in the report with this.
+    /// The default does nothing (a report that names no pins).
+    fn set_pins(&mut self, pins: &[u32]) {
+        let _ = pins;
+    }
 }
 
 /// The result of a run: the output mesh (input's vertex order and faces) and the report.
@@ -448,6 +454,20 @@ pub fn run_method(
     let Some(run) = RunMesh::of(mesh) else {
         return method.run(mesh, request, progress);
     };
+    if let Some(&p) = request
+        .pins
+        .iter()
+        .find(|&&p| p as usize >= mesh.num_vertices())
+    {
+        return Err(failed(
+            method.name(),
+            format!(
+                "pinned vertex {p} does not exist (the mesh has {} vertices)",
+                mesh.num_vertices()
+            ),
+        ));
+    }
+    let pins = &request.pins;
     let request = run.request(request);
     // the callback sees the iterates in the input's vertex order
     let mut positions: Vec<DVec3> = Vec::new();
@@ -462,9 +482,13 @@ pub fn run_method(
             })
         }
     };
-    method
-        .run(run.mesh(), &request, &mut spread)
-        .map(|out| run.restore(out, mesh))
+    method.run(run.mesh(), &request, &mut spread).map(|out| {
+        let mut out = run.restore(out, mesh);
+        if run.welded.is_some() && !pins.is_empty() {
+            out.report.set_pins(pins);
+        }
+        out
+    })
 }
 
 /// The mesh the methods run on for a mesh with seams or repeated faces ([`run_method`]), and
@@ -700,6 +724,12 @@ impl MethodReport for FlowReport {
     }
     fn as_any(&self) -> &dyn Any {
         self
+    }
+    fn set_pins(&mut self, pins: &[u32]) {
+        self.options.pins = pins.to_vec();
+        if let Some(b) = self.init_report.as_mut() {
+            b.options.pins = pins.to_vec();
+        }
     }
 }
 
@@ -1377,6 +1407,9 @@ impl MethodReport for BnfReport {
     }
     fn as_any(&self) -> &dyn Any {
         self
+    }
+    fn set_pins(&mut self, pins: &[u32]) {
+        self.options.pins = pins.to_vec();
     }
 }
 

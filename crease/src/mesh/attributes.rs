@@ -108,6 +108,16 @@ impl Attributes {
         }
     }
 
+    /// The names among [`Attributes::vertex_scalars`] that hold the colours and texture
+    /// coordinates [`Attributes::vertex_colours`] and [`Attributes::vertex_texcoords`] give
+    /// (PLY only: other formats name none).
+    pub fn colour_and_texcoord_names(&self) -> Vec<String> {
+        match self {
+            Attributes::Ply(a) => a.colour_and_texcoord_names(),
+            _ => Vec::new(),
+        }
+    }
+
     /// The file's named per-triangle scalars, one value per face of the mesh: every scalar
     /// property of a PLY file's face element, a polygon's value on each triangle of its fan
     /// ([`PlyAttributes::face_scalars`]); the 16-bit `attribute` of each binary STL triangle.
@@ -186,7 +196,7 @@ impl Attributes {
         let dropped = self.describe_except(num_vertices, carried);
         if !dropped.is_empty() {
             w.push(format!(
-                "not converted from the {} input to {} and dropped: {}{}",
+                "not converted from {} to {} and dropped: {}{}",
                 self.format().extension().to_ascii_uppercase(),
                 format.extension().to_ascii_uppercase(),
                 dropped.join(", "),

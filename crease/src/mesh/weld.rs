@@ -8,9 +8,16 @@
 //! seam vertices are boundary vertices, which the denoisers hold fixed, and a soup has no vertex
 //! left to move (`crease denoise` returned it unchanged).
 //!
-//! [`weld_seams`] merges every set of vertices that are on a boundary edge (an edge with one
-//! face) and have bit-identical coordinates (`−0.0` and `0.0` taken as equal) into its first
-//! vertex in index order, and renumbers the vertices that remain in their original order. Faces
+//! [`weld_seams`] finds the seams from the boundary edges (edges with one face): boundary
+//! edges whose ends lie at the same two positions (bit-identical coordinates, `−0.0` and `0.0`
+//! taken as equal) form a seam when the third corners of their faces lie at two or more
+//! positions, i.e. when the edge joins faces on different sides of it. The two sides of a
+//! double-sided sheet (a sheet and a reversed copy with its own vertices) also have coinciding
+//! rims, but there each rim edge's faces lie on each other: welding them would make a pillow
+//! of zero thickness whose rim is a fold, which the flows pull in, so they are left as they
+//! are. Every set of vertices that are ends of seam edges and lie at one position is merged
+//! into its first vertex in index order, and the vertices that remain are renumbered in their
+//! original order. Faces
 //! are renumbered, then coherently oriented again ([`Mesh::orient_coherently`]), since the two
 //! sides of a seam may list their faces in opposite orders. Vertices that are not on a boundary
 //! edge are never merged: two closed parts that touch at a point stay two parts. The denoisers
@@ -54,73 +61,135 @@ fn key(x: f64) -> u64 {
 }
 
 /// For every vertex of `mesh`, the vertex it is merged into (itself when kept), and the number
-/// merged; `None` when no two boundary vertices coincide.
+/// merged; `None` when there is nothing to weld (see the module docs for the rule).
 fn targets(mesh: &Mesh) -> Option<(Vec<u32>, usize)> {
-    let on_boundary = boundary_vertices(mesh)?;
+    let edges = boundary_edges(mesh)?;
     let n = mesh.num_vertices();
     let p = mesh.positions();
+    // position ids: the first vertex (in index order) at each position the edges touch
+    let mut touched = vec![false; n];
+    for e in &edges {
+        for v in e {
+            touched[*v as usize] = true;
+        }
+    }
     let mut first: HashMap<[u64; 3], u32> = HashMap::new();
+    let mut pid = vec![u32::MAX; n];
+    for v in 0..n {
+        if touched[v] {
+            pid[v] = *first.entry(p[v].to_array().map(key)).or_insert(v as u32);
+        }
+    }
+    drop(first);
+    // boundary edges grouped by the positions of their ends; a group whose faces' third
+    // corners lie at two or more positions joins faces on different sides: a seam
+    let mut groups: Vec<(u64, u32, u32)> = edges
+        .iter()
+        .enumerate()
+        .map(|(i, &[a, b, c])| {
+            let (x, y) = (pid[a as usize], pid[b as usize]);
+            let g = (u64::from(x.min(y)) << 32) | u64::from(x.max(y));
+            (g, pid[c as usize], i as u32)
+        })
+        .collect();
+    groups.par_sort_unstable();
+    let mut seam = vec![false; n];
+    let mut i = 0;
+    while i < groups.len() {
+        let mut j = i + 1;
+        while j < groups.len() && groups[j].0 == groups[i].0 {
+            j += 1;
+        }
+        if groups[i..j].iter().any(|g| g.1 != groups[i].1) {
+            for g in &groups[i..j] {
+                let [a, b, _] = edges[g.2 as usize];
+                seam[a as usize] = true;
+                seam[b as usize] = true;
+            }
+        }
+        i = j;
+    }
     let mut target: Vec<u32> = (0..n as u32).collect();
+    let mut rep: HashMap<u32, u32> = HashMap::new();
     let mut merged = 0;
     for v in 0..n {
-        if !on_boundary[v] {
+        if !seam[v] {
             continue;
         }
-        match first.entry(p[v].to_array().map(key)) {
-            std::collections::hash_map::Entry::Occupied(e) => {
-                target[v] = *e.get();
-                merged += 1;
-            }
-            std::collections::hash_map::Entry::Vacant(e) => {
-                e.insert(v as u32);
-            }
+        let r = *rep.entry(pid[v]).or_insert(v as u32);
+        if r != v as u32 {
+            target[v] = r;
+            merged += 1;
         }
     }
     (merged > 0).then_some((target, merged))
 }
 
-/// Which vertices are on a boundary edge (an edge of one face); `None` when no edge is. From
-/// the topology when the mesh has built it, else from a sorted list of the edges, which is
-/// dropped again: a closed mesh, the common case, does not keep a topology of the input only
-/// to find that it has no seam (95 MB at 932k vertices).
-fn boundary_vertices(mesh: &Mesh) -> Option<Vec<bool>> {
-    let n = mesh.num_vertices();
-    let mut on_boundary = vec![false; n];
-    let mut any = false;
+/// The boundary edges of `mesh` (edges of one face), each as `[a, b, c]` with `c` the third
+/// corner of its face; `None` when it has none. From the topology when the mesh has built it,
+/// else from a sorted list of the edges, which is dropped again: a closed mesh, the common
+/// case, does not keep a topology of the input only to find that it has no seam (95 MB at
+/// 932k vertices).
+fn boundary_edges(mesh: &Mesh) -> Option<Vec<[u32; 3]>> {
+    let faces = mesh.faces();
+    let third = |f: usize, a: u32, b: u32| -> u32 {
+        let face = faces[f];
+        face.into_iter()
+            .find(|&v| v != a && v != b)
+            .unwrap_or(face[0])
+    };
     if let Some(topo) = mesh.topology_if_built() {
-        for &e in &topo.boundary_edges {
-            for v in topo.edges[e as usize] {
-                on_boundary[v as usize] = true;
-            }
-            any = true;
-        }
-        return any.then_some(on_boundary);
+        let out: Vec<[u32; 3]> = topo
+            .boundary_edges
+            .iter()
+            .map(|&e| {
+                let [a, b] = topo.edges[e as usize];
+                let f = topo.edge_faces[topo.ef_offsets[e as usize] as usize] as usize;
+                [a, b, third(f, a, b)]
+            })
+            .collect();
+        return (!out.is_empty()).then_some(out);
     }
-    let mut edges: Vec<u64> = mesh
-        .faces()
+    let key_of = |a: u32, b: u32| (u64::from(a.min(b)) << 32) | u64::from(a.max(b));
+    let mut keys: Vec<u64> = faces
         .par_iter()
         .flat_map_iter(|f| {
             (0..3).filter_map(move |k| {
                 let (a, b) = (f[k], f[(k + 1) % 3]);
-                (a != b).then_some((u64::from(a.min(b)) << 32) | u64::from(a.max(b)))
+                (a != b).then_some(key_of(a, b))
             })
         })
         .collect();
-    edges.par_sort_unstable();
+    keys.par_sort_unstable();
+    let mut single = Vec::new();
     let mut i = 0;
-    while i < edges.len() {
+    while i < keys.len() {
         let mut j = i + 1;
-        while j < edges.len() && edges[j] == edges[i] {
+        while j < keys.len() && keys[j] == keys[i] {
             j += 1;
         }
         if j == i + 1 {
-            on_boundary[(edges[i] >> 32) as usize] = true;
-            on_boundary[(edges[i] & 0xffff_ffff) as usize] = true;
-            any = true;
+            single.push(keys[i]);
         }
         i = j;
     }
-    any.then_some(on_boundary)
+    drop(keys);
+    if single.is_empty() {
+        return None;
+    }
+    let out: Vec<[u32; 3]> = faces
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(fi, f)| {
+            let single = &single;
+            (0..3).filter_map(move |k| {
+                let (a, b) = (f[k], f[(k + 1) % 3]);
+                (a != b && single.binary_search(&key_of(a, b)).is_ok())
+                    .then(|| [a.min(b), a.max(b), third(fi, a, b)])
+            })
+        })
+        .collect();
+    Some(out)
 }
 
 /// Number of vertices [`weld_seams`] merges into an earlier one (0 when it has none to weld).
@@ -201,7 +270,7 @@ mod tests {
     }
 
     #[test]
-    fn boundary_vertices_from_the_edge_list_are_the_topology_s() {
+    fn boundary_edges_from_the_edge_list_are_the_topology_s() {
         let cube = shapes::cube(4);
         // open: the cube without some faces, with a fin (an edge of three faces) and a face
         // that repeats a vertex
@@ -215,19 +284,46 @@ mod tests {
         ] {
             let fresh = Mesh::new(m.positions().to_vec(), m.faces().to_vec()).unwrap();
             assert!(fresh.topology_if_built().is_none());
-            let from_edges = boundary_vertices(&fresh);
+            let sorted = |e: Option<Vec<[u32; 3]>>| {
+                e.map(|mut e| {
+                    e.sort_unstable();
+                    e
+                })
+            };
+            let from_edges = sorted(boundary_edges(&fresh));
             assert!(fresh.topology_if_built().is_none(), "no topology was built");
             let t = m.topology();
-            let mut want = vec![false; m.num_vertices()];
-            for &e in &t.boundary_edges {
-                for v in t.edges[e as usize] {
-                    want[v as usize] = true;
-                }
-            }
-            let want = want.iter().any(|&b| b).then_some(want);
+            let want = sorted(boundary_edges(&m));
             assert_eq!(from_edges, want);
-            assert_eq!(boundary_vertices(&m), want);
+            assert_eq!(
+                want.as_ref().map_or(0, Vec::len),
+                t.boundary_edges.len(),
+                "one entry per boundary edge"
+            );
         }
+    }
+
+    #[test]
+    fn the_two_sides_of_a_double_sided_sheet_are_not_a_seam() {
+        // an open sheet and a reversed copy with its own vertices at the same positions: the
+        // rims coincide, but each rim edge's two faces lie on each other (their third corners
+        // coincide), which no seam does; welding them would make a pillow of zero thickness
+        // whose rim is a fold, pulled by the flows
+        let sheet = crate::shapes::cone_patch(6, 0.3);
+        let n = sheet.num_vertices() as u32;
+        let mut positions = sheet.positions().to_vec();
+        positions.extend_from_slice(sheet.positions());
+        let mut faces = sheet.faces().to_vec();
+        faces.extend(sheet.faces().iter().map(|f| [f[0] + n, f[2] + n, f[1] + n]));
+        let double = Mesh::new(positions, faces).unwrap();
+        assert!(weld_seams(&double).is_none());
+        // written as a soup, every corner is at a seam of its own side: all merge, and the two
+        // sides become one sheet listed twice
+        let s = soup(&double);
+        let w = weld_seams(&s).unwrap();
+        assert_eq!(w.mesh.num_vertices(), sheet.num_vertices());
+        let unique = w.mesh.without_duplicate_faces().unwrap();
+        assert_eq!(unique.num_faces(), sheet.num_faces());
     }
 
     #[test]

@@ -248,7 +248,7 @@ impl LoadReport {
             w.push(format!(
                 "{}, and {} of their vertices {} exactly on an earlier one (the mesh is split \
                  along seams: the denoisers, the noise and the curvatures weld such copies and \
-                 move them together); the denoiser holds the boundary that remains fixed",
+                 move them together); the denoiser holds any boundary that remains fixed",
                 plural(self.boundary_edges, "boundary edge", "boundary edges"),
                 self.seam_vertices,
                 if self.seam_vertices == 1 {

@@ -451,6 +451,30 @@ impl PlyAttributes {
             .find(|[u, v]| self.scalar("vertex", u).is_some() && self.scalar("vertex", v).is_some())
     }
 
+    /// The names of the vertex properties that [`PlyAttributes::vertex_colours`] and
+    /// [`PlyAttributes::vertex_texcoords`] read, in header order (empty when they read none).
+    pub fn colour_and_texcoord_names(&self) -> Vec<String> {
+        let Some(el) = self.elements.iter().find(|e| e.name == b"vertex") else {
+            return Vec::new();
+        };
+        let mut names: Vec<&str> = Vec::new();
+        if self.vertex_colours().is_some() {
+            for pair in [["red", "r"], ["green", "g"], ["blue", "b"], ["alpha", "a"]] {
+                if let Some(n) = pair.iter().find(|n| self.scalar("vertex", n).is_some()) {
+                    names.push(n);
+                }
+            }
+        }
+        if self.vertex_texcoords().is_some() {
+            names.extend(self.texcoord_names().unwrap_or_default());
+        }
+        el.props
+            .iter()
+            .map(|p| String::from_utf8_lossy(&p.name).into_owned())
+            .filter(|p| names.contains(&p.as_str()))
+            .collect()
+    }
+
     /// Per-vertex texture coordinates from the kept scalar properties `texture_u texture_v`, `u v`,
     /// `s t` or `texture_s texture_t` (the first of these pairs the file holds).
     pub fn vertex_texcoords(&self) -> Option<Vec<[f64; 2]>> {
