@@ -511,15 +511,9 @@ impl RunMesh {
     pub fn of(mesh: &Mesh) -> Option<RunMesh> {
         let welded = crate::mesh::weld_seams(mesh);
         let base = welded.as_ref().map_or(mesh, |w| &w.mesh);
-        let unique = base.without_duplicate_faces();
-        if welded.is_none() && unique.is_none() {
-            return None;
-        }
-        let mesh = match (unique, &welded) {
-            (Some(u), _) => u,
-            (None, Some(w)) => w.mesh.clone(),
-            (None, None) => unreachable!(),
-        };
+        let mesh = base
+            .without_duplicate_faces()
+            .or_else(|| welded.as_ref().map(|w| w.mesh.clone()))?;
         Some(RunMesh { mesh, welded })
     }
 
