@@ -335,7 +335,10 @@ fn curvature<'py>(
                 .collect()
         };
         // the kinds of the surface measured: the welded one for a mesh split along seams
-        let kinds = match crease::mesh::weld_seams(&mesh) {
+        let welded = (c.welded_vertices > 0)
+            .then(|| crease::mesh::weld_seams(&mesh))
+            .flatten();
+        let kinds = match welded {
             Some(w) => w.spread(&kinds_of(&w.mesh)),
             None => kinds_of(&mesh),
         };

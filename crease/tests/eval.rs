@@ -383,6 +383,7 @@ fn curvatures_of_a_split_mesh_are_those_of_the_welded_one() {
     let c = crease::curvature::vertex_curvatures(&split);
     let cw = crease::curvature::vertex_curvatures(&welded.mesh);
     assert_eq!(c.totals, cw.totals);
+    assert_eq!((c.welded_vertices, cw.welded_vertices), (welded.merged, 0));
     assert_eq!(cw.totals.interior_vertices, noisy.num_vertices());
     let cn = crease::curvature::vertex_curvatures(&noisy);
     assert!((c.totals.e20 - cn.totals.e20).abs() < 1e-9 * cn.totals.e20);

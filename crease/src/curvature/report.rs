@@ -54,7 +54,10 @@ pub struct CurvatureReport {
 /// every count but `vertices` and `faces` is the welded mesh's, and `welded_vertices` says how
 /// many copies were merged.
 pub fn curvature_report(mesh: &Mesh, curvatures: &VertexCurvatures) -> CurvatureReport {
-    let welded = crate::mesh::weld_seams(mesh);
+    // welded again only when the measurement was (the check is not repeated otherwise)
+    let welded = (curvatures.welded_vertices > 0)
+        .then(|| crate::mesh::weld_seams(mesh))
+        .flatten();
     let t = welded.as_ref().map_or(mesh, |w| &w.mesh).topology();
     let chi = t.euler_characteristic;
     CurvatureReport {

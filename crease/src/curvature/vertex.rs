@@ -58,6 +58,14 @@ pub struct VertexCurvatures {
     pub k_abs: Vec<f64>,
     /// Totals over interior vertices.
     pub totals: CurvatureTotals,
+    /// Vertices merged into a coincident one for the measurement (a mesh split along seams,
+    /// [`crate::mesh::weld_seams`]); 0 when the mesh was measured as it is.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub welded_vertices: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// Totals over the interior vertices (radians).
@@ -232,6 +240,7 @@ pub fn vertex_curvatures(mesh: &Mesh) -> VertexCurvatures {
             k_minus: w.spread(&c.k_minus),
             k_abs: w.spread(&c.k_abs),
             totals: c.totals,
+            welded_vertices: w.merged,
         };
     }
     let k = crate::mesh::pow2_exponent(mesh);
@@ -265,6 +274,7 @@ pub(crate) fn curvatures_at(mesh: &Mesh, p: &[DVec3]) -> VertexCurvatures {
         k_minus: vec![0.0; n],
         k_abs: vec![0.0; n],
         totals: CurvatureTotals::default(),
+        welded_vertices: 0,
     };
     out.theta
         .par_chunks_mut(CHUNK)

@@ -147,21 +147,25 @@ pub fn add_noise(mesh: &Mesh, opts: &NoiseOptions) -> Result<(Mesh, NoiseReport)
             return Err(NoiseError::CorrelatedImpulsive);
         }
     }
-    if let Some(w) = crate::mesh::weld_seams(mesh) {
-        // the welded mesh has no seams left: this runs once
-        let (noisy, mut report) = add_noise(&w.mesh, opts)?;
-        let mut out = mesh.clone();
-        out.set_positions(w.spread(noisy.positions()));
-        report.welded_vertices = w.merged;
-        return Ok((out, report));
-    }
+    let Some(w) = crate::mesh::weld_seams(mesh) else {
+        return Ok(noise_scaled(mesh, opts));
+    };
+    let (noisy, mut report) = noise_scaled(&w.mesh, opts);
+    let mut out = mesh.clone();
+    out.set_positions(w.spread(noisy.positions()));
+    report.welded_vertices = w.merged;
+    Ok((out, report))
+}
+
+/// [`add_noise`] on a mesh without seams (options checked), through its unit-box copy.
+fn noise_scaled(mesh: &Mesh, opts: &NoiseOptions) -> (Mesh, NoiseReport) {
     let (unit, k) = mesh.pow2_normalised();
     let (mut out, mut report) = noise_unit(&unit, opts);
     out.scale_by_pow2(k);
     report.mean_edge_length = crate::mesh::scale_pow2(report.mean_edge_length, k);
     report.sigma_absolute = crate::mesh::scale_pow2(report.sigma_absolute, k);
     report.rms_displacement = crate::mesh::scale_pow2(report.rms_displacement, k);
-    Ok((out, report))
+    (out, report)
 }
 
 /// [`add_noise`] on a mesh already scaled to a unit box (options checked).

@@ -65,6 +65,28 @@ pub struct PlyAttributes {
     elements: Vec<KeptElement>,
 }
 
+/// That `rows` (if given) has one finite row per vertex, for [`PlyAttributes::from_columns`].
+fn check_rows<T: Copy + Into<f64>, const K: usize>(
+    what: &str,
+    rows: Option<&[[T; K]]>,
+    num_vertices: usize,
+) -> Result<(), String> {
+    let Some(rows) = rows else { return Ok(()) };
+    if rows.len() != num_vertices {
+        return Err(format!(
+            "{what}: {} rows for {num_vertices} vertices",
+            rows.len()
+        ));
+    }
+    match rows
+        .iter()
+        .position(|r| r.iter().any(|&x| !x.into().is_finite()))
+    {
+        Some(i) => Err(format!("{what}: not finite at vertex {i}")),
+        None => Ok(()),
+    }
+}
+
 /// A property's declaration, for [`PlyAttributes::properties`].
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct PlyProperty {
@@ -297,28 +319,8 @@ impl PlyAttributes {
         };
         check("vertex", vertex, num_vertices, &TAKEN)?;
         check("face", face, num_faces, &["vertex_indices"])?;
-        if let Some(c) = colours {
-            if c.len() != num_vertices {
-                return Err(format!(
-                    "colours: {} rows for {num_vertices} vertices",
-                    c.len()
-                ));
-            }
-            if let Some(i) = c.iter().position(|c| c.iter().any(|x| !x.is_finite())) {
-                return Err(format!("colours: not finite at vertex {i}"));
-            }
-        }
-        if let Some(t) = texcoords {
-            if t.len() != num_vertices {
-                return Err(format!(
-                    "texture coordinates: {} rows for {num_vertices} vertices",
-                    t.len()
-                ));
-            }
-            if let Some(i) = t.iter().position(|t| t.iter().any(|x| !x.is_finite())) {
-                return Err(format!("texture coordinates: not finite at vertex {i}"));
-            }
-        }
+        check_rows("colours", colours, num_vertices)?;
+        check_rows("texture coordinates", texcoords, num_vertices)?;
         let scalar = |name: &str, t: Scalar| Property {
             name: name.as_bytes().to_vec(),
             kind: Kind::Scalar(t),
