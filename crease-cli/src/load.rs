@@ -57,6 +57,9 @@ pub fn load_mesh(path: &Path) -> anyhow::Result<crease::Mesh> {
 pub fn load_mesh_to_rewrite(
     path: &Path,
 ) -> anyhow::Result<(crease::Mesh, crease::mesh::io::WriteOptions)> {
+    if path.is_dir() {
+        anyhow::bail!("{}: is a folder, not a mesh file", path.display());
+    }
     let loaded = crease::mesh::io::read_mesh(path)?;
     let b = BOUNDARY.load(Ordering::Relaxed);
     if b != Boundary::Quiet as u8 {
@@ -73,9 +76,12 @@ pub fn load_mesh_to_rewrite(
 }
 
 /// Prints the warnings a mesh writer returned (attributes recomputed, or dropped by the output
-/// format) on stderr as `crease: warning: <file>: <sentence>`.
+/// format) on stderr as `crease: warning: <file>: <sentence>` (none with `--quiet`).
 #[allow(dead_code)]
 pub fn print_write_warnings(path: &Path, warnings: Vec<String>) {
+    if BOUNDARY.load(Ordering::Relaxed) == Boundary::Quiet as u8 {
+        return;
+    }
     for warning in warnings {
         eprintln!("crease: warning: {}: {warning}", path.display());
     }

@@ -60,7 +60,20 @@ fn check_bench(a: &cmd::bench::Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Makes a write past the process's file-size limit (`ulimit -f`) an error of that write, which
+/// the atomic writer reports and cleans up after, instead of the signal `SIGXFSZ`, which kills
+/// the process and leaves the temporary file behind.
+fn file_size_limit_is_a_write_error() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to "ignore" runs no handler code; it is done once,
+    // before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
+}
+
 fn main() {
+    file_size_limit_is_a_write_error();
     let cmd = command();
     let matches = match cmd.clone().try_get_matches() {
         Ok(m) => m,

@@ -6,6 +6,8 @@
 //! - its extension is one of the formats the option writes (case-insensitive);
 //! - its folder exists, is a folder, and a file can be created in it (tried with a probe file
 //!   that is removed at once);
+//! - if it is an existing file, the user may write it (a read-only file is refused; the write
+//!   keeps an existing file's permissions);
 //! - it is not one of the command's input files (compared by device and inode, so another spelling
 //!   or a hard link of the input is caught too), unless `--overwrite` is given; even then the
 //!   input stays intact until the result is complete, since every output is written atomically;
@@ -148,6 +150,13 @@ pub fn check(out: &Output<'_>, inputs: &[&Path], overwrite: bool) -> Result<()> 
             dir.display(),
             os_reason(&e)
         );
+    }
+    if out.path.is_file() {
+        // an existing file the user may not write (read-only) is refused before the run, as
+        // the final write would refuse it
+        if let Err(e) = std::fs::OpenOptions::new().write(true).open(out.path) {
+            bail!("{shown}: cannot be written: {}", os_reason(&e));
+        }
     }
     if let Some(id) = file_id(out.path) {
         for input in inputs {

@@ -731,6 +731,113 @@ fn quiet_means_silent() {
 }
 
 #[test]
+fn replaced_files_keep_their_mode_and_odd_inputs_and_outputs_are_clear_errors() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let input = d.join("in.ply");
+    // a PLY with a scalar per vertex, which an STL cannot hold
+    let mesh = shapes::add_normal_noise(&shapes::cube(4), 0.2, 3);
+    let mut ply = format!(
+        "ply\nformat ascii 1.0\nelement vertex {}\nproperty double x\nproperty double y\n\
+         property double z\nproperty float quality\nelement face {}\n\
+         property list uchar int vertex_indices\nend_header\n",
+        mesh.num_vertices(),
+        mesh.num_faces()
+    );
+    for (i, p) in mesh.positions().iter().enumerate() {
+        ply.push_str(&format!("{} {} {} {i}\n", p.x, p.y, p.z));
+    }
+    for f in mesh.faces() {
+        ply.push_str(&format!("3 {} {} {}\n", f[0], f[1], f[2]));
+    }
+    std::fs::write(&input, ply).unwrap();
+    // an existing output keeps its mode (here private to its owner)
+    let out = d.join("out.ply");
+    std::fs::write(&out, "old").unwrap();
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o600)).unwrap();
+    let r = crease(
+        &["denoise", s(&input), "-o", s(&out), "--max-steps", "3"],
+        None,
+    );
+    assert!(r.status.success(), "{}", err(&r));
+    let mode = std::fs::metadata(&out).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode, 0o600);
+    assert!(read_mesh(&out).is_ok());
+    // -q: no warning at all, the conversion's drop warning included
+    let stl = d.join("out.stl");
+    let r = crease(
+        &[
+            "denoise",
+            s(&input),
+            "-o",
+            s(&stl),
+            "--max-steps",
+            "3",
+            "-q",
+        ],
+        None,
+    );
+    assert!(r.status.success() && r.stderr.is_empty(), "{}", err(&r));
+    let r = crease(
+        &["denoise", s(&input), "-o", s(&stl), "--max-steps", "3"],
+        None,
+    );
+    assert!(err(&r).contains("dropped"), "{}", err(&r));
+    // a folder as the input
+    let r = crease(&["denoise", s(d), "-o", s(&d.join("x.obj"))], None);
+    fails_with(
+        &r,
+        1,
+        &format!("{}: is a folder, not a mesh file", d.display()),
+    );
+    // nothing to draw
+    let points = d.join("points.obj");
+    std::fs::write(&points, "v 0 0 0\nv 1 0 0\nv 0 1 0\n").unwrap();
+    let png = d.join("p.png");
+    let r = crease(&["render", s(&points), "-o", s(&png), "-q"], None);
+    fails_with(
+        &r,
+        1,
+        &format!(
+            "{}: has no faces (3 vertices), so there is nothing to draw",
+            points.display()
+        ),
+    );
+    assert!(!png.exists());
+    assert_eq!(
+        listing(d),
+        vec!["in.ply", "out.ply", "out.stl", "points.obj"]
+    );
+}
+
+#[test]
+fn a_write_past_the_file_size_limit_is_an_error_that_leaves_nothing() {
+    // `ulimit -f` in blocks of 512 bytes: 4 blocks hold the input but not the result
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let input = d.join("in.obj");
+    write_mesh(&input, &shapes::add_normal_noise(&shapes::cube(6), 0.2, 3)).unwrap();
+    let sub = d.join("out");
+    std::fs::create_dir(&sub).unwrap();
+    let out = sub.join("r.obj");
+    let script = format!(
+        "ulimit -f 4; exec {} denoise {} -o {} --max-steps 2 -q",
+        env!("CARGO_BIN_EXE_crease"),
+        s(&input),
+        s(&out)
+    );
+    let r = Command::new("sh").arg("-c").arg(&script).output().unwrap();
+    assert_eq!(r.status.code(), Some(1), "{}", err(&r));
+    assert!(
+        err(&r).contains("r.obj") && err(&r).contains("cannot write"),
+        "{}",
+        err(&r)
+    );
+    assert!(listing(&sub).is_empty(), "{:?}", listing(&sub));
+}
+
+#[test]
 fn every_option_shows_its_default_in_help() {
     // Options without a default: required ones, flags, and bench's (its own file).
     for sub in [
@@ -913,6 +1020,13 @@ fn a_double_sided_mesh_is_denoised_and_written_with_every_face() {
     assert!(stdout.contains("bilateral start"), "{stdout}");
     assert!(
         err(&r).contains("the denoisers run on the distinct faces"),
+        "{}",
+        err(&r)
+    );
+    // the repeated faces alone make edges non-manifold; the distinct faces, which the denoiser
+    // moves, have none, so no warning says their vertices are held
+    assert!(
+        !err(&r).contains("non-manifold edge") && !err(&r).contains("non-manifold vert"),
         "{}",
         err(&r)
     );

@@ -126,9 +126,14 @@ fn write_summary(out: &mut impl Write, path: &Path, r: &CurvatureReport) -> std:
         )?;
     }
     if r.closed {
+        let bound = if r.components == 1 {
+            "2π(4 − χ)".to_string()
+        } else {
+            format!("2π(4·{} − χ), the sum over its components,", r.components)
+        };
         writeln!(
             out,
-            "  closed surface: E18 = 2πχ = {}; E20 ≥ 2π(4 − χ) = {} ({} π), equal for tight surfaces",
+            "  closed surface: E18 = 2πχ = {}; E20 ≥ {bound} = {} ({} π), equal for tight surfaces",
             fixed(2.0 * PI * r.euler_characteristic as f64, 12),
             fixed(r.e20_lower_bound, 12),
             fixed(r.e20_lower_bound / PI, 9)

@@ -385,6 +385,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .iter()
         .map(|p| crate::load::load_mesh(p))
         .collect::<anyhow::Result<_>>()?;
+    for (m, p) in meshes.iter().zip(&args.meshes) {
+        if m.num_faces() == 0 {
+            anyhow::bail!(
+                "{}: has no faces ({} vertices), so there is nothing to draw",
+                p.display(),
+                m.num_vertices()
+            );
+        }
+    }
     let captions: Vec<String> = if args.labels.is_empty() {
         args.meshes.iter().map(|p| caption(p)).collect()
     } else {

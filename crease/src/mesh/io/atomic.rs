@@ -4,6 +4,11 @@
 //! rename stays on one file system), which is flushed, synced and then renamed over the
 //! destination. If writing fails, or the writer panics, the temporary file is removed and the
 //! destination is untouched: a failed run never leaves half a file.
+//!
+//! A destination that exists keeps its permissions (the new file takes them before the rename);
+//! one the user may not write (a read-only file) is an error, as it would be for a plain write.
+//! A destination that is a symbolic link is written through: the file it points to is replaced,
+//! the link stays.
 
 use super::error::IoError;
 use std::fs::{self, File, OpenOptions};
@@ -75,6 +80,29 @@ pub fn write_atomically(
     if path.is_dir() {
         return Err(err("cannot write", io::Error::other("it is a folder")));
     }
+    // write through a symbolic link to the file it names (a dangling link is replaced)
+    let resolved;
+    let path = match fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => match fs::canonicalize(path) {
+            Ok(p) => {
+                resolved = p;
+                resolved.as_path()
+            }
+            Err(_) => path,
+        },
+        _ => path,
+    };
+    let existing = match fs::metadata(path) {
+        Ok(m) if m.is_file() => {
+            // a file the user may not write is not replaced behind its back (the rename alone
+            // would need only the folder's permission)
+            if let Err(e) = OpenOptions::new().write(true).open(path) {
+                return Err(err("cannot write", e));
+            }
+            Some(m.permissions())
+        }
+        _ => None,
+    };
     let (file, tmp) = create_temp(path).map_err(|e| err("cannot create a file beside it", e))?;
     let mut guard = TempGuard {
         path: tmp,
@@ -85,6 +113,10 @@ pub fn write_atomically(
     let file = w
         .into_inner()
         .map_err(|e| err("cannot write", e.into_error()))?;
+    if let Some(perm) = existing {
+        file.set_permissions(perm)
+            .map_err(|e| err("cannot give the new file the permissions of", e))?;
+    }
     file.sync_all().map_err(|e| err("cannot write", e))?;
     drop(file);
     fs::rename(&guard.path, path).map_err(|e| err("cannot rename the finished file to", e))?;
@@ -145,6 +177,52 @@ mod tests {
         });
         assert!(r.is_err());
         assert!(entries(dir.path()).is_empty());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn an_existing_file_keeps_its_permissions_and_a_link_stays_a_link() {
+        use std::os::unix::fs::{symlink, PermissionsExt};
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("e.txt");
+        fs::write(&p, b"old").unwrap();
+        fs::set_permissions(&p, fs::Permissions::from_mode(0o600)).unwrap();
+        write_atomically(&p, |w| w.write_all(b"new")).unwrap();
+        assert_eq!(fs::read(&p).unwrap(), b"new");
+        let mode = fs::metadata(&p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o600);
+        // through a link: the target is replaced, the link is kept
+        let link = dir.path().join("link.txt");
+        symlink(&p, &link).unwrap();
+        write_atomically(&link, |w| w.write_all(b"via link")).unwrap();
+        assert!(fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(fs::read(&p).unwrap(), b"via link");
+        assert_eq!(entries(dir.path()), vec!["e.txt", "link.txt"]);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_read_only_file_is_not_replaced() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("ro.txt");
+        fs::write(&p, b"old").unwrap();
+        fs::set_permissions(&p, fs::Permissions::from_mode(0o444)).unwrap();
+        // root may write any file, so the refusal is only checked where a plain open refuses
+        let refused = OpenOptions::new().write(true).open(&p).is_err();
+        let r = write_atomically(&p, |w| w.write_all(b"new"));
+        if refused {
+            let e = r.unwrap_err();
+            assert!(e.to_string().contains("ro.txt"), "{e}");
+            assert_eq!(fs::read(&p).unwrap(), b"old");
+        } else {
+            r.unwrap();
+            assert_eq!(fs::read(&p).unwrap(), b"new");
+        }
+        assert_eq!(entries(dir.path()), vec!["ro.txt"]);
     }
 
     #[test]
