@@ -11,6 +11,7 @@ use crease::flow::bnf::{bilateral_normal_filter, BnfOptions, BnfReport};
 use crease::flow::FlowReport;
 use crease::mesh::{weld_seams, VertexKind};
 use crease::{shapes, Mesh};
+use glam::DVec3;
 
 /// The cube without the triangles of its top face: an open box with a boundary loop.
 fn open_box(n: usize) -> Mesh {
@@ -260,6 +261,32 @@ fn an_impossible_noise_estimate_is_an_error_not_an_echo() {
         pins: vec![],
     };
     assert!(run("tagc", &tet, &req).is_ok());
+    // where nothing can move (one triangle: every vertex on the boundary; or every vertex
+    // pinned) no target is needed: both energies say there is nothing to move, as the default
+    // does, instead of asking for a time
+    let tri = Mesh::new(vec![DVec3::ZERO, DVec3::X, DVec3::Y], vec![[0, 1, 2]]).unwrap();
+    let all_pinned = Request {
+        options: option_map([("discrepancy", 1.0)]),
+        pins: (0..tet.num_vertices() as u32).collect(),
+    };
+    for (mesh, req) in [
+        (&tri, &discrepancy),
+        (&tri, &Request::default()),
+        (&tet, &all_pinned),
+    ] {
+        for name in ["tagc", "naive"] {
+            let out = run(name, mesh, req).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let r = out
+                .report_as::<crease::flow::FlowReport>()
+                .expect("a flow report");
+            assert_eq!(
+                r.stop_reason,
+                crease::flow::StopReason::NothingToMove,
+                "{name}"
+            );
+            assert_eq!(out.mesh.positions(), mesh.positions());
+        }
+    }
 }
 
 #[test]

@@ -39,8 +39,9 @@ pub struct CurvatureReport {
     pub k_plus: f64,
     /// `Σ k⁻`.
     pub k_minus: f64,
-    /// `2π(4 − χ)`, the least E20 of a closed surface with this Euler characteristic (reached
-    /// exactly by tight surfaces); meaningful when `closed`.
+    /// `2π(4C − χ)` for `C` components, the sum of `2π(4 − χ_i)` over them: the least E20 of a
+    /// closed surface with these components (reached exactly by tight surfaces); meaningful when
+    /// `closed`.
     pub e20_lower_bound: f64,
     /// Vertices merged into a coincident boundary vertex (a mesh split along seams,
     /// [`crate::mesh::weld_seams`]); absent when none were.
@@ -69,13 +70,14 @@ pub fn curvature_report(mesh: &Mesh, curvatures: &VertexCurvatures) -> Curvature
         non_manifold_vertices: t.num_non_manifold_vertices(),
         isolated_vertices: t.unreferenced_vertices,
         interior_vertices: curvatures.totals.interior_vertices,
-        closed: t.is_closed_manifold(),
+        // a mesh without faces has no surface, closed or open
+        closed: mesh.num_faces() > 0 && t.is_closed_manifold(),
         e18: curvatures.totals.e18,
         e19: curvatures.totals.e19,
         e20: curvatures.totals.e20,
         k_plus: curvatures.totals.k_plus,
         k_minus: curvatures.totals.k_minus,
-        e20_lower_bound: TAU * (4 - chi) as f64,
+        e20_lower_bound: TAU * (4 * t.num_components as i64 - chi) as f64,
         welded_vertices: welded.map(|w| w.merged),
     }
 }
@@ -98,5 +100,40 @@ mod tests {
         let r = curvature_report(&torus, &vertex_curvatures(&torus));
         assert!(r.closed && r.boundary_vertices == 0 && r.components == 1);
         assert_eq!(r.e20_lower_bound, 4.0 * TAU);
+    }
+
+    #[test]
+    fn the_bound_of_several_components_is_the_sum_of_theirs() {
+        // two spheres and a torus: χ = 2 + 2 + 0, bound 2π(4 − 2) · 2 + 2π(4 − 0) = 16π
+        let parts = [
+            (shapes::icosphere(2), glam::DVec3::ZERO),
+            (shapes::icosphere(1), glam::DVec3::new(5.0, 0.0, 0.0)),
+            (
+                shapes::torus(2.0, 0.7, 12, 8),
+                glam::DVec3::new(0.0, 9.0, 0.0),
+            ),
+        ];
+        let (mut p, mut f) = (Vec::new(), Vec::new());
+        for (m, shift) in &parts {
+            let o = p.len() as u32;
+            p.extend(m.positions().iter().map(|&x| x + *shift));
+            f.extend(m.faces().iter().map(|t| t.map(|i| i + o)));
+        }
+        let m = crate::Mesh::new(p, f).unwrap();
+        let r = curvature_report(&m, &vertex_curvatures(&m));
+        assert_eq!((r.components, r.euler_characteristic), (3, 4));
+        assert!(r.closed);
+        assert!((r.e20_lower_bound - 16.0 * std::f64::consts::PI).abs() < 1e-12);
+        // each component is at or above its own bound, so the sum is too
+        assert!(
+            r.e20 >= r.e20_lower_bound - 1e-9,
+            "{} {}",
+            r.e20,
+            r.e20_lower_bound
+        );
+        // a mesh without faces has no closed surface
+        let pts = crate::Mesh::new(vec![glam::DVec3::ZERO, glam::DVec3::X], Vec::new()).unwrap();
+        let r = curvature_report(&pts, &vertex_curvatures(&pts));
+        assert!(!r.closed);
     }
 }

@@ -814,6 +814,22 @@ impl CurvatureFlowMethod {
     /// Fails with [`DenoiseError::NoNoiseEstimate`] when the discrepancy rule is asked for and
     /// the mesh gives no noise estimate.
     fn check_noise(&self, mesh: &Mesh, opts: &FlowOptions) -> Result<(), DenoiseError> {
+        // where the flow has nothing to move (every vertex held, or no interior vertex) it
+        // needs no target and says so
+        let topo = mesh.topology();
+        let nothing_to_move = match topo.held_vertices(opts.fix_boundary, &opts.pins) {
+            Ok(held) => {
+                held.iter().all(|&h| h)
+                    || topo
+                        .kind
+                        .iter()
+                        .all(|k| *k != crate::mesh::VertexKind::Interior)
+            }
+            Err(_) => false, // the flow reports the pin out of range
+        };
+        if nothing_to_move {
+            return Ok(());
+        }
         if let Strength::Discrepancy(_) = opts.strength {
             let relative = |m: &Mesh| estimate_noise(m) / m.mean_edge_length();
             let mut est = relative(mesh);

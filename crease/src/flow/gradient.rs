@@ -424,7 +424,8 @@ pub fn mesh_energy(mesh: &Mesh, energy: Energy) -> f64 {
     energy_of(mesh.positions(), mesh.topology(), mesh.faces(), energy)
 }
 
-/// The smallest value E20 can take on a closed mesh of Euler characteristic χ: `2π(4 − χ)`.
+/// The smallest value E20 can take on a connected closed mesh of Euler characteristic χ:
+/// `2π(4 − χ)` (on several components, the sum of theirs).
 pub fn tight_bound(euler_characteristic: i64) -> f64 {
     2.0 * PI * (4 - euler_characteristic) as f64
 }

@@ -154,7 +154,8 @@ pub struct LoadReport {
     pub duplicate_faces: usize,
     /// Vertices that no face uses.
     pub unreferenced_vertices: usize,
-    /// Edges with exactly one face.
+    /// Edges with exactly one face (counted over the distinct faces, which the denoisers run
+    /// on, when some face is a duplicate; so are the two counts below).
     pub boundary_edges: usize,
     /// Edges with more than two faces, or two faces of opposite orientation.
     pub non_manifold_edges: usize,
@@ -234,7 +235,8 @@ impl LoadReport {
         if self.duplicate_faces > 0 {
             w.push(format!(
                 "{} (same vertices as an earlier face) kept in the mesh (the denoisers run on \
-                 the distinct faces)",
+                 the distinct faces, which the counts of boundary and non-manifold elements \
+                 describe)",
                 plural(self.duplicate_faces, "duplicate face", "duplicate faces"),
             ));
         }
@@ -454,6 +456,17 @@ fn finish(mut parsed: Parsed, format: Format, ctx: &Ctx) -> Result<LoadedMesh, I
         faces_flipped = mesh.orient_coherently();
         if faces_flipped > 0 {
             issues = issues::count_issues(mesh.positions(), mesh.faces());
+        }
+    }
+    // the denoisers run on the distinct faces (`Mesh::without_duplicate_faces`): the edges and
+    // vertices that only a repeated face makes non-manifold are not held, so they are not
+    // reported as held
+    if issues.duplicate_faces > 0 {
+        if let Some(distinct) = mesh.without_duplicate_faces() {
+            let d = issues::count_issues(distinct.positions(), distinct.faces());
+            issues.boundary_edges = d.boundary_edges;
+            issues.non_manifold_edges = d.non_manifold_edges;
+            issues.non_manifold_vertices = d.non_manifold_vertices;
         }
     }
     let report = LoadReport {
