@@ -814,3 +814,122 @@ fn columns_computed_elsewhere_are_written_and_read_back() {
             .contains("colours")
     );
 }
+
+/// An RGBA colour per vertex, its alpha below 255 at some vertices when `translucent`.
+fn rgba(i: usize, translucent: bool) -> [u8; 4] {
+    let alpha = if translucent && i % 3 == 0 { 128 } else { 255 };
+    [
+        (i * 37 % 256) as u8,
+        (i * 91 % 256) as u8,
+        (i * 13 % 256) as u8,
+        alpha,
+    ]
+}
+
+/// `mesh` as a COFF file with RGBA colours.
+fn coff_rgba(mesh: &Mesh, translucent: bool) -> String {
+    let mut s = format!("COFF\n{} {} 0\n", mesh.num_vertices(), mesh.num_faces());
+    for (i, p) in mesh.positions().iter().enumerate() {
+        let [r, g, b, a] = rgba(i, translucent);
+        s += &format!("{} {} {} {r} {g} {b} {a}\n", p.x, p.y, p.z);
+    }
+    for f in mesh.faces() {
+        s += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    s
+}
+
+/// `mesh` as an ascii PLY with `uchar red green blue alpha` and a `float quality`.
+fn ply_rgba(mesh: &Mesh, translucent: bool) -> String {
+    let mut s = format!(
+        "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\n\
+         property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n\
+         property uchar alpha\nproperty float quality\nelement face {}\n\
+         property list uchar int vertex_indices\nend_header\n",
+        mesh.num_vertices(),
+        mesh.num_faces()
+    );
+    for (i, p) in mesh.positions().iter().enumerate() {
+        let [r, g, b, a] = rgba(i, translucent);
+        s += &format!(
+            "{} {} {} {r} {g} {b} {a} {i}\n",
+            p.x as f32, p.y as f32, p.z as f32
+        );
+    }
+    for f in mesh.faces() {
+        s += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    s
+}
+
+#[test]
+fn an_alpha_that_obj_cannot_hold_is_named_as_dropped() {
+    let shape = moved(&shapes::icosphere(1));
+    let n = shape.num_vertices();
+    let ascii = WriteOptions {
+        ply: Encoding::Ascii,
+        ..WriteOptions::default()
+    };
+    for (text, format) in [
+        (coff_rgba(&shape, true), Format::Off),
+        (ply_rgba(&shape, true), Format::Ply),
+    ] {
+        let a = read(text.as_bytes(), format);
+        let what = format!("{format:?}");
+        // OBJ `v x y z r g b`: the colours are kept, their alpha is not, and the warning says so
+        let (bytes, warnings) = write(&a.mesh, Format::Obj, &ascii);
+        let w = warnings.join(" | ");
+        assert!(
+            w.contains("the alpha channel of the vertex colours")
+                && w.contains("vertex colours kept without their alpha"),
+            "{what}: {w}"
+        );
+        let c = read(&bytes, Format::Obj)
+            .mesh
+            .attributes()
+            .unwrap()
+            .vertex_colours(n);
+        assert!(c.unwrap().iter().all(|c| c[3] == 1.0), "{what}");
+        // OFF and PLY hold the alpha: nothing said about it, and it reads back
+        for other in [Format::Off, Format::Ply] {
+            let (bytes, warnings) = write(&a.mesh, other, &ascii);
+            assert!(
+                !warnings.iter().any(|w| w.contains("alpha")),
+                "{what} to {other:?}: {warnings:?}"
+            );
+            let back = read(&bytes, other).mesh;
+            let got = back.attributes().unwrap().vertex_colours(n).unwrap();
+            for (i, g) in got.iter().enumerate() {
+                let want = f32::from(rgba(i, true)[3]) / 255.0;
+                assert!((g[3] - want).abs() < 1e-6, "{what} to {other:?} {i}: {g:?}");
+            }
+        }
+        // STL holds no colours: named in plain words, not as the PLY properties that hold them
+        let (_, warnings) = write(&a.mesh, Format::Stl, &WriteOptions::default());
+        let w = warnings.join(" | ");
+        assert!(
+            w.contains("vertex colours") && !w.contains("kept") && !w.contains("red"),
+            "{what}: {w}"
+        );
+    }
+    // an alpha that is 255 everywhere is what OBJ colours mean: nothing is lost, nothing said
+    for (text, format) in [
+        (coff_rgba(&shape, false), Format::Off),
+        (ply_rgba(&shape, false), Format::Ply),
+    ] {
+        let a = read(text.as_bytes(), format);
+        let (_, warnings) = write(&a.mesh, Format::Obj, &ascii);
+        assert!(
+            !warnings.iter().any(|w| w.contains("alpha")),
+            "{format:?}: {warnings:?}"
+        );
+        if format == Format::Ply {
+            assert!(
+                warnings.iter().any(|w| w.ends_with("; vertex colours kept")
+                    && w.contains("vertex properties quality")),
+                "{warnings:?}"
+            );
+        }
+    }
+}
+

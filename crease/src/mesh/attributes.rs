@@ -9,6 +9,11 @@
 //! OBJ `vn` with `f a//a …`, OFF `NOFF`, PLY `float nx ny nz`) and per-vertex texture
 //! coordinates (OBJ `vt` with `f a/a …`, OFF `ST…OFF`, PLY `float texture_u texture_v`).
 //! [`Attributes::conversion_warnings`] names the rest, which is dropped.
+//!
+//! OFF and PLY colours hold an alpha channel; OBJ colours (`v x y z r g b`) do not. Colours with
+//! an alpha below 1 (255) at some vertex lose it when written as OBJ, and the warning says so
+//! ("vertex colours kept without their alpha"); an alpha that is 1 everywhere is what OBJ
+//! colours mean, so dropping it loses nothing and is not mentioned.
 
 pub use super::io::obj::ObjAttributes;
 pub use super::io::off::OffAttributes;
@@ -63,8 +68,10 @@ impl Attributes {
         if self.format() == format || format == Format::Stl {
             return Carried::NOTHING;
         }
+        let colours = self.vertex_colours(num_vertices);
         Carried {
-            colours: self.vertex_colours(num_vertices).is_some(),
+            colours: colours.is_some(),
+            translucent: colours.as_deref().is_some_and(translucent),
             normals: self.has_vertex_normals(),
             texcoords: self.vertex_texcoords(num_vertices).is_some(),
         }
@@ -193,18 +200,30 @@ impl Attributes {
         if carried.normals {
             w.push("vertex normals were recomputed from the new geometry".to_string());
         }
-        let dropped = self.describe_except(num_vertices, carried);
+        let mut dropped = self.describe_except(num_vertices, carried);
+        let alpha_dropped = carried.colours && carried.translucent && format == Format::Obj;
+        if alpha_dropped {
+            dropped.insert(
+                0,
+                "the alpha channel of the vertex colours (OBJ colours are r g b)".to_string(),
+            );
+        }
         if !dropped.is_empty() {
             w.push(format!(
                 "not converted from {} to {} and dropped: {}{}",
                 self.format().extension().to_ascii_uppercase(),
                 format.extension().to_ascii_uppercase(),
                 dropped.join(", "),
-                carried.kept_phrase()
+                carried.kept_phrase(alpha_dropped)
             ));
         }
         w
     }
+}
+
+/// Whether some of `colours` (RGBA, 0–1) are not fully opaque: an alpha other than 1.
+pub(crate) fn translucent(colours: &[[f32; 4]]) -> bool {
+    colours.iter().any(|c| c[3] != 1.0)
 }
 
 /// The per-vertex data that a write into another format takes over from the input's
@@ -213,6 +232,9 @@ impl Attributes {
 pub struct Carried {
     /// Vertex colours.
     pub colours: bool,
+    /// The vertex colours have an alpha other than 1 at some vertex: kept by OFF and PLY,
+    /// dropped (with a warning) by OBJ, whose colours are `r g b`.
+    pub translucent: bool,
     /// Vertex normals (written recomputed from the new geometry).
     pub normals: bool,
     /// Per-vertex texture coordinates ([`Attributes::vertex_texcoords`]).
@@ -223,14 +245,24 @@ impl Carried {
     /// Nothing carried over.
     pub const NOTHING: Carried = Carried {
         colours: false,
+        translucent: false,
         normals: false,
         texcoords: false,
     };
 
-    /// "; vertex colours, normals and texture coordinates kept", or "" when nothing is.
-    fn kept_phrase(self) -> String {
+    /// "; vertex colours, normals and texture coordinates kept", or "" when nothing is; with
+    /// `alpha_dropped`, the colours are said to be kept without their alpha.
+    fn kept_phrase(self, alpha_dropped: bool) -> String {
+        let colours = if alpha_dropped {
+            "colours (without their alpha)"
+        } else {
+            "colours"
+        };
+        if alpha_dropped && !self.normals && !self.texcoords {
+            return "; vertex colours kept without their alpha".to_string();
+        }
         let kept: Vec<&str> = [
-            (self.colours, "colours"),
+            (self.colours, colours),
             (self.normals, "normals"),
             (self.texcoords, "texture coordinates"),
         ]

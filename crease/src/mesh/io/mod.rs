@@ -567,6 +567,9 @@ pub fn write_mesh_to(
     let texcoords = from.and_then(|a| a.vertex_texcoords(n));
     let carried = Carried {
         colours: colours.is_some(),
+        translucent: colours
+            .as_deref()
+            .is_some_and(crate::mesh::attributes::translucent),
         normals: from.is_some_and(|a| a.has_vertex_normals()),
         texcoords: texcoords.is_some(),
     };

@@ -491,44 +491,62 @@ impl PlyAttributes {
     }
 
     /// [`PlyAttributes::describe`] without the vertex properties that `carried` says another
-    /// format takes over (the colour properties, `nx ny nz`).
+    /// format takes over (the colour properties, `nx ny nz`, the texture coordinates). The
+    /// colours, normals and texture coordinates are named in plain words ("vertex colours"),
+    /// the other properties by their names.
     pub(crate) fn describe_except(&self, carried: Carried) -> Vec<String> {
-        let colours = carried.colours && self.vertex_colours().is_some();
-        let uv = self
-            .texcoord_names()
-            .filter(|_| carried.texcoords)
-            .unwrap_or_default();
+        let has_colours = self.vertex_colours().is_some();
+        let uv = self.texcoord_names().unwrap_or_default();
         let mut d = Vec::new();
         for el in &self.elements {
             let name = String::from_utf8_lossy(&el.name);
             let is_vertex = el.name == b"vertex";
-            let kept: Vec<String> = el
-                .props
-                .iter()
-                .zip(&el.derived)
+            let is_colour = |p: &Property| {
+                is_vertex
+                    && has_colours
+                    && [
+                        &b"red"[..],
+                        b"green",
+                        b"blue",
+                        b"alpha",
+                        b"r",
+                        b"g",
+                        b"b",
+                        b"a",
+                    ]
+                    .contains(&p.name.as_slice())
+            };
+            let is_uv = |p: &Property| is_vertex && uv.iter().any(|n| n.as_bytes() == p.name);
+            let mut named = |here: bool, carried: bool, phrase: &str| {
+                if here && !carried {
+                    d.push(phrase.to_string());
+                }
+            };
+            let props = || el.props.iter().zip(&el.derived);
+            named(
+                props().any(|(p, _)| is_colour(p)),
+                carried.colours,
+                "vertex colours",
+            );
+            named(
+                is_vertex && props().any(|(_, d)| matches!(d, Derived::Normal(_))),
+                carried.normals,
+                "vertex normals",
+            );
+            named(
+                props().any(|(p, _)| is_uv(p)),
+                carried.texcoords,
+                "vertex texture coordinates",
+            );
+            let others: Vec<String> = props()
                 .filter(|(_, d)| !matches!(d, Derived::Position(_) | Derived::FaceIndices))
-                .filter(|(_, d)| !(is_vertex && carried.normals && matches!(d, Derived::Normal(_))))
-                .filter(|(p, _)| {
-                    !(is_vertex
-                        && colours
-                        && [
-                            &b"red"[..],
-                            b"green",
-                            b"blue",
-                            b"alpha",
-                            b"r",
-                            b"g",
-                            b"b",
-                            b"a",
-                        ]
-                        .contains(&p.name.as_slice()))
-                })
-                .filter(|(p, _)| !(is_vertex && uv.iter().any(|n| n.as_bytes() == p.name)))
+                .filter(|(_, d)| !(is_vertex && matches!(d, Derived::Normal(_))))
+                .filter(|(p, _)| !is_colour(p) && !is_uv(p))
                 .map(|(p, _)| String::from_utf8_lossy(&p.name).into_owned())
                 .collect();
             match el.name.as_slice() {
-                b"vertex" | b"face" if !kept.is_empty() => {
-                    d.push(format!("{name} properties {}", kept.join(" ")));
+                b"vertex" | b"face" if !others.is_empty() => {
+                    d.push(format!("{name} properties {}", others.join(" ")));
                 }
                 b"vertex" | b"face" => {}
                 _ => d.push(format!("the '{name}' element ({} records)", el.count)),
