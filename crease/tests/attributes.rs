@@ -933,3 +933,107 @@ fn an_alpha_that_obj_cannot_hold_is_named_as_dropped() {
     }
 }
 
+/// The header of a PLY file, up to and including `end_header`.
+fn ply_header(bytes: &[u8]) -> String {
+    let end = bytes
+        .windows(11)
+        .position(|w| w == b"end_header\n")
+        .unwrap();
+    String::from_utf8(bytes[..end + 11].to_vec()).unwrap()
+}
+
+#[test]
+fn a_plain_ply_is_written_back_in_its_own_layout() {
+    let shape = shapes::icosphere(1);
+    let (nv, nf) = (shape.num_vertices(), shape.num_faces());
+    // ascii, the face element first, `vertex_index`, `float` coordinates, `list uchar int`
+    let mut text = format!(
+        "ply\nformat ascii 1.0\ncomment from a scanner\nelement face {nf}\n\
+         property list uchar int vertex_index\nelement vertex {nv}\nproperty float x\n\
+         property float y\nproperty float z\nend_header\n"
+    );
+    for f in shape.faces() {
+        text += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    for p in shape.positions() {
+        text += &format!("{} {} {}\n", p.x as f32, p.y as f32, p.z as f32);
+    }
+    let a = read(text.as_bytes(), Format::Ply);
+    let m = moved(&a.mesh);
+    let options = WriteOptions::like(&a.report);
+    let (bytes, warnings) = write(&m, Format::Ply, &options);
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(ply_header(&bytes), ply_header(text.as_bytes()));
+    let back = read(&bytes, Format::Ply);
+    assert_eq!(back.mesh.faces(), shape.faces());
+    for (b, p) in back.mesh.positions().iter().zip(m.positions()) {
+        assert_eq!(b.as_vec3(), p.as_vec3());
+    }
+    // binary little-endian, `float` and `list uchar int vertex_indices`: the same header, and
+    // 12 bytes per vertex, 13 per triangle
+    let header = format!(
+        "ply\nformat binary_little_endian 1.0\nelement vertex {nv}\nproperty float x\n\
+         property float y\nproperty float z\nelement face {nf}\n\
+         property list uchar int vertex_indices\nend_header\n"
+    );
+    let mut b = header.clone().into_bytes();
+    for p in shape.positions() {
+        for c in p.to_array() {
+            b.extend_from_slice(&(c as f32).to_le_bytes());
+        }
+    }
+    for f in shape.faces() {
+        b.push(3);
+        for &v in f {
+            b.extend_from_slice(&(v as i32).to_le_bytes());
+        }
+    }
+    let a = read(&b, Format::Ply);
+    let (bytes, warnings) = write(&moved(&a.mesh), Format::Ply, &WriteOptions::like(&a.report));
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(ply_header(&bytes), header);
+    assert_eq!(bytes.len(), header.len() + 12 * nv + 13 * nf);
+}
+
+#[test]
+fn integer_coordinates_that_no_longer_hold_integers_are_written_as_double() {
+    let shape = shapes::icosphere(1);
+    let (nv, nf) = (shape.num_vertices(), shape.num_faces());
+    let mut text = format!(
+        "ply\nformat ascii 1.0\nelement vertex {nv}\nproperty short x\nproperty short y\n\
+         property short z\nelement face {nf}\nproperty list uchar int vertex_indices\nend_header\n"
+    );
+    let ints: Vec<DVec3> = shape
+        .positions()
+        .iter()
+        .map(|p| (*p * 1000.0).round())
+        .collect();
+    for p in &ints {
+        text += &format!("{} {} {}\n", p.x, p.y, p.z);
+    }
+    for f in shape.faces() {
+        text += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    let a = read(text.as_bytes(), Format::Ply);
+    assert_eq!(a.mesh.positions(), &ints[..]);
+    let options = WriteOptions::like(&a.report);
+    // still integers: written as they were, without a word
+    let (bytes, warnings) = write(&a.mesh, Format::Ply, &options);
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(ply_header(&bytes), ply_header(text.as_bytes()));
+    // no longer integers: `double` coordinates, a warning that says so, the rest as it was
+    let m = moved(&a.mesh);
+    let (bytes, warnings) = write(&m, Format::Ply, &options);
+    assert!(
+        warnings.len() == 1
+            && warnings[0].contains("written as double")
+            && warnings[0].contains("short"),
+        "{warnings:?}"
+    );
+    assert_eq!(
+        ply_header(&bytes),
+        ply_header(text.as_bytes()).replace("property short", "property double")
+    );
+    assert_eq!(read(&bytes, Format::Ply).mesh.positions(), m.positions());
+}
+

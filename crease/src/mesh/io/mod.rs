@@ -29,7 +29,9 @@
 //!
 //! Writers keep vertex order and the faces as read exactly. Coordinates are written as the shortest decimal
 //! that reads back to the same `f64` (text formats) or as `f64` (binary PLY), so a mesh read back
-//! is bit-identical; binary STL stores `f32` by definition and rounds. Every file is written
+//! is bit-identical; binary STL stores `f32` by definition and rounds, and a PLY written from a
+//! PLY file keeps the file's coordinate type (`float` stays `float`; an integer type that cannot
+//! hold the new coordinates becomes `double`, with a warning). Every file is written
 //! atomically ([`write_atomically`]).
 //!
 //! Files are read in chunks, not whole: memory is about the mesh's own size plus a corner list

@@ -20,10 +20,14 @@
 //! `obj_info` lines. The writer reproduces that header (in the encoding asked for) and those
 //! values, with `x y z` from the mesh (in their original type, so `float` coordinates stay
 //! `float`), the face lists from the mesh's faces as read (polygons stay polygons), and vertex
-//! normals `nx ny nz`, where present, **recomputed** from the new geometry. A file whose only
-//! elements are `vertex` with `x y z` and `face` with triangles carries no attributes; it is
-//! written with `double x y z` and `list uchar uint vertex_indices`, binary little-endian by
-//! default: positions read back bit-identical.
+//! normals `nx ny nz`, where present, **recomputed** from the new geometry. This holds for
+//! every PLY file, a plain one (only `x y z` and the face lists) too: the element order, the
+//! property names (`vertex_index` stays `vertex_index`) and types (`float` stays `float`,
+//! `list uchar int` stays `list uchar int`) and the comments are the input's. Coordinates of an
+//! integer type that no longer hold integers (or `float` ones beyond its range) are written as
+//! `double`, with a warning ([`super::write_warnings`]). A mesh that did not come from a PLY
+//! file is written with `double x y z` and `list uchar uint vertex_indices`, binary
+//! little-endian by default: positions read back bit-identical.
 
 use super::error::{quote, Ctx, IoError, Location};
 use super::input::{parse_f64, parse_i64, tokens, Input};
@@ -559,7 +563,11 @@ impl PlyAttributes {
             }
         }
         if !self.comments.is_empty() {
-            d.push(format!("{} header comments", self.comments.len()));
+            d.push(super::plural(
+                self.comments.len(),
+                "header comment",
+                "header comments",
+            ));
         }
         d
     }
@@ -979,19 +987,12 @@ pub(super) fn read<R: Read>(
     } else {
         read_ascii(input, ctx, &header, &roles, &derived, &mut sink)?
     };
-    let plain = kept.iter().all(|e| {
-        e.derived
-            .iter()
-            .all(|d| matches!(d, Derived::Position(_) | Derived::FaceIndices))
-            && e.polygon_sizes.is_empty()
-            && (e.name == b"vertex" || e.name == b"face")
-    });
-    let attributes = (!plain).then(|| {
-        Attributes::Ply(PlyAttributes {
-            comments: header.comments.clone(),
-            elements: kept,
-        })
-    });
+    // Every PLY file carries its header, a plain one (`x y z` and the face lists only) too:
+    // written back as PLY it keeps its element order, property names and types and comments.
+    let attributes = Some(Attributes::Ply(PlyAttributes {
+        comments: header.comments,
+        elements: kept,
+    }));
     Ok(Parsed {
         positions: sink.positions,
         faces: sink.faces,
