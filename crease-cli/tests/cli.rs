@@ -1034,3 +1034,84 @@ fn denoise_and_noise_write_in_the_encoding_of_their_input() {
         }
     }
 }
+
+#[test]
+fn denoise_keeps_a_plain_ply_layout_and_off_comments_and_names_a_dropped_alpha() {
+    let dir = tempfile::tempdir().unwrap();
+    let noisy = shapes::add_normal_noise(&shapes::icosphere(2), 0.2, 3);
+    let (nv, nf) = (noisy.num_vertices(), noisy.num_faces());
+    // a COFF file with RGBA colours, some translucent, and comments
+    let mut off = format!("# scanned\nCOFF\n{nv} {nf} 0\n");
+    for (i, p) in noisy.positions().iter().enumerate() {
+        let alpha = if i % 2 == 0 { 100 } else { 255 };
+        off += &format!("{} {} {} 10 20 30 {alpha}\n", p.x, p.y, p.z);
+    }
+    for f in noisy.faces() {
+        off += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    off += "# end of the scan\n";
+    let input = dir.path().join("c.off");
+    std::fs::write(&input, &off).unwrap();
+    let obj = dir.path().join("c.obj");
+    let o = crease(
+        &["denoise", s(&input), "-o", s(&obj), "--max-steps", "3"],
+        None,
+    );
+    assert!(o.status.success(), "{}", err(&o));
+    assert!(
+        err(&o).contains("c.obj: not converted from OFF to OBJ and dropped: the alpha channel")
+            && err(&o).contains("vertex colours kept without their alpha"),
+        "{}",
+        err(&o)
+    );
+    let back = dir.path().join("back.off");
+    let o = crease(
+        &["denoise", s(&input), "-o", s(&back), "--max-steps", "3"],
+        None,
+    );
+    assert!(
+        o.status.success() && !err(&o).contains("warning"),
+        "{}",
+        err(&o)
+    );
+    let text = std::fs::read_to_string(&back).unwrap();
+    assert!(
+        text.starts_with("# scanned\nCOFF\n") && text.ends_with("\n# end of the scan\n"),
+        "{}",
+        &text[..40]
+    );
+    // a plain binary PLY: float coordinates, `list uchar int vertex_indices`, no comment
+    let header = format!(
+        "ply\nformat binary_little_endian 1.0\nelement vertex {nv}\nproperty float x\n\
+         property float y\nproperty float z\nelement face {nf}\n\
+         property list uchar int vertex_indices\nend_header\n"
+    );
+    let mut b = header.clone().into_bytes();
+    for p in noisy.positions() {
+        for c in p.to_array() {
+            b.extend_from_slice(&(c as f32).to_le_bytes());
+        }
+    }
+    for f in noisy.faces() {
+        b.push(3);
+        for &v in f {
+            b.extend_from_slice(&(v as i32).to_le_bytes());
+        }
+    }
+    let input = dir.path().join("plain.ply");
+    std::fs::write(&input, &b).unwrap();
+    let out = dir.path().join("out.ply");
+    let o = crease(
+        &["denoise", s(&input), "-o", s(&out), "--max-steps", "3"],
+        None,
+    );
+    assert!(
+        o.status.success() && !err(&o).contains("warning"),
+        "{}",
+        err(&o)
+    );
+    let written = std::fs::read(&out).unwrap();
+    assert!(written.starts_with(header.as_bytes()));
+    assert_eq!(written.len(), b.len());
+    assert_ne!(written, b, "the vertices moved");
+}

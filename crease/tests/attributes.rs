@@ -1037,3 +1037,61 @@ fn integer_coordinates_that_no_longer_hold_integers_are_written_as_double() {
     assert_eq!(read(&bytes, Format::Ply).mesh.positions(), m.positions());
 }
 
+#[test]
+fn off_comments_are_written_back_in_their_places() {
+    let shape = shapes::tetrahedron();
+    let mut text = String::from("# made by a test\nCOFF # colours follow\n# the counts\n4 4 0\n");
+    for (i, p) in shape.positions().iter().enumerate() {
+        let [r, g, b, a] = rgba(i, false);
+        text += &format!("{} {} {} {r} {g} {b} {a}", p.x, p.y, p.z);
+        text += if i == 1 { " # the second\n" } else { "\n" };
+    }
+    text += "# faces\n";
+    for f in shape.faces() {
+        text += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    text += "# the end\n";
+    let a = read(text.as_bytes(), Format::Off);
+    let m = moved(&a.mesh);
+    let (bytes, warnings) = write(&m, Format::Off, &WriteOptions::default());
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let out = String::from_utf8(bytes.clone()).unwrap();
+    // line by line, the same comments in the same places
+    let comment = |l: &str| l.find('#').map(|i| l[i..].to_string());
+    let (ins, outs): (Vec<&str>, Vec<&str>) = (text.lines().collect(), out.lines().collect());
+    assert_eq!(ins.len(), outs.len(), "{out}");
+    for (i, o) in ins.iter().zip(&outs) {
+        assert_eq!(comment(i), comment(o), "{out}");
+        if i.starts_with('#') {
+            assert_eq!(i, o);
+        }
+    }
+    let back = read(&bytes, Format::Off);
+    assert_eq!(back.mesh.positions(), m.positions());
+    assert_eq!(
+        back.mesh.attributes().unwrap().vertex_colours(4),
+        a.mesh.attributes().unwrap().vertex_colours(4)
+    );
+    // written again, the same bytes
+    assert_eq!(
+        write(&back.mesh, Format::Off, &WriteOptions::default()).0,
+        bytes
+    );
+    // counts on the keyword line: its comment stays on it, the next comes after the counts
+    let glued = "OFF 3 1 0 # a triangle\n# its corners\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    let (bytes, _) = write(
+        &read(glued.as_bytes(), Format::Off).mesh,
+        Format::Off,
+        &WriteOptions::default(),
+    );
+    assert_eq!(
+        String::from_utf8(bytes).unwrap(),
+        "OFF # a triangle\n3 1 0\n# its corners\n0.0 0.0 0.0\n1.0 0.0 0.0\n0.0 1.0 0.0\n3 0 1 2\n"
+    );
+    // into another format, the comments are named as dropped
+    let (_, warnings) = write(&m, Format::Ply, &WriteOptions::default());
+    assert!(
+        warnings.iter().any(|w| w.contains("dropped: 6 comments")),
+        "{warnings:?}"
+    );
+}

@@ -5,7 +5,8 @@
 //!   from the latest `v`; polygons are fan-triangulated. Everything else is kept
 //!   ([`crate::mesh::ObjAttributes`]).
 //! - **OFF**: `OFF` header (also `COFF`, `NOFF`, …, with the counts on the same or the next line),
-//!   `#` comments, polygons fan-triangulated; colours kept ([`crate::mesh::OffAttributes`]).
+//!   `#` comments, polygons fan-triangulated; colours and comments kept
+//!   ([`crate::mesh::OffAttributes`]).
 //! - **PLY**: ascii, binary little and big endian; vertex coordinates of any scalar type; face
 //!   lists with any count and index types; every other property and element kept
 //!   ([`crate::mesh::PlyAttributes`]).

@@ -6,7 +6,7 @@
 //! x y z [extra …]     # nv lines; colours, normals or texture coordinates after x y z ignored
 //! k i0 … i(k−1) [rgb] # nf lines; 0-based indices, polygons fan-triangulated, colours ignored
 //! ```
-//! `#` starts a comment to the end of the line; blank lines are skipped. The 4D (`4OFF`),
+//! `#` starts a comment to the end of the line (kept, see below); blank lines are skipped. The 4D (`4OFF`),
 //! n-dimensional (`nOFF`) and binary variants are not supported and say so. Data after the
 //! announced faces is an error (the counts disagree with the file).
 //!
@@ -15,8 +15,13 @@
 //! normals, texture coordinates) and after the indices on every face line (colours), verbatim, and
 //! the polygons: the writer writes the same keyword, the same polygons (not their triangles) and
 //! the same extra values with the new coordinates. Vertex normals of an `N…OFF` file (the three
-//! values after `x y z`) are recomputed from the new geometry. A file with the plain `OFF` keyword,
-//! no extra values and only triangles carries no attributes.
+//! values after `x y z`) are recomputed from the new geometry. The `#` comments are kept too, each
+//! with its place: a comment line is written again before the line (header keyword, counts,
+//! vertex or face) it came before, and a comment that ends a line of data ends the same line again;
+//! the comments after the last face end the file. (The writer puts the counts on a line of their
+//! own: comments between a keyword line that carried the counts and the first vertex come after
+//! that counts line.) A file with the plain `OFF` keyword, no extra values, only triangles and no
+//! comments carries no attributes.
 
 use super::error::{Ctx, IoError, Location};
 use super::input::{parse_f64, parse_u64, tokens, Input};
@@ -39,6 +44,21 @@ pub struct OffAttributes {
     pub(crate) face_tails: Vec<u8>,
     /// Vertex count of every polygon (empty when all are triangles).
     pub(crate) polygon_sizes: Vec<u32>,
+    /// The `#` comments, in file order.
+    pub(crate) comments: Vec<OffComment>,
+}
+
+/// A `#` comment of an OFF file and its place among the lines of data.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct OffComment {
+    /// The line of data it comes before (a line of its own) or ends (`trailing`): 0 is the
+    /// header keyword, 1 the counts, `2 + i` vertex `i`, `2 + nv + j` face `j`, `2 + nv + nf`
+    /// the end of the file.
+    slot: u64,
+    /// Whether it ends a line of data rather than standing on a line of its own.
+    trailing: bool,
+    /// The comment from its `#`, trailing white space removed.
+    text: Vec<u8>,
 }
 
 fn tail<'a>(ends: &[u32], text: &'a [u8], i: usize) -> &'a [u8] {
@@ -74,6 +94,15 @@ impl OffAttributes {
     /// The values after the indices on face line `f` (a polygon), verbatim (empty if none).
     pub fn face_tail(&self, f: usize) -> &[u8] {
         tail(&self.face_tail_ends, &self.face_tails, f)
+    }
+
+    /// The `#` comments of the file, in file order, each from its `#` (trailing white space
+    /// removed).
+    pub fn comments(&self) -> Vec<String> {
+        self.comments
+            .iter()
+            .map(|c| String::from_utf8_lossy(&c.text).into_owned())
+            .collect()
     }
 
     /// Whether the vertex lines start with a normal (`N` in the keyword).
@@ -148,6 +177,9 @@ impl OffAttributes {
                 self.polygon_sizes.iter().filter(|&&k| k > 3).count()
             ));
         }
+        if !self.comments.is_empty() {
+            d.push(super::plural(self.comments.len(), "comment", "comments"));
+        }
         d
     }
 }
@@ -167,10 +199,14 @@ pub(crate) fn colour<'a>(vals: impl Iterator<Item = &'a [u8]>) -> Option<[f32; 4
     Some(c)
 }
 
-/// The next line with content (comment removed), or `None` at the end.
+/// The next line with content (comment removed), or `None` at the end. The comments met on the
+/// way, and the one ending that line, are pushed onto `comments` at `slot` (the line of data
+/// asked for, see [`OffComment::slot`]).
 fn next_content<'a, R: Read>(
     input: &'a mut Input<R>,
     ctx: &Ctx,
+    comments: &mut Vec<OffComment>,
+    slot: u64,
 ) -> Result<Option<(u64, &'a [u8])>, IoError> {
     loop {
         let Some((ln, lo, hi)) = input
@@ -180,8 +216,22 @@ fn next_content<'a, R: Read>(
             return Ok(None);
         };
         let line = input.slice(lo, hi);
-        let end = memchr::memchr(b'#', line).unwrap_or(line.len());
-        if tokens(&line[..end]).next().is_some() {
+        let hash = memchr::memchr(b'#', line);
+        let end = hash.unwrap_or(line.len());
+        let content = tokens(&line[..end]).next().is_some();
+        if let Some(h) = hash {
+            let text = &line[h..];
+            let keep = text
+                .iter()
+                .rposition(|&b| !matches!(b, b' ' | b'\t' | b'\r' | 0x0b | 0x0c))
+                .map_or(0, |i| i + 1);
+            comments.push(OffComment {
+                slot,
+                trailing: content,
+                text: text[..keep].to_vec(),
+            });
+        }
+        if content {
             return Ok(Some((ln, &input.slice(lo, hi)[..end])));
         }
     }
@@ -198,7 +248,8 @@ pub(super) fn read<R: Read>(
     size: Option<u64>,
 ) -> Result<Parsed, IoError> {
     // Header keyword, possibly glued to or followed by the counts.
-    let (ln, line) = next_content(input, ctx)?
+    let mut comments = Vec::new();
+    let (ln, line) = next_content(input, ctx, &mut comments, 0)?
         .ok_or_else(|| ctx.syntax(Location::Line(1), "no OFF header".to_string()))?;
     let at = Location::Line(ln);
     let mut t = tokens(line);
@@ -225,7 +276,7 @@ pub(super) fn read<R: Read>(
     }
     let mut counts_at = at;
     if header.is_empty() {
-        let (ln, line) = next_content(input, ctx)?
+        let (ln, line) = next_content(input, ctx, &mut comments, 1)?
             .ok_or_else(|| ctx.truncated(Location::Line(ln + 1), "the OFF counts line"))?;
         counts_at = Location::Line(ln);
         header.extend(tokens(line).map(<[u8]>::to_vec));
@@ -241,12 +292,13 @@ pub(super) fn read<R: Read>(
         face_tail_ends: Vec::new(),
         face_tails: Vec::new(),
         polygon_sizes: Vec::new(),
+        comments,
     };
     let mut positions = Vec::with_capacity(bounded_capacity(nv, size, 6));
     let mut faces = Vec::with_capacity(bounded_capacity(nf, size, 8));
     let promise = format!("the header announces {nv} vertices and {nf} faces");
     for i in 0..nv {
-        let Some((ln, line)) = next_content(input, ctx)? else {
+        let Some((ln, line)) = next_content(input, ctx, &mut attrs.comments, 2 + i)? else {
             let at = Location::Line(input.line() + 1);
             return Err(ctx.truncated(at, format!("vertex {} ({promise})", i + 1)));
         };
@@ -273,7 +325,8 @@ pub(super) fn read<R: Read>(
     let mut poly: Vec<u32> = Vec::new();
     let mut polygons = 0;
     for i in 0..nf {
-        let Some((ln, line)) = next_content(input, ctx)? else {
+        let slot = 2 + nv + i;
+        let Some((ln, line)) = next_content(input, ctx, &mut attrs.comments, slot)? else {
             let at = Location::Line(input.line() + 1);
             return Err(ctx.truncated(at, format!("face {} ({promise})", i + 1)));
         };
@@ -313,7 +366,8 @@ pub(super) fn read<R: Read>(
         }
         polygons += usize::from(push_fan(&mut faces, &poly));
     }
-    if let Some((ln, _)) = next_content(input, ctx)? {
+    let end = 2 + nv + nf;
+    if let Some((ln, _)) = next_content(input, ctx, &mut attrs.comments, end)? {
         return Err(ctx.mismatch(
             Location::Line(ln),
             format!("more data after the last face ({promise})"),
@@ -329,14 +383,46 @@ pub(super) fn read<R: Read>(
             let plain = attrs.keyword == b"OFF"
                 && attrs.vertex_tail_ends.is_empty()
                 && attrs.face_tail_ends.is_empty()
-                && attrs.polygon_sizes.is_empty();
+                && attrs.polygon_sizes.is_empty()
+                && attrs.comments.is_empty();
             (!plain).then_some(Attributes::Off(attrs))
         },
     })
 }
 
-/// Writes `mesh` as OFF: with its OFF attributes, the input's keyword, polygons and extra values
-/// (normals recomputed); otherwise triangles, with what `other` takes over from another format:
+/// The comments of an OFF file, written back at their places ([`OffComment::slot`]).
+struct Comments<'a> {
+    all: &'a [OffComment],
+    next: usize,
+}
+
+impl Comments<'_> {
+    /// Writes the comment lines that come before line of data `slot`.
+    fn before(&mut self, line: &mut Vec<u8>, slot: u64) {
+        while let Some(c) = self.all.get(self.next) {
+            if c.slot > slot || (c.slot == slot && c.trailing) {
+                break;
+            }
+            line.extend_from_slice(&c.text);
+            line.push(b'\n');
+            self.next += 1;
+        }
+    }
+
+    /// Ends line of data `slot` with its comment, if it had one (before its line end).
+    fn trailing(&mut self, line: &mut Vec<u8>, slot: u64) {
+        if let Some(c) = self.all.get(self.next) {
+            if c.slot == slot && c.trailing {
+                line.push(b' ');
+                line.extend_from_slice(&c.text);
+                self.next += 1;
+            }
+        }
+    }
+}
+
+/// Writes `mesh` as OFF: with its OFF attributes, the input's keyword, polygons, extra values
+/// (normals recomputed) and comments; otherwise triangles, with what `other` takes over from another format:
 /// `x y z [nx ny nz] [r g b a] [s t]` under the keyword `[ST][C][N]OFF`.
 pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io::Result<()> {
     let colours = other.colours;
@@ -367,13 +453,24 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io
     };
     let polygons = a.map_or(0, |a| a.polygon_sizes.len());
     let nfaces = if polygons > 0 { polygons } else { faces.len() };
+    let mut comments = Comments {
+        all: a.map_or(&[], |a| &a.comments),
+        next: 0,
+    };
+    comments.before(&mut line, 0);
     line.extend_from_slice(keyword);
+    comments.trailing(&mut line, 0);
     line.push(b'\n');
+    comments.before(&mut line, 1);
     push_uint(&mut line, mesh.num_vertices() as u64);
     line.push(b' ');
     push_uint(&mut line, nfaces as u64);
-    line.extend_from_slice(b" 0\n");
+    line.extend_from_slice(b" 0");
+    comments.trailing(&mut line, 1);
+    line.push(b'\n');
+    let nv = mesh.num_vertices() as u64;
     for (v, p) in mesh.positions().iter().enumerate() {
+        comments.before(&mut line, 2 + v as u64);
         push_coords(&mut line, &mut buf, *p);
         if let Some(a) = a {
             let tail = a.vertex_tail(v);
@@ -412,6 +509,7 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io
                 }
             }
         }
+        comments.trailing(&mut line, 2 + v as u64);
         line.push(b'\n');
         flush_if_full(w, &mut line)?;
     }
@@ -419,6 +517,8 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io
     let mut f = 0usize;
     for i in 0..nfaces {
         let k = sizes.get(i).copied().unwrap_or(3) as usize;
+        let slot = 2 + nv + i as u64;
+        comments.before(&mut line, slot);
         let first = faces[f.min(faces.len().saturating_sub(1))];
         push_uint(&mut line, k as u64);
         // Fan triangles (v0, vi, vi+1) give back the polygon v0 v1 … v(k−1).
@@ -438,9 +538,12 @@ pub(super) fn write(w: &mut dyn Write, mesh: &Mesh, other: Converted) -> std::io
                 line.extend_from_slice(tail);
             }
         }
+        comments.trailing(&mut line, slot);
         line.push(b'\n');
         flush_if_full(w, &mut line)?;
     }
+    // the comments after the last face (and, as lines, any others not yet written)
+    comments.before(&mut line, u64::MAX);
     w.write_all(&line)
 }
 
