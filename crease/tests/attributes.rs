@@ -814,3 +814,284 @@ fn columns_computed_elsewhere_are_written_and_read_back() {
             .contains("colours")
     );
 }
+
+/// An RGBA colour per vertex, its alpha below 255 at some vertices when `translucent`.
+fn rgba(i: usize, translucent: bool) -> [u8; 4] {
+    let alpha = if translucent && i % 3 == 0 { 128 } else { 255 };
+    [
+        (i * 37 % 256) as u8,
+        (i * 91 % 256) as u8,
+        (i * 13 % 256) as u8,
+        alpha,
+    ]
+}
+
+/// `mesh` as a COFF file with RGBA colours.
+fn coff_rgba(mesh: &Mesh, translucent: bool) -> String {
+    let mut s = format!("COFF\n{} {} 0\n", mesh.num_vertices(), mesh.num_faces());
+    for (i, p) in mesh.positions().iter().enumerate() {
+        let [r, g, b, a] = rgba(i, translucent);
+        s += &format!("{} {} {} {r} {g} {b} {a}\n", p.x, p.y, p.z);
+    }
+    for f in mesh.faces() {
+        s += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    s
+}
+
+/// `mesh` as an ascii PLY with `uchar red green blue alpha` and a `float quality`.
+fn ply_rgba(mesh: &Mesh, translucent: bool) -> String {
+    let mut s = format!(
+        "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\n\
+         property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n\
+         property uchar alpha\nproperty float quality\nelement face {}\n\
+         property list uchar int vertex_indices\nend_header\n",
+        mesh.num_vertices(),
+        mesh.num_faces()
+    );
+    for (i, p) in mesh.positions().iter().enumerate() {
+        let [r, g, b, a] = rgba(i, translucent);
+        s += &format!(
+            "{} {} {} {r} {g} {b} {a} {i}\n",
+            p.x as f32, p.y as f32, p.z as f32
+        );
+    }
+    for f in mesh.faces() {
+        s += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    s
+}
+
+#[test]
+fn an_alpha_that_obj_cannot_hold_is_named_as_dropped() {
+    let shape = moved(&shapes::icosphere(1));
+    let n = shape.num_vertices();
+    let ascii = WriteOptions {
+        ply: Encoding::Ascii,
+        ..WriteOptions::default()
+    };
+    for (text, format) in [
+        (coff_rgba(&shape, true), Format::Off),
+        (ply_rgba(&shape, true), Format::Ply),
+    ] {
+        let a = read(text.as_bytes(), format);
+        let what = format!("{format:?}");
+        // OBJ `v x y z r g b`: the colours are kept, their alpha is not, and the warning says so
+        let (bytes, warnings) = write(&a.mesh, Format::Obj, &ascii);
+        let w = warnings.join(" | ");
+        assert!(
+            w.contains("the alpha channel of the vertex colours")
+                && w.contains("vertex colours kept without their alpha"),
+            "{what}: {w}"
+        );
+        let c = read(&bytes, Format::Obj)
+            .mesh
+            .attributes()
+            .unwrap()
+            .vertex_colours(n);
+        assert!(c.unwrap().iter().all(|c| c[3] == 1.0), "{what}");
+        // OFF and PLY hold the alpha: nothing said about it, and it reads back
+        for other in [Format::Off, Format::Ply] {
+            let (bytes, warnings) = write(&a.mesh, other, &ascii);
+            assert!(
+                !warnings.iter().any(|w| w.contains("alpha")),
+                "{what} to {other:?}: {warnings:?}"
+            );
+            let back = read(&bytes, other).mesh;
+            let got = back.attributes().unwrap().vertex_colours(n).unwrap();
+            for (i, g) in got.iter().enumerate() {
+                let want = f32::from(rgba(i, true)[3]) / 255.0;
+                assert!((g[3] - want).abs() < 1e-6, "{what} to {other:?} {i}: {g:?}");
+            }
+        }
+        // STL holds no colours: named in plain words, not as the PLY properties that hold them
+        let (_, warnings) = write(&a.mesh, Format::Stl, &WriteOptions::default());
+        let w = warnings.join(" | ");
+        assert!(
+            w.contains("vertex colours") && !w.contains("kept") && !w.contains("red"),
+            "{what}: {w}"
+        );
+    }
+    // an alpha that is 255 everywhere is what OBJ colours mean: nothing is lost, nothing said
+    for (text, format) in [
+        (coff_rgba(&shape, false), Format::Off),
+        (ply_rgba(&shape, false), Format::Ply),
+    ] {
+        let a = read(text.as_bytes(), format);
+        let (_, warnings) = write(&a.mesh, Format::Obj, &ascii);
+        assert!(
+            !warnings.iter().any(|w| w.contains("alpha")),
+            "{format:?}: {warnings:?}"
+        );
+        if format == Format::Ply {
+            assert!(
+                warnings.iter().any(|w| w.ends_with("; vertex colours kept")
+                    && w.contains("vertex properties quality")),
+                "{warnings:?}"
+            );
+        }
+    }
+}
+
+/// The header of a PLY file, up to and including `end_header`.
+fn ply_header(bytes: &[u8]) -> String {
+    let end = bytes
+        .windows(11)
+        .position(|w| w == b"end_header\n")
+        .unwrap();
+    String::from_utf8(bytes[..end + 11].to_vec()).unwrap()
+}
+
+#[test]
+fn a_plain_ply_is_written_back_in_its_own_layout() {
+    let shape = shapes::icosphere(1);
+    let (nv, nf) = (shape.num_vertices(), shape.num_faces());
+    // ascii, the face element first, `vertex_index`, `float` coordinates, `list uchar int`
+    let mut text = format!(
+        "ply\nformat ascii 1.0\ncomment from a scanner\nelement face {nf}\n\
+         property list uchar int vertex_index\nelement vertex {nv}\nproperty float x\n\
+         property float y\nproperty float z\nend_header\n"
+    );
+    for f in shape.faces() {
+        text += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    for p in shape.positions() {
+        text += &format!("{} {} {}\n", p.x as f32, p.y as f32, p.z as f32);
+    }
+    let a = read(text.as_bytes(), Format::Ply);
+    let m = moved(&a.mesh);
+    let options = WriteOptions::like(&a.report);
+    let (bytes, warnings) = write(&m, Format::Ply, &options);
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(ply_header(&bytes), ply_header(text.as_bytes()));
+    let back = read(&bytes, Format::Ply);
+    assert_eq!(back.mesh.faces(), shape.faces());
+    for (b, p) in back.mesh.positions().iter().zip(m.positions()) {
+        assert_eq!(b.as_vec3(), p.as_vec3());
+    }
+    // binary little-endian, `float` and `list uchar int vertex_indices`: the same header, and
+    // 12 bytes per vertex, 13 per triangle
+    let header = format!(
+        "ply\nformat binary_little_endian 1.0\nelement vertex {nv}\nproperty float x\n\
+         property float y\nproperty float z\nelement face {nf}\n\
+         property list uchar int vertex_indices\nend_header\n"
+    );
+    let mut b = header.clone().into_bytes();
+    for p in shape.positions() {
+        for c in p.to_array() {
+            b.extend_from_slice(&(c as f32).to_le_bytes());
+        }
+    }
+    for f in shape.faces() {
+        b.push(3);
+        for &v in f {
+            b.extend_from_slice(&(v as i32).to_le_bytes());
+        }
+    }
+    let a = read(&b, Format::Ply);
+    let (bytes, warnings) = write(&moved(&a.mesh), Format::Ply, &WriteOptions::like(&a.report));
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(ply_header(&bytes), header);
+    assert_eq!(bytes.len(), header.len() + 12 * nv + 13 * nf);
+}
+
+#[test]
+fn integer_coordinates_that_no_longer_hold_integers_are_written_as_double() {
+    let shape = shapes::icosphere(1);
+    let (nv, nf) = (shape.num_vertices(), shape.num_faces());
+    let mut text = format!(
+        "ply\nformat ascii 1.0\nelement vertex {nv}\nproperty short x\nproperty short y\n\
+         property short z\nelement face {nf}\nproperty list uchar int vertex_indices\nend_header\n"
+    );
+    let ints: Vec<DVec3> = shape
+        .positions()
+        .iter()
+        .map(|p| (*p * 1000.0).round())
+        .collect();
+    for p in &ints {
+        text += &format!("{} {} {}\n", p.x, p.y, p.z);
+    }
+    for f in shape.faces() {
+        text += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    let a = read(text.as_bytes(), Format::Ply);
+    assert_eq!(a.mesh.positions(), &ints[..]);
+    let options = WriteOptions::like(&a.report);
+    // still integers: written as they were, without a word
+    let (bytes, warnings) = write(&a.mesh, Format::Ply, &options);
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(ply_header(&bytes), ply_header(text.as_bytes()));
+    // no longer integers: `double` coordinates, a warning that says so, the rest as it was
+    let m = moved(&a.mesh);
+    let (bytes, warnings) = write(&m, Format::Ply, &options);
+    assert!(
+        warnings.len() == 1
+            && warnings[0].contains("written as double")
+            && warnings[0].contains("short"),
+        "{warnings:?}"
+    );
+    assert_eq!(
+        ply_header(&bytes),
+        ply_header(text.as_bytes()).replace("property short", "property double")
+    );
+    assert_eq!(read(&bytes, Format::Ply).mesh.positions(), m.positions());
+}
+
+#[test]
+fn off_comments_are_written_back_in_their_places() {
+    let shape = shapes::tetrahedron();
+    let mut text = String::from("# made by a test\nCOFF # colours follow\n# the counts\n4 4 0\n");
+    for (i, p) in shape.positions().iter().enumerate() {
+        let [r, g, b, a] = rgba(i, false);
+        text += &format!("{} {} {} {r} {g} {b} {a}", p.x, p.y, p.z);
+        text += if i == 1 { " # the second\n" } else { "\n" };
+    }
+    text += "# faces\n";
+    for f in shape.faces() {
+        text += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    text += "# the end\n";
+    let a = read(text.as_bytes(), Format::Off);
+    let m = moved(&a.mesh);
+    let (bytes, warnings) = write(&m, Format::Off, &WriteOptions::default());
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let out = String::from_utf8(bytes.clone()).unwrap();
+    // line by line, the same comments in the same places
+    let comment = |l: &str| l.find('#').map(|i| l[i..].to_string());
+    let (ins, outs): (Vec<&str>, Vec<&str>) = (text.lines().collect(), out.lines().collect());
+    assert_eq!(ins.len(), outs.len(), "{out}");
+    for (i, o) in ins.iter().zip(&outs) {
+        assert_eq!(comment(i), comment(o), "{out}");
+        if i.starts_with('#') {
+            assert_eq!(i, o);
+        }
+    }
+    let back = read(&bytes, Format::Off);
+    assert_eq!(back.mesh.positions(), m.positions());
+    assert_eq!(
+        back.mesh.attributes().unwrap().vertex_colours(4),
+        a.mesh.attributes().unwrap().vertex_colours(4)
+    );
+    // written again, the same bytes
+    assert_eq!(
+        write(&back.mesh, Format::Off, &WriteOptions::default()).0,
+        bytes
+    );
+    // counts on the keyword line: its comment stays on it, the next comes after the counts
+    let glued = "OFF 3 1 0 # a triangle\n# its corners\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    let (bytes, _) = write(
+        &read(glued.as_bytes(), Format::Off).mesh,
+        Format::Off,
+        &WriteOptions::default(),
+    );
+    assert_eq!(
+        String::from_utf8(bytes).unwrap(),
+        "OFF # a triangle\n3 1 0\n# its corners\n0.0 0.0 0.0\n1.0 0.0 0.0\n0.0 1.0 0.0\n3 0 1 2\n"
+    );
+    // into another format, the comments are named as dropped
+    let (_, warnings) = write(&m, Format::Ply, &WriteOptions::default());
+    assert!(
+        warnings.iter().any(|w| w.contains("dropped: 6 comments")),
+        "{warnings:?}"
+    );
+}

@@ -5,7 +5,8 @@
 //!   from the latest `v`; polygons are fan-triangulated. Everything else is kept
 //!   ([`crate::mesh::ObjAttributes`]).
 //! - **OFF**: `OFF` header (also `COFF`, `NOFF`, …, with the counts on the same or the next line),
-//!   `#` comments, polygons fan-triangulated; colours kept ([`crate::mesh::OffAttributes`]).
+//!   `#` comments, polygons fan-triangulated; colours and comments kept
+//!   ([`crate::mesh::OffAttributes`]).
 //! - **PLY**: ascii, binary little and big endian; vertex coordinates of any scalar type; face
 //!   lists with any count and index types; every other property and element kept
 //!   ([`crate::mesh::PlyAttributes`]).
@@ -29,7 +30,9 @@
 //!
 //! Writers keep vertex order and the faces as read exactly. Coordinates are written as the shortest decimal
 //! that reads back to the same `f64` (text formats) or as `f64` (binary PLY), so a mesh read back
-//! is bit-identical; binary STL stores `f32` by definition and rounds. Every file is written
+//! is bit-identical; binary STL stores `f32` by definition and rounds, and a PLY written from a
+//! PLY file keeps the file's coordinate type (`float` stays `float`; an integer type that cannot
+//! hold the new coordinates becomes `double`, with a warning). Every file is written
 //! atomically ([`write_atomically`]).
 //!
 //! Files are read in chunks, not whole: memory is about the mesh's own size plus a corner list
@@ -580,6 +583,9 @@ pub fn write_mesh_to(
     let texcoords = from.and_then(|a| a.vertex_texcoords(n));
     let carried = Carried {
         colours: colours.is_some(),
+        translucent: colours
+            .as_deref()
+            .is_some_and(crate::mesh::attributes::translucent),
         normals: from.is_some_and(|a| a.has_vertex_normals()),
         texcoords: texcoords.is_some(),
     };

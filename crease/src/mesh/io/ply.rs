@@ -20,10 +20,14 @@
 //! `obj_info` lines. The writer reproduces that header (in the encoding asked for) and those
 //! values, with `x y z` from the mesh (in their original type, so `float` coordinates stay
 //! `float`), the face lists from the mesh's faces as read (polygons stay polygons), and vertex
-//! normals `nx ny nz`, where present, **recomputed** from the new geometry. A file whose only
-//! elements are `vertex` with `x y z` and `face` with triangles carries no attributes; it is
-//! written with `double x y z` and `list uchar uint vertex_indices`, binary little-endian by
-//! default: positions read back bit-identical.
+//! normals `nx ny nz`, where present, **recomputed** from the new geometry. This holds for
+//! every PLY file, a plain one (only `x y z` and the face lists) too: the element order, the
+//! property names (`vertex_index` stays `vertex_index`) and types (`float` stays `float`,
+//! `list uchar int` stays `list uchar int`) and the comments are the input's. Coordinates of an
+//! integer type that no longer hold integers (or `float` ones beyond its range) are written as
+//! `double`, with a warning ([`super::write_warnings`]). A mesh that did not come from a PLY
+//! file is written with `double x y z` and `list uchar uint vertex_indices`, binary
+//! little-endian by default: positions read back bit-identical.
 
 use super::error::{quote, Ctx, IoError, Location};
 use super::input::{parse_f64, parse_i64, tokens, Input};
@@ -491,44 +495,62 @@ impl PlyAttributes {
     }
 
     /// [`PlyAttributes::describe`] without the vertex properties that `carried` says another
-    /// format takes over (the colour properties, `nx ny nz`).
+    /// format takes over (the colour properties, `nx ny nz`, the texture coordinates). The
+    /// colours, normals and texture coordinates are named in plain words ("vertex colours"),
+    /// the other properties by their names.
     pub(crate) fn describe_except(&self, carried: Carried) -> Vec<String> {
-        let colours = carried.colours && self.vertex_colours().is_some();
-        let uv = self
-            .texcoord_names()
-            .filter(|_| carried.texcoords)
-            .unwrap_or_default();
+        let has_colours = self.vertex_colours().is_some();
+        let uv = self.texcoord_names().unwrap_or_default();
         let mut d = Vec::new();
         for el in &self.elements {
             let name = String::from_utf8_lossy(&el.name);
             let is_vertex = el.name == b"vertex";
-            let kept: Vec<String> = el
-                .props
-                .iter()
-                .zip(&el.derived)
+            let is_colour = |p: &Property| {
+                is_vertex
+                    && has_colours
+                    && [
+                        &b"red"[..],
+                        b"green",
+                        b"blue",
+                        b"alpha",
+                        b"r",
+                        b"g",
+                        b"b",
+                        b"a",
+                    ]
+                    .contains(&p.name.as_slice())
+            };
+            let is_uv = |p: &Property| is_vertex && uv.iter().any(|n| n.as_bytes() == p.name);
+            let mut named = |here: bool, carried: bool, phrase: &str| {
+                if here && !carried {
+                    d.push(phrase.to_string());
+                }
+            };
+            let props = || el.props.iter().zip(&el.derived);
+            named(
+                props().any(|(p, _)| is_colour(p)),
+                carried.colours,
+                "vertex colours",
+            );
+            named(
+                is_vertex && props().any(|(_, d)| matches!(d, Derived::Normal(_))),
+                carried.normals,
+                "vertex normals",
+            );
+            named(
+                props().any(|(p, _)| is_uv(p)),
+                carried.texcoords,
+                "vertex texture coordinates",
+            );
+            let others: Vec<String> = props()
                 .filter(|(_, d)| !matches!(d, Derived::Position(_) | Derived::FaceIndices))
-                .filter(|(_, d)| !(is_vertex && carried.normals && matches!(d, Derived::Normal(_))))
-                .filter(|(p, _)| {
-                    !(is_vertex
-                        && colours
-                        && [
-                            &b"red"[..],
-                            b"green",
-                            b"blue",
-                            b"alpha",
-                            b"r",
-                            b"g",
-                            b"b",
-                            b"a",
-                        ]
-                        .contains(&p.name.as_slice()))
-                })
-                .filter(|(p, _)| !(is_vertex && uv.iter().any(|n| n.as_bytes() == p.name)))
+                .filter(|(_, d)| !(is_vertex && matches!(d, Derived::Normal(_))))
+                .filter(|(p, _)| !is_colour(p) && !is_uv(p))
                 .map(|(p, _)| String::from_utf8_lossy(&p.name).into_owned())
                 .collect();
             match el.name.as_slice() {
-                b"vertex" | b"face" if !kept.is_empty() => {
-                    d.push(format!("{name} properties {}", kept.join(" ")));
+                b"vertex" | b"face" if !others.is_empty() => {
+                    d.push(format!("{name} properties {}", others.join(" ")));
                 }
                 b"vertex" | b"face" => {}
                 _ => d.push(format!("the '{name}' element ({} records)", el.count)),
@@ -541,7 +563,11 @@ impl PlyAttributes {
             }
         }
         if !self.comments.is_empty() {
-            d.push(format!("{} header comments", self.comments.len()));
+            d.push(super::plural(
+                self.comments.len(),
+                "header comment",
+                "header comments",
+            ));
         }
         d
     }
@@ -961,19 +987,12 @@ pub(super) fn read<R: Read>(
     } else {
         read_ascii(input, ctx, &header, &roles, &derived, &mut sink)?
     };
-    let plain = kept.iter().all(|e| {
-        e.derived
-            .iter()
-            .all(|d| matches!(d, Derived::Position(_) | Derived::FaceIndices))
-            && e.polygon_sizes.is_empty()
-            && (e.name == b"vertex" || e.name == b"face")
-    });
-    let attributes = (!plain).then(|| {
-        Attributes::Ply(PlyAttributes {
-            comments: header.comments.clone(),
-            elements: kept,
-        })
-    });
+    // Every PLY file carries its header, a plain one (`x y z` and the face lists only) too:
+    // written back as PLY it keeps its element order, property names and types and comments.
+    let attributes = Some(Attributes::Ply(PlyAttributes {
+        comments: header.comments,
+        elements: kept,
+    }));
     Ok(Parsed {
         positions: sink.positions,
         faces: sink.faces,
