@@ -814,22 +814,6 @@ impl CurvatureFlowMethod {
     /// Fails with [`DenoiseError::NoNoiseEstimate`] when the discrepancy rule is asked for and
     /// the mesh gives no noise estimate.
     fn check_noise(&self, mesh: &Mesh, opts: &FlowOptions) -> Result<(), DenoiseError> {
-        // where the flow has nothing to move (every vertex held, or no interior vertex) it
-        // needs no target and says so
-        let topo = mesh.topology();
-        let nothing_to_move = match topo.held_vertices(opts.fix_boundary, &opts.pins) {
-            Ok(held) => {
-                held.iter().all(|&h| h)
-                    || topo
-                        .kind
-                        .iter()
-                        .all(|k| *k != crate::mesh::VertexKind::Interior)
-            }
-            Err(_) => false, // the flow reports the pin out of range
-        };
-        if nothing_to_move {
-            return Ok(());
-        }
         if let Strength::Discrepancy(_) = opts.strength {
             let relative = |m: &Mesh| estimate_noise(m) / m.mean_edge_length();
             let mut est = relative(mesh);
@@ -838,7 +822,7 @@ impl CurvatureFlowMethod {
                 // flow itself runs scaled into a unit box)
                 est = relative(&mesh.pow2_normalised().0);
             }
-            if !(est.is_finite() && est > 0.0) {
+            if !(est.is_finite() && est > 0.0) && !nothing_to_move(mesh, opts) {
                 return Err(DenoiseError::NoNoiseEstimate {
                     method: self.name().into(),
                     estimate: est,
@@ -846,6 +830,23 @@ impl CurvatureFlowMethod {
             }
         }
         Ok(())
+    }
+}
+
+/// Whether the flow has nothing to move (every vertex held, or no interior vertex): it then
+/// needs no target and says so. Asked only when the noise estimate fails, so that an ordinary
+/// run builds no topology on the caller's mesh (the flow builds its own, in its vertex order).
+fn nothing_to_move(mesh: &Mesh, opts: &FlowOptions) -> bool {
+    let topo = mesh.topology();
+    match topo.held_vertices(opts.fix_boundary, &opts.pins) {
+        Ok(held) => {
+            held.iter().all(|&h| h)
+                || topo
+                    .kind
+                    .iter()
+                    .all(|k| *k != crate::mesh::VertexKind::Interior)
+        }
+        Err(_) => false, // the flow reports the pin out of range
     }
 }
 
