@@ -254,17 +254,47 @@ fn fine_detail_stops_the_filter_before_flat_faces_do() {
 }
 
 #[test]
-fn cancelling_during_the_initialisation_returns_the_input() {
+fn cancelling_during_the_initialisation_returns_the_filters_iterate_so_far() {
     let noisy = shapes::add_normal_noise(&shapes::cube(6), 0.3, 1);
-    let mut calls = 0;
-    let (out, r) = curvature_flow(&noisy, &FlowOptions::default(), &mut |p| {
-        calls += 1;
-        assert_eq!(p.step, 0);
-        calls < 3
-    })
-    .unwrap();
+    let clean = shapes::cube(6);
+    let cancel_at = |k: usize| {
+        let mut calls = 0;
+        curvature_flow(&noisy, &FlowOptions::default(), &mut |p| {
+            calls += 1;
+            assert_eq!(p.step, 0, "cancelled during the initialisation");
+            calls < k
+        })
+        .unwrap()
+    };
+    // before the filter's first check (iteration 5) no vertex is fitted: the input
+    let (out, r) = cancel_at(3);
     assert_eq!(r.stop_reason, StopReason::Cancelled);
     assert_eq!(out.positions(), noisy.positions());
+    assert_eq!(r.init_used, Init::None);
+    // after it: the vertices fitted at the last check, a start the descent would take (a
+    // lower energy, no face turned over), with most of the noise gone
+    let (out, r) = cancel_at(8);
+    assert_eq!(r.stop_reason, StopReason::Cancelled);
+    assert_eq!(r.init_used, Init::Bnf);
+    let init = r.init_report.as_ref().unwrap();
+    assert_eq!(init.stop, crease::flow::bnf::BnfStop::Cancelled);
+    assert!(!init.checks.is_empty(), "{:?}", init.checks);
+    assert!(r.energy_final < r.energy_initial);
+    assert_eq!(r.steps_taken, 0);
+    for f in noisy.faces() {
+        let n = |m: &Mesh| {
+            let p = m.positions();
+            let [a, b, c] = f.map(|i| p[i as usize]);
+            (b - a).cross(c - a)
+        };
+        assert!(n(&out).dot(n(&noisy)) > 0.0, "a face turned over");
+    }
+    let (before, after) = (mean_angle_deg(&noisy, &clean), mean_angle_deg(&out, &clean));
+    assert!(after < 0.5 * before, "{before} -> {after}");
+    // and the run not cancelled goes on from there
+    let (done, rd) = curvature_flow(&noisy, &FlowOptions::default(), &mut |_| true).unwrap();
+    assert_ne!(rd.stop_reason, StopReason::Cancelled);
+    assert!(mean_angle_deg(&done, &clean) <= after);
 }
 
 #[test]

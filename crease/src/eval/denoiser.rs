@@ -822,7 +822,8 @@ impl CurvatureFlowMethod {
                 // flow itself runs scaled into a unit box)
                 est = relative(&mesh.pow2_normalised().0);
             }
-            if !(est.is_finite() && est > 0.0) && !nothing_to_move(mesh, opts) {
+            let has_target = est.is_finite() && est > 0.0;
+            if !has_target && !nothing_to_move(mesh, opts) {
                 return Err(DenoiseError::NoNoiseEstimate {
                     method: self.name().into(),
                     estimate: est,

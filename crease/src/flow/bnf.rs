@@ -668,7 +668,9 @@ pub fn bilateral_normal_filter_to_estimated_noise(
     let seconds = first.report.seconds + run.as_ref().map_or(0.0, |r| r.report.seconds);
     let narrow_run = run.as_ref().unwrap_or(&first);
     let cancelled = narrow_run.report.stop != BnfStop::Completed;
-    let keep = cancelled || {
+    // a cancelled narrow run gives back the run to the target, a finished filtering, as the
+    // result so far (its report says cancelled)
+    let keep = !cancelled && {
         let spread = normal_spread(narrow_run.mesh.positions(), mesh.faces(), mesh.topology());
         keeps_narrow(spread)
             && reading.keeps_narrow_spread(opts.sigma_s, || {
@@ -694,10 +696,16 @@ pub fn bilateral_normal_filter_to_estimated_noise(
             })
     };
     if !keep {
+        let stop = if cancelled {
+            BnfStop::Cancelled
+        } else {
+            first.report.stop
+        };
         return Ok((
             first.mesh,
             BnfReport {
                 seconds,
+                stop,
                 ..first.report
             },
         ));
@@ -1028,6 +1036,12 @@ fn filter(
             break;
         }
         it += 1;
+    }
+    if cancelled && fitted.is_none() {
+        // the vertices fitted at the last check are the filter's result so far
+        if let Some((_, xp, _)) = previous.take() {
+            x = xp;
+        }
     }
     let normals = match fitted {
         Some((xf, nf)) => {

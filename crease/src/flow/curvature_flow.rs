@@ -637,17 +637,24 @@ fn flow_on(
         );
         report.init_report = init_report;
         report.init_untangle = init_untangle;
-        match start_point {
-            Some(start) => {
-                x = start;
+        if cancelled {
+            // the filter's iterate where it was stopped, if it is a start the descent would
+            // take (no collapsed face, a lower energy); the input otherwise
+            report.stop_reason = StopReason::Cancelled;
+            report.init_seconds = t0.elapsed().as_secs_f64();
+            let mut out = mesh.clone();
+            if let Some(start) = start_point {
                 report.init_used = Init::Bnf;
+                report.energy_start = energy_of(&start, topo, faces, opts.energy);
+                report.energy_final = report.energy_start;
+                out.set_positions(start);
             }
-            None if cancelled => {
-                report.stop_reason = StopReason::Cancelled;
-                report.seconds = start.elapsed().as_secs_f64();
-                return Ok((mesh.clone(), report));
-            }
-            None => {}
+            report.seconds = start.elapsed().as_secs_f64();
+            return Ok((out, report));
+        }
+        if let Some(start) = start_point {
+            x = start;
+            report.init_used = Init::Bnf;
         }
         report.init_seconds = t0.elapsed().as_secs_f64();
         let curved = report
@@ -809,7 +816,13 @@ fn initialise(
     ) else {
         return (None, None, None);
     };
-    if report.stop != BnfStop::Completed {
+    // cancelled: the filter's iterate so far (the vertices fitted at its last check; none
+    // before its first, the input is then the iterate), unfolded and checked as a finished
+    // start is, is the run's current iterate
+    let cancelled_unfitted = report.stop == BnfStop::Cancelled && report.checks.is_empty();
+    if (report.stop != BnfStop::Completed && report.stop != BnfStop::Cancelled)
+        || cancelled_unfitted
+    {
         return (None, Some(report), None);
     }
     let mut positions = out.positions().to_vec();
@@ -833,7 +846,7 @@ fn accept_start(
     e_input: f64,
     energy: Energy,
 ) -> Option<Vec<DVec3>> {
-    if report.stop != BnfStop::Completed {
+    if report.stop != BnfStop::Completed && report.stop != BnfStop::Cancelled {
         return None;
     }
     let start = out.positions();
