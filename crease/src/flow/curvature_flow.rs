@@ -473,7 +473,10 @@ fn validate(o: &FlowOptions) -> Result<(), FlowError> {
 }
 
 /// Runs the flow from `mesh` and returns the result and a report. `progress` is called after
-/// every accepted step; returning `false` stops the run ([`StopReason::Cancelled`]).
+/// every accepted step (and, with step 0, after every iteration of the filtering start);
+/// returning `false` stops the run ([`StopReason::Cancelled`]) and returns the iterate reached:
+/// during the start, the vertices its filter fitted at its last check, unfolded and kept if
+/// they lower the energy, as a finished start is (the input before its first check).
 ///
 /// # Errors
 /// [`FlowError`] for invalid options, a mesh without edges, an out-of-range pin, or a non-finite
