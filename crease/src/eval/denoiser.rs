@@ -834,19 +834,14 @@ impl CurvatureFlowMethod {
     }
 }
 
-/// Whether the flow has nothing to move (every vertex held, or no interior vertex): it then
-/// needs no target and says so. Asked only when the noise estimate fails, so that an ordinary
-/// run builds no topology on the caller's mesh (the flow builds its own, in its vertex order).
+/// Whether the flow has nothing to move ([`crate::flow::curvature_flow::nothing_to_move`] of
+/// the held vertices): it then needs no target and says so. Asked only when the noise estimate
+/// fails, so that an ordinary run builds no topology on the caller's mesh (the flow builds its
+/// own, in its vertex order).
 fn nothing_to_move(mesh: &Mesh, opts: &FlowOptions) -> bool {
     let topo = mesh.topology();
     match topo.held_vertices(opts.fix_boundary, &opts.pins) {
-        Ok(held) => {
-            held.iter().all(|&h| h)
-                || topo
-                    .kind
-                    .iter()
-                    .all(|k| *k != crate::mesh::VertexKind::Interior)
-        }
+        Ok(held) => crate::flow::curvature_flow::nothing_to_move(topo, &held),
         Err(_) => false, // the flow reports the pin out of range
     }
 }

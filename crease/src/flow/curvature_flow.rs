@@ -527,6 +527,12 @@ pub fn curvature_flow(
     Ok((result, report))
 }
 
+/// Whether the flow has nothing to move: every vertex held (`fixed`), or no interior vertex
+/// (the stars the energy moves). The run then stops at once ([`StopReason::NothingToMove`]).
+pub(crate) fn nothing_to_move(topo: &crate::mesh::Topology, fixed: &[bool]) -> bool {
+    fixed.iter().all(|&x| x) || topo.kind.iter().all(|k| *k != VertexKind::Interior)
+}
+
 /// [`curvature_flow`] on coordinates of moderate size: the fixed vertices, the rules, the
 /// initialisation, then steps ([`super::step`]) until a stopping rule ([`super::stop`]) holds.
 fn flow_on(
@@ -605,7 +611,7 @@ fn flow_on(
         seconds: 0.0,
         steps: Vec::new(),
     };
-    if fixed_count == n || topo.kind.iter().all(|k| *k != VertexKind::Interior) {
+    if nothing_to_move(topo, &fixed) {
         report.stop_reason = StopReason::NothingToMove;
         report.seconds = start.elapsed().as_secs_f64();
         return Ok((mesh.clone(), report));
